@@ -156,7 +156,7 @@ impl Plant {
             outputs: PlantOutputs::default(),
             last_fk_iterations: 0,
             earlier_poses: [solution.pose; 2],
-            fk_start: Some(solution.evaluation),
+            fk_start: solution.evaluation,
         };
         plant.outputs = plant.observe(solution.pose, strokes, start_time)?;
         Ok(plant)
@@ -221,7 +221,7 @@ impl Plant {
         self.time = t + h;
         self.last_fk_iterations = solution.iterations;
         self.earlier_poses = [last_pose, self.earlier_poses[0]];
-        self.fk_start = Some(solution.evaluation);
+        self.fk_start = solution.evaluation;
         self.outputs = outputs;
         Ok(())
     }

@@ -20,8 +20,9 @@ pub struct FkSolution {
     pub pose: Pose,
     /// Newton iterations used (Jacobian solves); 0 when the warm start already fits.
     pub iterations: u32,
-    /// The mechanism evaluated at `pose`: the start of the next solve in a simulation.
-    pub evaluation: LegEvaluation,
+    /// The mechanism evaluated at `pose`, the start of the next solve in a simulation; `None`
+    /// when the last Newton step was certified converged without evaluating where it landed.
+    pub evaluation: Option<LegEvaluation>,
 }
 
 /// Forward kinematics: the pose whose strokes (as the sensors read them) are `strokes`.
@@ -80,8 +81,24 @@ pub fn forward_kinematics_from(
         }
         iterations += 1;
         let pose = *current.pose();
-        let step = newton_step(&geometry.jacobian(&current), &residual)
-            .ok_or(KinematicsError::Singular { pose })?;
+        let jacobian = geometry.jacobian(&current);
+        let step = newton_step(&jacobian, &residual).ok_or(KinematicsError::Singular { pose })?;
+        let landed = Pose::new(
+            pose.roll - step[0],
+            pose.pitch - step[1],
+            pose.heave - step[2],
+        );
+        if within_tilt_range(&landed)
+            && certainly_converged(
+                geometry, &current, &residual, &jacobian, &step, &landed, tolerance,
+            )
+        {
+            return Ok(FkSolution {
+                pose: landed,
+                iterations,
+                evaluation: None,
+            });
+        }
         let mut factor = 1.0;
         loop {
             let candidate = geometry.evaluate(&Pose::new(
@@ -95,7 +112,7 @@ pub fn forward_kinematics_from(
                 return Ok(FkSolution {
                     pose: *current.pose(),
                     iterations,
-                    evaluation: current,
+                    evaluation: Some(current),
                 });
             }
             if candidate_norm < norm || factor < 1e-6 {
@@ -106,11 +123,7 @@ pub fn forward_kinematics_from(
             }
             factor *= 0.5;
         }
-        // A pose past ±90° of tilt is not on the mechanism's branch: Newton has run away.
-        let pose = current.pose();
-        if pose.roll.abs() > std::f64::consts::FRAC_PI_2
-            || pose.pitch.abs() > std::f64::consts::FRAC_PI_2
-        {
+        if !within_tilt_range(current.pose()) {
             return Err(KinematicsError::NotConverged {
                 iterations,
                 residual: norm,
@@ -120,12 +133,73 @@ pub fn forward_kinematics_from(
     Ok(FkSolution {
         pose: *current.pose(),
         iterations,
-        evaluation: current,
+        evaluation: Some(current),
     })
 }
 
+/// A pose past ±90° of tilt is not on the mechanism's branch: Newton has run away.
+fn within_tilt_range(pose: &Pose) -> bool {
+    pose.roll.abs() <= std::f64::consts::FRAC_PI_2
+        && pose.pitch.abs() <= std::f64::consts::FRAC_PI_2
+}
+
+/// Whether the full Newton step from `at` (residual `residual`, Jacobian `jacobian`) to
+/// `landed` certainly ends within half of `tolerance`, proved from the size of the step
+/// instead of evaluating the mechanism at `landed` (two sines, two cosines and three square
+/// roots, a third of a plant step). From a warm start extrapolated over 1 ms the step is
+/// ~1e-8 and the bound ~1e-16 m.
+///
+/// Taylor's theorem with the second-order remainder: `L_i(x − s) = L_i(x) − J_i·s + ½ sᵀH_i s`
+/// with `H_i` the Hessian of `‖d_i‖` somewhere on the segment, and
+/// `|sᵀH_i s| ≤ ‖Dd_i·s‖²/‖d_i‖ + ‖D²d_i[s, s]‖`. For `d = p + R_y(φ)R_x(θ)b − a` the
+/// derivatives of `R·b` by θ or φ, first or second, have norm at most `‖b‖`, and heave
+/// enters linearly, so with `α = |s_θ| + |s_φ|`: `‖Dd·s‖ ≤ ‖b‖α + |s_h|` and
+/// `‖D²d[s, s]‖ ≤ ‖b‖α²`. Along the segment `‖d_i‖ ≥ L_i(x) − ‖Dd·s‖`, required to stay
+/// within 1/64 of the shortest leg at `x`. The linear part `r − J·s`, with the roundings of
+/// the Jacobian, the step and `x − s`, is bounded with a few ulps. Evaluating the lengths
+/// rounds by about ten ulps of a metre (≲ 2.5e-15 m at `x` and at `landed` together), which
+/// the other half of the tolerance covers: the residual Newton's own check would compute at
+/// `landed` is below `tolerance`, and the result is the pose that check would accept.
+fn certainly_converged(
+    geometry: &Geometry,
+    at: &LegEvaluation,
+    residual: &[f64; 3],
+    jacobian: &[[f64; 3]; 3],
+    step: &[f64; 3],
+    landed: &Pose,
+    tolerance: f64,
+) -> bool {
+    const ULPS: f64 = 16.0 * f64::EPSILON;
+    let reach = geometry
+        .platform_joints
+        .iter()
+        .fold(0.0f64, |m, [x, y, z]| m.max(x * x + y * y + z * z))
+        .sqrt();
+    let angular = step[0].abs() + step[1].abs();
+    let moved = reach * angular + step[2].abs();
+    let shortest = at.lengths().iter().fold(f64::INFINITY, |m, &l| m.min(l));
+    // Written so that a NaN anywhere refuses the certificate.
+    let legs_stay_long = 64.0 * moved <= shortest;
+    if !legs_stay_long {
+        return false;
+    }
+    // ½·(moved²/(63/64·shortest) + reach·α²), times `shortest` to leave out the division.
+    let remainder_times_shortest =
+        0.5 * (moved * moved * (64.0 / 63.0) + reach * angular * angular * shortest);
+    let landed = landed.to_array();
+    let mut linear = 0.0f64;
+    for (row, &r) in jacobian.iter().zip(residual) {
+        let predicted = row[0] * step[0] + row[1] * step[1] + row[2] * step[2];
+        let magnitude: f64 = r.abs() + (0..3).map(|k| (row[k] * step[k]).abs()).sum::<f64>();
+        let rounding_of_landed: f64 = (0..3).map(|k| (row[k] * landed[k]).abs()).sum();
+        linear = linear.max((r - predicted).abs() + ULPS * (magnitude + rounding_of_landed));
+    }
+    let budget = 0.5 * tolerance;
+    linear <= budget && remainder_times_shortest <= (budget - linear) * shortest
+}
+
 /// The Newton step `J⁻¹·r` by Cramer's rule, or `None` when `J` (rows) is singular relative
-/// to the scale of its heave column. Two divisions rather than a whole inverse's nine:
+/// to the scale of its heave column. One division rather than a whole inverse's nine:
 /// divisions and square roots share one unit, and a plant step waits on them.
 fn newton_step(j: &[[f64; 3]; 3], r: &[f64; 3]) -> Option<[f64; 3]> {
     let [[m11, m12, m13], [m21, m22, m23], [m31, m32, m33]] = *j;
@@ -148,12 +222,12 @@ fn newton_step(j: &[[f64; 3]; 3], r: &[f64; 3]) -> Option<[f64; 3]> {
         ],
     ];
     let determinant = m11 * adjugate[0][0] + m12 * adjugate[1][0] + m13 * adjugate[2][0];
-    let scale = (m13 * m13 + m23 * m23 + m33 * m33)
-        .sqrt()
-        .max(f64::MIN_POSITIVE);
-    let relative = (determinant / scale.powi(3)).abs();
-    // A NaN determinant counts as singular too.
-    if relative.is_nan() || relative <= SINGULAR_DETERMINANT {
+    // `|det| / ‖heave column‖³ ≤ SINGULAR_DETERMINANT`, squared: no square root or division
+    // on the way to the step. A NaN determinant counts as singular too.
+    let column = m13 * m13 + m23 * m23 + m33 * m33;
+    let threshold = SINGULAR_DETERMINANT * SINGULAR_DETERMINANT * column * column * column;
+    let regular = determinant * determinant > threshold;
+    if !regular {
         return None;
     }
     let inverse_determinant = 1.0 / determinant;
@@ -196,6 +270,69 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// One Newton step from `start` towards the strokes of `pose`: what the certificate is
+    /// given, and the residual an evaluation at the landing pose computes.
+    fn certify_one_step(g: &Geometry, pose: &Pose, start: &Pose) -> (bool, f64, f64) {
+        let target: [f64; 3] = std::array::from_fn(|i| g.leg_lengths(pose)[i]);
+        let tolerance = FK_RESIDUAL_TOLERANCE * target.iter().fold(1.0f64, |m, l| m.max(*l));
+        let at = g.evaluate(start);
+        let residual: [f64; 3] = std::array::from_fn(|i| at.lengths()[i] - target[i]);
+        let jacobian = g.jacobian(&at);
+        let step = newton_step(&jacobian, &residual).unwrap();
+        let landed = Pose::new(
+            start.roll - step[0],
+            start.pitch - step[1],
+            start.heave - step[2],
+        );
+        let certified =
+            certainly_converged(g, &at, &residual, &jacobian, &step, &landed, tolerance);
+        let lengths = g.leg_lengths(&landed);
+        let evaluated = (0..3).fold(0.0f64, |m, i| m.max((lengths[i] - target[i]).abs()));
+        (certified, evaluated, tolerance)
+    }
+
+    #[test]
+    fn a_certified_newton_step_lands_within_the_tolerance() {
+        let g = GeometryParams::as_built().build().unwrap();
+        let directions = [
+            [1.0, 0.0, 0.0],
+            [0.0, -1.0, 0.0],
+            [0.0, 0.0, 1.0],
+            [0.6, -0.7, 0.4],
+        ];
+        let (mut granted, mut refused) = (0, 0);
+        for pose in grid() {
+            for offset in [1e-12, 1e-10, 1e-9, 1e-8, 3e-8, 1e-6, 1e-4] {
+                for d in directions {
+                    let start = Pose::new(
+                        pose.roll + offset * d[0],
+                        pose.pitch + offset * d[1],
+                        pose.heave + offset * d[2],
+                    );
+                    let (certified, evaluated, tolerance) = certify_one_step(&g, &pose, &start);
+                    if certified {
+                        granted += 1;
+                        assert!(
+                            evaluated <= tolerance,
+                            "{pose:?} from {offset:e}: {evaluated:e}"
+                        );
+                    } else {
+                        refused += 1;
+                    }
+                    // Where the plant's warm starts are, the certificate must hold; far
+                    // off, it must not (the step's own error is then ~1e-8 m).
+                    if offset <= 1e-8 {
+                        assert!(certified, "{pose:?} from {offset:e} not certified");
+                    }
+                    if offset >= 1e-4 {
+                        assert!(!certified, "{pose:?} from {offset:e} certified");
+                    }
+                }
+            }
+        }
+        assert!(granted > 0 && refused > 0, "{granted} {refused}");
     }
 
     #[test]

@@ -155,8 +155,9 @@ pub struct Geometry {
 /// from.
 ///
 /// Forward kinematics keeps the evaluation of its last iterate, so the Jacobian of the next
-/// Newton step needs no further trigonometry, and the plant starts the next step's solve from
-/// it instead of evaluating the same pose again. (The leg vectors are not kept: recomputing
+/// Newton step needs no further trigonometry, and hands it back when it has one (a step it
+/// certified converged is not evaluated at all), so a solve that must restart from the last
+/// pose need not evaluate it again. (The leg vectors are not kept: recomputing
 /// them from the sines and cosines is cheaper than copying them around.)
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LegEvaluation {
@@ -188,8 +189,8 @@ struct Trig {
 
 impl Trig {
     fn of(pose: &Pose) -> Self {
-        let (sin_roll, cos_roll) = pose.roll.sin_cos();
-        let (sin_pitch, cos_pitch) = pose.pitch.sin_cos();
+        let (sin_roll, cos_roll) = super::sin_cos(pose.roll);
+        let (sin_pitch, cos_pitch) = super::sin_cos(pose.pitch);
         Trig {
             sin_roll,
             cos_roll,
@@ -306,11 +307,11 @@ mod tests {
     }
 
     /// The leg lengths as nalgebra's matrix products compute them: the independent reference
-    /// for the written-out rotation.
+    /// for the written-out rotation (from the same sines and cosines: `trig` tests those).
     fn lengths_by_matrix_products(g: &Geometry, pose: &Pose) -> [f64; 3] {
         use nalgebra::Vector3;
-        let (st, ct) = pose.roll.sin_cos();
-        let (sp, cp) = pose.pitch.sin_cos();
+        let (st, ct) = crate::kinematics::sin_cos(pose.roll);
+        let (sp, cp) = crate::kinematics::sin_cos(pose.pitch);
         let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, ct, -st, 0.0, st, ct);
         let ry = Matrix3::new(cp, 0.0, sp, 0.0, 1.0, 0.0, -sp, 0.0, cp);
         let r = ry * rx;

@@ -7,6 +7,7 @@ mod error;
 mod forward;
 mod geometry;
 mod pose;
+mod trig;
 
 pub use error::KinematicsError;
 pub use forward::{
@@ -15,3 +16,4 @@ pub use forward::{
 };
 pub use geometry::{Geometry, GeometryParams, LegEvaluation};
 pub use pose::Pose;
+pub use trig::sin_cos;
