@@ -146,7 +146,50 @@ impl Actuator {
     /// rejects the step keeps the old state (rollback). `&mut self` is only for the step-map
     /// cache, which does not change any result. Errors: `u` not finite, `h` not finite or
     /// `≤ 0`, an invalid `state` (see [`validate_state`](Self::validate_state)).
+    #[inline]
     pub fn advance(
+        &mut self,
+        state: &ActuatorState,
+        u: f64,
+        h: f64,
+    ) -> Result<ActuatorState, ActuatorError> {
+        if let Some(end) = self.advance_freely(state, u, h) {
+            return Ok(end);
+        }
+        self.advance_checked(state, u, h)
+    }
+
+    /// The step a master takes almost every time, inlined into the plant's step: a piston
+    /// moving freely (accelerating, so [`settle`](Self::settle) keeps it linear) over the
+    /// cached step size, clearly crossing no limit. The same arithmetic as
+    /// [`advance_checked`](Self::advance_checked), whose checks it makes in one pass: a
+    /// cached `h` has passed them already, and a linear state with `a ≠ 0` inside the range
+    /// is a valid one. `None` sends the step down the general path.
+    #[inline]
+    fn advance_freely(&self, state: &ActuatorState, u: f64, h: f64) -> Option<ActuatorState> {
+        let cache = self.cache.as_ref()?;
+        let p = &self.params;
+        let free = state.mode == ActuatorMode::Linear
+            && cache.h.to_bits() == h.to_bits()
+            && u.is_finite()
+            && state.position >= 0.0
+            && state.position <= p.stroke
+            && state.velocity.abs() <= p.v_max
+            && state.acceleration != 0.0
+            && state.acceleration.is_finite();
+        if !free {
+            return None;
+        }
+        let w = p.b0 * u.clamp(-p.u_max, p.u_max);
+        let start = Motion::of(state);
+        let end = cache.matrix.apply(&start, w);
+        self.clearly_no_event(&start, &end, w, h)
+            .then(|| ActuatorState::linear(end))
+    }
+
+    /// [`advance`](Self::advance) with every check, for every step.
+    #[inline(never)]
+    fn advance_checked(
         &mut self,
         state: &ActuatorState,
         u: f64,
