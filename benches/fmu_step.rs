@@ -193,10 +193,12 @@ fn main() {
     }
     if harness.wants("plant FK Newton iterations") {
         for mode in ControlMode::ALL {
-            let (mean, max) = fk_iterations(&harness, mode);
+            let (mean, max, certified) = fk_iterations(&harness, mode);
             harness.rows.push(format!(
-                "plant FK Newton iterations per step, 40 s sine, {:<10}  mean {mean:.3}, max {max}",
-                mode.name()
+                "plant FK Newton iterations per step, 40 s sine, {:<10}  mean {mean:.3}, max {max}; \
+                 {:.1} % of steps certified without evaluating the landing pose",
+                mode.name(),
+                100.0 * certified
             ));
         }
     }
@@ -313,8 +315,9 @@ fn bench_controller(harness: &Harness, library: &Library, mode: ControlMode) -> 
 }
 
 /// Mean and largest number of Newton iterations of the plant's forward kinematics per step
-/// over the in-process 40 s sine run in `mode`.
-fn fk_iterations(harness: &Harness, mode: ControlMode) -> (f64, u32) {
+/// over the in-process 40 s sine run in `mode`, and the share of steps whose one Newton step
+/// was certified converged (no evaluation of the mechanism besides the warm start).
+fn fk_iterations(harness: &Harness, mode: ControlMode) -> (f64, u32, f64) {
     let steps = if harness.quick {
         100
     } else {
@@ -322,13 +325,18 @@ fn fk_iterations(harness: &Harness, mode: ControlMode) -> (f64, u32) {
     };
     let controller = CascadeParams::with_mode(mode);
     let mut closed = ClosedLoop::new(PlantParams::default(), controller, H).unwrap();
-    let (mut total, mut max) = (0u64, 0u32);
+    let (mut total, mut max, mut certified) = (0u64, 0u32, 0u64);
     for _ in 0..steps {
         let reference = Run::Sine.reference(closed.time());
         closed.step(reference).unwrap();
         let n = closed.plant().last_fk_iterations();
         total += u64::from(n);
         max = max.max(n);
+        certified += u64::from(n == 1 && closed.plant().last_fk_evaluations() == 0);
     }
-    (total as f64 / steps as f64, max)
+    (
+        total as f64 / steps as f64,
+        max,
+        certified as f64 / steps as f64,
+    )
 }

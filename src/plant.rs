@@ -113,6 +113,10 @@ pub struct Plant {
     time: f64,
     outputs: PlantOutputs,
     last_fk_iterations: u32,
+    /// Mechanism evaluations the last step's forward kinematics made after its warm start: a
+    /// diagnostic of the step's cost, not state.
+    #[serde(skip)]
+    last_fk_evaluations: u32,
     /// The true poses one and two steps before `outputs.true_pose`, for the extrapolated
     /// warm start; part of the state, since the pose depends (to ~1e-14) on the warm start.
     earlier_poses: [Pose; 2],
@@ -155,6 +159,7 @@ impl Plant {
             time: start_time,
             outputs: PlantOutputs::default(),
             last_fk_iterations: 0,
+            last_fk_evaluations: 0,
             earlier_poses: [solution.pose; 2],
             fk_start: solution.evaluation,
         };
@@ -220,6 +225,7 @@ impl Plant {
         self.states = next;
         self.time = t + h;
         self.last_fk_iterations = solution.iterations;
+        self.last_fk_evaluations = solution.evaluations;
         self.earlier_poses = [last_pose, self.earlier_poses[0]];
         self.fk_start = solution.evaluation;
         self.outputs = outputs;
@@ -251,6 +257,12 @@ impl Plant {
     /// Newton iterations the last step's forward kinematics needed.
     pub fn last_fk_iterations(&self) -> u32 {
         self.last_fk_iterations
+    }
+
+    /// Poses the last step's forward kinematics evaluated besides its warm start: 0 when its
+    /// Newton step was certified converged without evaluating where it landed.
+    pub fn last_fk_evaluations(&self) -> u32 {
+        self.last_fk_evaluations
     }
 
     /// Changes the sensor parameters mid-run (they are tunable: a sensor fault or a
@@ -298,12 +310,14 @@ mod tests {
         let mut plant = Plant::new(PlantParams::default(), 0.0).unwrap();
         let h = 1e-3;
         let mut iterations = [0u32; 4];
+        let mut certified = 0;
         for k in 0..3000 {
             let t = k as f64 * h;
             let s = (2.0 * t).sin();
             plant.step([0.3 * s, -0.2 * s, 0.25 * s], t, h).unwrap();
             if k >= 3 {
                 iterations[plant.last_fk_iterations().min(3) as usize] += 1;
+                certified += u32::from(plant.last_fk_evaluations() == 0);
             }
             assert!(distance(&plant.outputs().true_pose, &cold_pose(&plant)) < 1e-13);
         }
@@ -311,6 +325,9 @@ mod tests {
         assert_eq!(iterations[3], 0, "{iterations:?}");
         assert!(iterations[2] < 30, "{iterations:?}");
         assert!(iterations[1] > 2800, "{iterations:?}");
+        // The one Newton step is almost always certified converged from its size, so the
+        // landing pose is not evaluated (and the pose still equals the cold solve's above).
+        assert!(certified > 2500, "{certified} of 2997");
     }
 
     #[test]

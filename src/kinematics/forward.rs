@@ -20,6 +20,9 @@ pub struct FkSolution {
     pub pose: Pose,
     /// Newton iterations used (Jacobian solves); 0 when the warm start already fits.
     pub iterations: u32,
+    /// Poses Newton evaluated after the warm start (landings and step halvings); 0 when
+    /// every step it took was certified converged from its size.
+    pub evaluations: u32,
     /// The mechanism evaluated at `pose`, the start of the next solve in a simulation; `None`
     /// when the last Newton step was certified converged without evaluating where it landed.
     pub evaluation: Option<LegEvaluation>,
@@ -72,6 +75,7 @@ pub fn forward_kinematics_from(
     let mut residual = residual_of(&current);
     let mut norm = max_abs(&residual);
     let mut iterations = 0;
+    let mut evaluations = 0;
     while norm > tolerance {
         if iterations >= FK_MAX_ITERATIONS || !norm.is_finite() {
             return Err(KinematicsError::NotConverged {
@@ -96,6 +100,7 @@ pub fn forward_kinematics_from(
             return Ok(FkSolution {
                 pose: landed,
                 iterations,
+                evaluations,
                 evaluation: None,
             });
         }
@@ -106,12 +111,14 @@ pub fn forward_kinematics_from(
                 pose.pitch - factor * step[1],
                 pose.heave - factor * step[2],
             ));
+            evaluations += 1;
             let candidate_residual = residual_of(&candidate);
             let candidate_norm = max_abs(&candidate_residual);
             if candidate_norm >= norm && factor < 1e-6 && norm <= ROUNDING_FLOOR * tolerance {
                 return Ok(FkSolution {
                     pose: *current.pose(),
                     iterations,
+                    evaluations,
                     evaluation: Some(current),
                 });
             }
@@ -133,6 +140,7 @@ pub fn forward_kinematics_from(
     Ok(FkSolution {
         pose: *current.pose(),
         iterations,
+        evaluations,
         evaluation: Some(current),
     })
 }
