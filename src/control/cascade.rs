@@ -25,10 +25,13 @@ pub struct ControllerInputs {
 }
 
 impl ControllerInputs {
+    /// Whether all nine values are finite. `x·0` is `±0` for every finite `x` and NaN for
+    /// infinities and NaN, so the sum of those products is 0 exactly when all are finite:
+    /// one test instead of nine, on every controller step.
     pub fn is_finite(&self) -> bool {
-        self.reference.is_finite()
-            && self.measured_pose.is_finite()
-            && self.measured_strokes.iter().all(|q| q.is_finite())
+        let zero = |pose: &Pose| pose.roll * 0.0 + pose.pitch * 0.0 + pose.heave * 0.0;
+        let [q1, q2, q3] = self.measured_strokes;
+        zero(&self.reference) + zero(&self.measured_pose) + (q1 * 0.0 + q2 * 0.0 + q3 * 0.0) == 0.0
     }
 }
 
@@ -42,6 +45,19 @@ pub struct ControllerOutputs {
     /// The task-space command whose nominal inverse kinematics (before clamping) is `q_ref`:
     /// `y_ref` in joint mode, the integrator output of (16) in the cascade modes.
     pub x_c: Pose,
+}
+
+impl ControllerOutputs {
+    /// All zero: the `Default`, as a constant that can be borrowed for `'static`.
+    pub const ZERO: ControllerOutputs = ControllerOutputs {
+        u: [0.0; 3],
+        q_ref: [0.0; 3],
+        x_c: Pose {
+            roll: 0.0,
+            pitch: 0.0,
+            heave: 0.0,
+        },
+    };
 }
 
 /// What happened during one `do_step`, for the FMI layer to log. A plain `Copy` value so the
@@ -64,6 +80,7 @@ pub struct StepEvents {
 
 impl StepEvents {
     /// Whether a workspace clamp started or ended on any leg.
+    #[inline]
     pub fn has_workspace_event(&self) -> bool {
         self.clamp_started
             .iter()
@@ -153,21 +170,21 @@ impl CascadeController {
     ///
     /// Non-finite inputs are refused, not propagated: the step's samples pass without changing
     /// any state or output, and `non_finite_input` is set (the FMI layer rejects them earlier).
+    /// Inlined into the FMU adapter's step (in the FMU library's crate), so that the
+    /// events, which the adapter only inspects, need not be built in memory.
+    #[inline]
     pub fn do_step(&mut self, t: f64, h: f64, inputs: &ControllerInputs) -> StepEvents {
         let due = self.clock.due(t, h);
+        let inputs_finite = inputs.is_finite();
         let mut events = StepEvents {
             samples: due.end - due.start,
-            clamped: self.clamped,
-            non_finite_input: !(t.is_finite() && h.is_finite()),
+            non_finite_input: !(inputs_finite && t.is_finite() && h.is_finite()),
             ..StepEvents::default()
         };
-        if !inputs.is_finite() {
-            events.non_finite_input = true;
-            self.clock.advance_to(due.end);
-            return events;
-        }
-        for n in due.clone() {
-            self.run_sample(n, inputs, &mut events);
+        if inputs_finite {
+            for n in due.clone() {
+                self.run_sample(n, inputs, &mut events);
+            }
         }
         self.clock.advance_to(due.end);
         events.clamped = self.clamped;
@@ -235,38 +252,54 @@ impl CascadeController {
         Ok(())
     }
 
-    /// Inner sample `n`: the task update first (at outer samples), then the joint update
-    /// with the new `q_ref`.
+    /// Inner sample `n`: new set-points where they are due (every sample in joint mode, at
+    /// outer samples in the cascade modes), then the joint update with the new `q_ref`.
+    ///
+    /// Most samples of the cascade modes only run the three joint controllers, so that is
+    /// all this function holds; the set-point update is kept out of line, where its many
+    /// intermediate values do not cost the common sample register spills.
+    #[inline]
     fn run_sample(&mut self, n: u64, inputs: &ControllerInputs, events: &mut StepEvents) {
-        let strokes = match self.params.mode {
-            ControlMode::Joint => {
-                self.outputs.x_c = inputs.reference;
-                Some(self.geometry.strokes(&inputs.reference))
-            }
+        let set_points_due = match self.params.mode {
+            ControlMode::Joint => true,
             ControlMode::Cascade | ControlMode::CascadeFeedforward => {
-                let outer = !self.task.started || n.checked_rem(self.outer_ratio) == Some(0);
-                outer.then(|| self.task_update(inputs))
+                !self.task.started || n.checked_rem(self.outer_ratio) == Some(0)
             }
         };
-        if let Some(strokes) = strokes {
-            let command = clamp_strokes(&strokes, self.geometry.stroke, &self.outputs.q_ref);
-            self.outputs.q_ref = command.q_ref;
-            let time = self.clock.time_of(n);
-            for leg in 0..3 {
-                match (self.clamped[leg], command.outside[leg]) {
-                    (false, true) => {
-                        events.clamp_started[leg].get_or_insert(time);
-                    }
-                    (true, false) => events.clamp_ended[leg] = Some(time),
-                    _ => {}
-                }
-            }
-            self.clamped = command.outside;
+        if set_points_due {
+            self.update_set_points(n, inputs, events);
         }
         for leg in 0..3 {
             let error = self.outputs.q_ref[leg] - inputs.measured_strokes[leg];
             self.outputs.u[leg] = self.joints[leg].update(error);
         }
+    }
+
+    /// New joint set-points at sample `n`: `q_ref = IK(y_ref)` in joint mode, the task
+    /// update's in the cascade modes; clamped to the stroke range, with the clamp's onsets
+    /// and ends recorded in `events`.
+    #[inline(never)]
+    fn update_set_points(&mut self, n: u64, inputs: &ControllerInputs, events: &mut StepEvents) {
+        let strokes = match self.params.mode {
+            ControlMode::Joint => {
+                self.outputs.x_c = inputs.reference;
+                self.geometry.strokes(&inputs.reference)
+            }
+            ControlMode::Cascade | ControlMode::CascadeFeedforward => self.task_update(inputs),
+        };
+        let command = clamp_strokes(&strokes, self.geometry.stroke, &self.outputs.q_ref);
+        self.outputs.q_ref = command.q_ref;
+        let time = self.clock.time_of(n);
+        for leg in 0..3 {
+            match (self.clamped[leg], command.outside[leg]) {
+                (false, true) => {
+                    events.clamp_started[leg].get_or_insert(time);
+                }
+                (true, false) => events.clamp_ended[leg] = Some(time),
+                _ => {}
+            }
+        }
+        self.clamped = command.outside;
     }
 
     /// One outer sample of (16) (or its feedforward variant); returns the strokes of the
@@ -854,6 +887,49 @@ mod tests {
             resumed.do_step(t, 7e-3, &windowed_inputs(k as usize));
         }
         assert_eq!(resumed, c);
+    }
+
+    #[test]
+    fn inputs_are_finite_exactly_when_each_of_the_nine_is() {
+        let specials = [
+            0.0,
+            -0.0,
+            1.0,
+            -f64::MAX,
+            f64::MAX,
+            f64::MIN_POSITIVE / 8.0,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        for position in 0..9 {
+            for value in specials {
+                let mut values = [0.25; 9];
+                values[position] = value;
+                let [a, b, c, d, e, f, q1, q2, q3] = values;
+                let inputs = ControllerInputs {
+                    reference: Pose::new(a, b, c),
+                    measured_pose: Pose::new(d, e, f),
+                    measured_strokes: [q1, q2, q3],
+                };
+                assert_eq!(
+                    inputs.is_finite(),
+                    values.iter().all(|v| v.is_finite()),
+                    "{values:?}"
+                );
+            }
+        }
+        let huge = ControllerInputs {
+            reference: Pose::new(f64::MAX, f64::MAX, f64::MAX),
+            measured_pose: Pose::new(f64::MAX, -f64::MAX, f64::MAX),
+            measured_strokes: [f64::MAX; 3],
+        };
+        assert!(huge.is_finite(), "finite values whose sum overflows");
+    }
+
+    #[test]
+    fn zero_outputs_are_the_default() {
+        assert_eq!(ControllerOutputs::ZERO, ControllerOutputs::default());
     }
 
     #[test]

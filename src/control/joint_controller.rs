@@ -121,7 +121,14 @@ impl JointController {
         if !winding_up {
             self.integrator += push;
         }
-        self.output = unlimited.clamp(-self.u_max, self.u_max);
+        // `clamp`, without its check that the bounds are ordered (`u_max > 0` is validated).
+        self.output = if unlimited > self.u_max {
+            self.u_max
+        } else if unlimited < -self.u_max {
+            -self.u_max
+        } else {
+            unlimited
+        };
         self.output
     }
 

@@ -9,6 +9,9 @@ pub(super) struct Clamped {
 }
 
 /// Clamps `strokes` to `[0, stroke]`; a non-finite stroke keeps that leg's `last_valid`.
+/// Run at every joint-mode sample, so written with plain compares: `s.clamp(0.0, stroke)`
+/// would also check its bounds each time (and panic on a NaN `stroke`).
+#[inline]
 pub(super) fn clamp_strokes(strokes: &[f64; 3], stroke: f64, last_valid: &[f64; 3]) -> Clamped {
     let mut q_ref = *last_valid;
     let mut outside = [false; 3];
@@ -16,7 +19,13 @@ pub(super) fn clamp_strokes(strokes: &[f64; 3], stroke: f64, last_valid: &[f64; 
         let s = strokes[leg];
         outside[leg] = !(0.0..=stroke).contains(&s);
         if s.is_finite() {
-            q_ref[leg] = s.clamp(0.0, stroke);
+            q_ref[leg] = if s < 0.0 {
+                0.0
+            } else if s > stroke {
+                stroke
+            } else {
+                s
+            };
         }
     }
     Clamped { q_ref, outside }
@@ -52,6 +61,27 @@ mod tests {
         let c = clamp_strokes(&[f64::NAN, 0.5, 0.0], 0.5, &[0.2, 0.25, 0.25]);
         assert_eq!(c.q_ref, [0.2, 0.5, 0.0]);
         assert_eq!(c.outside, [true, false, false]);
+    }
+
+    /// The plain compares give what `f64::clamp` gives, for every kind of stroke.
+    #[test]
+    fn clamping_is_f64_clamp() {
+        let strokes = [
+            -1.0,
+            -0.0,
+            0.0,
+            1e-300,
+            0.25,
+            0.5,
+            0.5 + f64::EPSILON,
+            7.0,
+            f64::MAX,
+            -f64::MAX,
+        ];
+        for s in strokes {
+            let c = clamp_strokes(&[s; 3], 0.5, &[0.1; 3]);
+            assert_eq!(c.q_ref[0].to_bits(), s.clamp(0.0, 0.5).to_bits(), "{s}");
+        }
     }
 
     #[test]
