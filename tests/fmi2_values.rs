@@ -683,6 +683,116 @@ fn a_rejected_tunable_parameter_restores_everything_set_with_it() {
     assert_eq!(s.get_reals(&[vr::U, vr::RATE]), Ok(vec![4.0, 9.0]));
 }
 
+// ----- lists set again (the layer checks a repeated list once) ---------------------------
+
+/// The message of the one refusal logged since the last call.
+fn refusal(s: &Session<Toy>) -> String {
+    let lines = s.log.take();
+    assert_eq!(lines.len(), 1, "{lines:?}");
+    lines[0].message.clone()
+}
+
+#[test]
+fn a_list_accepted_before_is_checked_again_in_another_state() {
+    let s = Session::<Toy>::new();
+    for value in [1.0, 2.0] {
+        assert_eq!(
+            s.set_reals(&[vr::K, vr::U], &[value, value]),
+            Fmi2Status::Ok
+        );
+    }
+    assert_eq!(s.setup(0.0, None), Fmi2Status::Ok);
+    assert_eq!(s.enter_init(), Fmi2Status::Ok);
+    assert_eq!(s.set_reals(&[vr::K, vr::U], &[3.0, 3.0]), Fmi2Status::Ok);
+    assert_eq!(s.exit_init(), Fmi2Status::Ok);
+    // k is fixed after initialization, however often the list was accepted before.
+    assert_eq!(s.set_reals(&[vr::K, vr::U], &[4.0, 4.0]), Fmi2Status::Error);
+    assert!(
+        refusal(&s).contains("variable k (value reference 0) cannot be set in state StepComplete")
+    );
+    assert_eq!(s.get_reals(&[vr::K, vr::U]), Ok(vec![3.0, 3.0]));
+}
+
+#[test]
+fn a_repeated_list_still_refuses_bad_values_and_changes_nothing() {
+    let s = Session::<Toy>::new();
+    assert_eq!(s.setup(0.0, None), Fmi2Status::Ok);
+    assert_eq!(s.enter_init(), Fmi2Status::Ok);
+    // Bounded (k has min 0, max 100): each value is checked against its own limits.
+    for value in [1.0, 2.0] {
+        assert_eq!(
+            s.set_reals(&[vr::U, vr::K], &[value, value]),
+            Fmi2Status::Ok
+        );
+    }
+    assert_eq!(
+        s.set_reals(&[vr::U, vr::K], &[5.0, 101.0]),
+        Fmi2Status::Error
+    );
+    assert!(refusal(&s).contains("the value is above max = 100"));
+    assert_eq!(s.get_reals(&[vr::U, vr::K]), Ok(vec![2.0, 2.0]));
+    assert_eq!(s.exit_init(), Fmi2Status::Ok);
+    // Unbounded: any finite value, nothing else, in any position.
+    for value in [1.0, 2.0] {
+        assert_eq!(
+            s.set_reals(&[vr::U, vr::U], &[value, value]),
+            Fmi2Status::Ok
+        );
+    }
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        for values in [[5.0, bad], [bad, 5.0]] {
+            assert_eq!(s.set_reals(&[vr::U, vr::U], &values), Fmi2Status::Error);
+            assert!(refusal(&s).contains("the value is not a finite number"));
+            assert_eq!(s.get_real(vr::U), Ok(2.0));
+        }
+    }
+    assert_eq!(s.set_reals(&[vr::U, vr::U], &[6.0, 7.0]), Fmi2Status::Ok);
+    assert_eq!(s.get_real(vr::U), Ok(7.0));
+}
+
+#[test]
+fn a_list_differing_in_one_reference_is_checked_in_full() {
+    let s = Session::<Toy>::started(0.0);
+    for value in [1.0, 2.0] {
+        assert_eq!(
+            s.set_reals(&[vr::U, vr::U, vr::U], &[value; 3]),
+            Fmi2Status::Ok
+        );
+    }
+    for list in [
+        [vr::X, vr::U, vr::U],
+        [vr::U, vr::X, vr::U],
+        [vr::U, vr::U, vr::X],
+    ] {
+        assert_eq!(s.set_reals(&list, &[3.0; 3]), Fmi2Status::Error);
+        assert!(refusal(&s).contains("variable x (value reference 3) cannot be set"));
+    }
+    assert_eq!(
+        s.set_reals(&[vr::U, vr::U, vr::COUNT], &[3.0; 3]),
+        Fmi2Status::Error
+    );
+    assert!(refusal(&s).contains("there is no variable with value reference 14"));
+    assert_eq!(s.set_reals(&[vr::U, vr::U], &[3.0; 2]), Fmi2Status::Ok);
+    assert_eq!(s.get_real(vr::U), Ok(3.0));
+}
+
+#[test]
+fn tunable_parameters_reach_the_model_however_often_they_are_set() {
+    let s = Session::<Toy>::started(0.0);
+    for rate in [1.0, 2.0, 3.0] {
+        assert_eq!(
+            s.set_reals(&[vr::U, vr::RATE], &[rate, rate]),
+            Fmi2Status::Ok
+        );
+    }
+    assert_eq!(
+        s.set_reals(&[vr::U, vr::RATE], &[4.0, 11.0]),
+        Fmi2Status::Error
+    );
+    assert!(refusal(&s).contains("rate = 11 exceeds 10"));
+    assert_eq!(s.get_reals(&[vr::U, vr::RATE]), Ok(vec![3.0, 3.0]));
+}
+
 // ----- initialization ----------------------------------------------------------------------
 
 #[test]

@@ -651,6 +651,7 @@ toy_model!(
             max: None,
             get: |_| f64::NAN,
             set: None,
+            slot: None,
         },
     }]
 );

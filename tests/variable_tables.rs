@@ -1,7 +1,8 @@
 //! Every settable variable of both adapters is its own storage: set each to a distinct value
 //! through its declared setter, and every getter reads back exactly its own value. A
 //! copy-paste slip in a table (two entries writing the same field, a getter reading another
-//! leg's field) makes two variables share or swap values and fails here.
+//! leg's field) makes two variables share or swap values and fails here. Variables kept in
+//! slots must be that same storage when the FMI layer accesses the slot directly.
 
 use pneumatic_platform::fmi2::{FmuModel, VariableKind};
 use pneumatic_platform::fmus::{ControllerFmu, PlantFmu};
@@ -46,6 +47,52 @@ fn each_variable_has_its_own_storage<M: FmuModel>() {
             variable.name
         );
     }
+}
+
+/// A variable kept in a slot is read and written by the FMI layer in place, and through its
+/// getter and setter elsewhere: both must be the same element, one of the model's own.
+fn slots_are_the_variables_storage<M: FmuModel>() {
+    let mut model = M::new_default();
+    let mut slots = Vec::new();
+    for variable in M::variables() {
+        let VariableKind::Real {
+            get,
+            set,
+            slot: Some(slot),
+            ..
+        } = variable.kind
+        else {
+            continue;
+        };
+        let name = variable.name;
+        assert!(
+            slot < model.real_slots().len(),
+            "{name}: slot {slot} out of range"
+        );
+        assert!(!slots.contains(&slot), "{name}: slot {slot} is taken twice");
+        slots.push(slot);
+        let set = set.unwrap_or_else(|| panic!("{name}: a slot variable without setter"));
+        set(&mut model, 123.25 + slot as f64);
+        assert_eq!(
+            model.real_slots()[slot],
+            123.25 + slot as f64,
+            "{name}: set"
+        );
+        model.real_slots_mut()[slot] = -7.5;
+        assert_eq!(get(&model), -7.5, "{name}: get");
+    }
+    assert_eq!(
+        slots.len(),
+        model.real_slots().len(),
+        "{}: every slot belongs to a variable",
+        M::MODEL_IDENTIFIER
+    );
+}
+
+#[test]
+fn slot_variables_read_and_write_their_slot() {
+    slots_are_the_variables_storage::<PlantFmu>();
+    slots_are_the_variables_storage::<ControllerFmu>();
 }
 
 #[test]

@@ -10,17 +10,19 @@ use std::fmt;
 use std::marker::PhantomData;
 use std::ptr::NonNull;
 
+use super::accessors::{Accessor, Accessors};
 use super::call_error::CallError;
 use super::fmu_state::{Magic, RunState, StoredState};
 use super::logging::{LogCategory, Logger, StepLogger};
-use super::state_machine::{Fmi2Function, State, StateMask};
+use super::set_plan::SetPlans;
+use super::state_machine::{Fmi2Function, State};
 use super::state_serialization::{envelope_size, read_envelope, write_envelope};
 use super::types::{
     Fmi2FmuState, Fmi2Status, FMI2_DO_STEP_STATUS, FMI2_FALSE, FMI2_LAST_SUCCESSFUL_TIME,
     FMI2_PENDING_STATUS, FMI2_TERMINATED,
 };
-use super::variable_access::{check_writable, type_name, ScalarType};
-use super::{Causality, FmuModel, StepOutcome, Variable, VariableKind};
+use super::variable_access::{check_writable, type_name, ScalarType, WriteRefusal};
+use super::{FmuModel, StepOutcome, Variable, VariableKind};
 
 /// The result of a call body: a status, or the reason for fmi2Error.
 pub type CallResult = Result<Fmi2Status, CallError>;
@@ -41,10 +43,12 @@ pub struct Instance<M: FmuModel> {
     run: RunState<M>,
     /// FMU states this instance created and has not freed; only these are accepted back.
     stored_states: Vec<NonNull<StoredState<M>>>,
-    /// Per value reference, the states in which the variable may be written:
-    /// [`check_writable`] evaluated once, so that the check of every element of every
-    /// fmi2SetXXX is a bit test.
-    writable_in: Box<[StateMask]>,
+    /// Per FMI type and value reference, what a get or set needs of the variable (the
+    /// states in which it may be written: [`check_writable`] evaluated once), so that each
+    /// element of every fmi2GetXXX and fmi2SetXXX is a load and a few compares.
+    accessors: Accessors<M>,
+    /// The last list each fmi2SetXXX type was called with and accepted, checked once.
+    plans: SetPlans<M>,
 }
 
 // SAFETY: an instance exclusively owns its model, its logger and the boxes in
@@ -60,15 +64,8 @@ impl<M: FmuModel> Instance<M> {
             resource_directory,
             run: RunState::fresh(),
             stored_states: Vec::new(),
-            writable_in: M::variables()
-                .iter()
-                .map(|variable| {
-                    State::ALL
-                        .into_iter()
-                        .filter(|&state| check_writable(variable, state).is_ok())
-                        .fold(StateMask::NONE, StateMask::with)
-                })
-                .collect(),
+            accessors: Accessors::new(),
+            plans: SetPlans::default(),
         }
     }
 
@@ -111,6 +108,8 @@ impl<M: FmuModel> Instance<M> {
         ));
     }
 
+    /// Inlined, so that where `logCalls` is off the arguments are not even assembled.
+    #[inline]
     fn log_call(&self, arguments: fmt::Arguments<'_>) {
         self.logger.call(arguments);
     }
@@ -201,10 +200,18 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// Runs `initialize` on a copy, so a failure leaves the model as it was.
+    #[inline]
     fn initialize_if_needed(&mut self) -> Result<(), CallError> {
         if !self.run.needs_initialization {
             return Ok(());
         }
+        self.initialize()
+    }
+
+    /// Out of line: the copy of the model it makes must not weigh on the callers' frames.
+    #[cold]
+    #[inline(never)]
+    fn initialize(&mut self) -> Result<(), CallError> {
         let mut candidate = self.run.model.clone();
         candidate
             .initialize(self.run.start_time)
@@ -236,33 +243,42 @@ impl<M: FmuModel> Instance<M> {
             .ok_or(CallError::UnknownValueReference(vr))
     }
 
-    /// The getter of `vr` as type `T`; lighter than the whole accessor, for the reads of
-    /// every communication step.
-    fn getter<T: ScalarType>(vr: u32) -> Result<fn(&M) -> T, CallError> {
-        let variable = Self::variable(vr)?;
-        T::getter(&variable.kind).ok_or_else(|| wrong_type::<M, T>(vr, variable))
+    /// The accessor of `vr` as type `T`, if `vr` is a variable at all.
+    #[inline]
+    fn accessor<T: ScalarType>(&self, vr: u32) -> Option<&Accessor<M, T>> {
+        usize::try_from(vr)
+            .ok()
+            .and_then(|index| T::table(&self.accessors).get(index))
     }
 
-    /// fmi2GetReal/Integer/Boolean. In initialization mode the model is initialized first
-    /// if anything was set since, so calculated values are consistent.
+    /// fmi2GetReal/Integer/Boolean. Every value reference is checked before any value is
+    /// written. In initialization mode the model is initialized first if anything was set
+    /// since, so calculated values are consistent.
     pub fn get_values<T: ScalarType>(&mut self, vrs: &[u32], values: &mut [T::C]) -> CallResult {
         for &vr in vrs {
-            Self::getter::<T>(vr)?;
+            match self.accessor::<T>(vr) {
+                Some(accessor) if accessor.get.is_some() => {}
+                _ => return Err(refused_read::<M, T>(vr)),
+            }
         }
         if self.run.state == State::InitializationMode && !vrs.is_empty() {
             self.initialize_if_needed()?;
         }
+        let table = T::table(&self.accessors);
+        let model = &self.run.model;
         for (&vr, value) in vrs.iter().zip(values.iter_mut()) {
-            if let Ok(get) = Self::getter::<T>(vr) {
-                *value = get(&self.run.model).to_c();
+            // Checked above: the entry exists and has a getter.
+            let Some(accessor) = table.get(vr as usize) else {
+                continue;
+            };
+            if let Some(&slot) = T::slots(model).get(accessor.slot) {
+                *value = slot.to_c();
+            } else if let Some(get) = accessor.get {
+                *value = get(model).to_c();
             }
         }
         if self.logger.will_send(LogCategory::Calls) {
-            self.log_call(format_args!(
-                "fmi2Get{}: {}",
-                T::NAME,
-                ValueList::<M, T>::new(vrs, values)
-            ));
+            self.log_values::<T>("Get", vrs, values);
         }
         Ok(Fmi2Status::Ok)
     }
@@ -272,55 +288,109 @@ impl<M: FmuModel> Instance<M> {
     /// previous values are then restored.
     pub fn set_values<T: ScalarType>(&mut self, vrs: &[u32], values: &[T::C]) -> CallResult {
         let state = self.run.state;
+        let plan = T::plan(&self.plans);
+        if let Some(writes) = plan.writes_for(vrs, state) {
+            if plan.accepts(writes, values, M::enumeration_types()) {
+                for (write, &value) in writes.iter().zip(values) {
+                    write_value(&mut self.run.model, write.slot, write.set, T::from_c(value));
+                }
+                self.values_set::<T>(vrs, values, state);
+                return Ok(Fmi2Status::Ok);
+            }
+        }
+        self.check_and_set_values::<T>(vrs, values, state)
+    }
+
+    /// [`Instance::set_values`] of a list that has no plan (or a value the plan's quick
+    /// check refused): every element checked in full, then written.
+    fn check_and_set_values<T: ScalarType>(
+        &mut self,
+        vrs: &[u32],
+        values: &[T::C],
+        state: State,
+    ) -> CallResult {
+        let between_steps = state == State::StepComplete;
         let mut sets_tunable_parameter = false;
         for (&vr, &value) in vrs.iter().zip(values) {
-            let variable = Self::variable(vr)?;
-            let bounds =
-                T::bounds(&variable.kind).ok_or_else(|| wrong_type::<M, T>(vr, variable))?;
-            // `variable` exists, so its entry in `writable_in` does too.
-            if !self
-                .writable_in
-                .get(vr as usize)
-                .is_some_and(|m| m.contains(state))
-            {
-                return Err(not_writable(vr, variable, state));
+            let Some(accessor) = self.accessor::<T>(vr) else {
+                return Err(CallError::UnknownValueReference(vr));
+            };
+            if !accessor.writable_in.contains(state) {
+                return Err(refused_write::<M, T>(vr, state, None));
             }
             let value = T::from_c(value);
-            value
-                .check(bounds, M::enumeration_types())
-                .map_err(|why| CallError::BadValue {
-                    vr,
-                    name: variable.name,
-                    value: value.scalar(),
-                    why,
-                })?;
-            sets_tunable_parameter |=
-                state == State::StepComplete && variable.causality == Causality::Parameter;
-        }
-        let previous = sets_tunable_parameter.then(|| self.run.model.clone());
-        // All checked: only the setters are looked up again.
-        for (&vr, &value) in vrs.iter().zip(values) {
-            if let Some(set) = Self::variable(vr).ok().and_then(|v| T::setter(&v.kind)) {
-                set(&mut self.run.model, T::from_c(value));
+            if !value.fits(&accessor.limits, M::enumeration_types()) {
+                return Err(refused_write::<M, T>(vr, state, Some(value)));
             }
+            sets_tunable_parameter |= between_steps && accessor.is_parameter;
         }
-        if let Some(previous) = previous {
-            if let Err(message) = self.run.model.tunable_parameters_changed() {
-                self.run.model = previous;
-                return Err(CallError::TunableParametersRejected(message));
-            }
+        if sets_tunable_parameter {
+            // Never planned: each such set must reach the model's check.
+            self.set_tunable_parameters::<T>(vrs, values)?;
+        } else {
+            self.write_values::<T>(vrs, values);
+            T::plan_mut(&mut self.plans).record(vrs, state, T::table(&self.accessors));
         }
+        self.values_set::<T>(vrs, values, state);
+        Ok(Fmi2Status::Ok)
+    }
+
+    /// What follows every successful set: values set before the end of initialization
+    /// require `initialize` to run (again), and the logCalls line.
+    #[inline]
+    fn values_set<T: ScalarType>(&mut self, vrs: &[u32], values: &[T::C], state: State) {
         if !vrs.is_empty() {
             self.run.needs_initialization |= state != State::StepComplete;
         }
         if self.logger.will_send(LogCategory::Calls) {
-            self.log_call(format_args!(
-                "fmi2Set{}: {}",
-                T::NAME,
-                ValueList::<M, T>::new(vrs, values)
-            ));
+            self.log_values::<T>("Set", vrs, values);
         }
-        Ok(Fmi2Status::Ok)
+    }
+
+    /// Writes values already checked by [`Instance::set_values`].
+    #[inline]
+    fn write_values<T: ScalarType>(&mut self, vrs: &[u32], values: &[T::C]) {
+        let table = T::table(&self.accessors);
+        for (&vr, &value) in vrs.iter().zip(values) {
+            if let Some(accessor) = table.get(vr as usize) {
+                write_value(
+                    &mut self.run.model,
+                    accessor.slot,
+                    accessor.set,
+                    T::from_c(value),
+                );
+            }
+        }
+    }
+
+    /// Writes checked values that change tunable parameters, which the model may refuse:
+    /// then the model is restored as it was. Out of line, so that the copy of the model it
+    /// keeps costs the per-step writes of inputs nothing.
+    #[cold]
+    #[inline(never)]
+    fn set_tunable_parameters<T: ScalarType>(
+        &mut self,
+        vrs: &[u32],
+        values: &[T::C],
+    ) -> Result<(), CallError> {
+        let previous = self.run.model.clone();
+        self.write_values::<T>(vrs, values);
+        if let Err(message) = self.run.model.tunable_parameters_changed() {
+            self.run.model = previous;
+            return Err(CallError::TunableParametersRejected(message));
+        }
+        Ok(())
+    }
+
+    /// The logCalls line of a get or set, `direction` "Get" or "Set".
+    #[cold]
+    #[inline(never)]
+    fn log_values<T: ScalarType>(&self, direction: &str, vrs: &[u32], values: &[T::C]) {
+        self.log_call(format_args!(
+            "fmi2{direction}{}: {}",
+            T::NAME,
+            ValueList::<M, T>::new(vrs, values)
+        ));
     }
 
     /// fmi2GetString and fmi2SetString: the models have no String variables.
@@ -645,17 +715,73 @@ fn non_finite_real<M: FmuModel>(model: &M) -> Option<&'static str> {
         })
 }
 
-/// Why `variable` cannot be written in `state`, which [`Instance::writable_in`] says it
-/// cannot.
+/// Writes one checked value: into its slot if it has one, else through its setter.
+#[inline]
+fn write_value<M: FmuModel, T: ScalarType>(
+    model: &mut M,
+    slot: usize,
+    set: Option<fn(&mut M, T)>,
+    value: T,
+) {
+    if let Some(cell) = T::slots_mut(model).get_mut(slot) {
+        *cell = value;
+    } else if let Some(set) = set {
+        set(model, value);
+    }
+}
+
+/// Why `vr` cannot be read as type `T`, which its accessor says it cannot.
 #[cold]
-fn not_writable<M>(vr: u32, variable: &'static Variable<M>, state: State) -> CallError {
-    CallError::NotWritable {
-        vr,
-        name: variable.name,
-        state,
-        why: check_writable(variable, state)
+#[inline(never)]
+fn refused_read<M: FmuModel, T: ScalarType>(vr: u32) -> CallError {
+    match Instance::<M>::variable(vr) {
+        Ok(variable) => wrong_type::<M, T>(vr, variable),
+        Err(error) => error,
+    }
+}
+
+/// Why `vr` cannot be written in `state` (with `value`, if given), which its accessor says it
+/// cannot: the declaration, consulted again, words the reason. The checks come in the order
+/// the master's mistakes are best explained: the type, the state, then the value.
+#[cold]
+#[inline(never)]
+fn refused_write<M: FmuModel, T: ScalarType>(vr: u32, state: State, value: Option<T>) -> CallError {
+    let variable = match Instance::<M>::variable(vr) {
+        Ok(variable) => variable,
+        Err(error) => return error,
+    };
+    let Some(bounds) = T::bounds(&variable.kind) else {
+        return wrong_type::<M, T>(vr, variable);
+    };
+    if let Err(why) = check_writable(variable, state) {
+        return CallError::NotWritable {
+            vr,
+            name: variable.name,
+            state,
+            why,
+        };
+    }
+    let why = value.and_then(|value| {
+        value
+            .check(bounds, M::enumeration_types())
             .err()
-            .unwrap_or(super::variable_access::WriteRefusal::NotTunable),
+            .map(|why| (value, why))
+    });
+    match why {
+        Some((value, why)) => CallError::BadValue {
+            vr,
+            name: variable.name,
+            value: value.scalar(),
+            why,
+        },
+        // The accessor and the declaration disagree, which `Accessors::new` rules out; still
+        // a refusal, never a write.
+        None => CallError::NotWritable {
+            vr,
+            name: variable.name,
+            state,
+            why: WriteRefusal::NotTunable,
+        },
     }
 }
 

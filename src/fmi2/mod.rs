@@ -13,6 +13,7 @@
 //! - a panic returns fmi2Fatal and enters Fatal, where only fmi2FreeInstance works.
 
 pub mod abi;
+mod accessors;
 mod call_error;
 mod export;
 mod fmu_state;
@@ -21,6 +22,7 @@ mod logging;
 mod model;
 pub mod model_description;
 mod resource_location;
+mod set_plan;
 mod state_machine;
 mod state_serialization;
 pub mod types;

@@ -67,6 +67,18 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// The variable table; a variable's value reference is its index here.
     fn variables() -> &'static [Variable<Self>];
 
+    /// The Real values the FMI layer reads and writes in place, for the variables declared
+    /// with a `slot` (see [`crate::fmi2::VariableKind::Real`]): no call per value. Empty by
+    /// default; the slice must have the same length for every state of the model.
+    fn real_slots(&self) -> &[f64] {
+        &[]
+    }
+
+    /// [`FmuModel::real_slots`], to write.
+    fn real_slots_mut(&mut self) -> &mut [f64] {
+        &mut []
+    }
+
     /// Enumeration types referenced by the variable table.
     fn enumeration_types() -> &'static [EnumerationType] {
         &[]

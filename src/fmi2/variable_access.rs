@@ -3,9 +3,11 @@
 
 use std::fmt;
 
+use super::accessors::{Accessor, Accessors};
 use super::call_error::ScalarValue;
+use super::set_plan::{SetPlan, SetPlans};
 use super::state_machine::State;
-use super::{Causality, EnumerationType, Initial, Variability, Variable, VariableKind};
+use super::{Causality, EnumerationType, FmuModel, Initial, Variability, Variable, VariableKind};
 
 /// The `initial` attribute in force: the declared one, or the standard's default for the
 /// causality and variability (FMI 2.0 §2.2.7). `None` for inputs and the independent
@@ -183,8 +185,29 @@ pub enum Bounds {
 pub trait ScalarType: Copy + fmt::Display + 'static {
     /// The type at the ABI.
     type C: Copy;
+    /// The declared limits in the form [`ScalarType::fits`] tests with the fewest branches.
+    type Limits: Copy;
     /// "Real", "Integer", "Boolean", as in the function names.
     const NAME: &'static str;
+    /// This type's table of an instance's accessors.
+    fn table<M>(accessors: &Accessors<M>) -> &[Accessor<M, Self>];
+    /// The declared slot of a variable of this type, if any (only Reals have slots).
+    fn slot<M>(kind: &VariableKind<M>) -> Option<usize>;
+    /// The model's values of this type kept in slots.
+    fn slots<M: FmuModel>(model: &M) -> &[Self];
+    fn slots_mut<M: FmuModel>(model: &mut M) -> &mut [Self];
+    /// `bounds` (`None` for a variable of another type, which is never written) as limits.
+    fn limits(bounds: Option<Bounds>) -> Self::Limits;
+    /// Whether the value may be written: exactly when [`ScalarType::check`] of the
+    /// declaration's bounds accepts it, which then says why not.
+    fn fits(self, limits: &Self::Limits, types: &[EnumerationType]) -> bool;
+    /// Whether `limits` admit every value the type itself admits.
+    fn is_unbounded(limits: &Self::Limits) -> bool;
+    /// Whether every value fits limits for which [`ScalarType::is_unbounded`] holds.
+    fn all_fit_unbounded(values: &[Self::C]) -> bool;
+    /// This type's plan of an instance's last set.
+    fn plan<M>(plans: &SetPlans<M>) -> &SetPlan<M, Self>;
+    fn plan_mut<M>(plans: &mut SetPlans<M>) -> &mut SetPlan<M, Self>;
     /// The declared limits a written value must respect. This lookup and the next two are
     /// `Some` exactly when the variable has this type (Integer includes Enumeration); each
     /// loads only what its caller needs, since they run for every value of every call.
@@ -200,9 +223,76 @@ pub trait ScalarType: Copy + fmt::Display + 'static {
     fn scalar(self) -> ScalarValue;
 }
 
+/// A Real's accepted interval, the finite range where nothing narrower is declared, so that
+/// one pair of compares refuses NaN, infinities and values out of range alike.
+#[derive(Clone, Copy, Debug)]
+pub struct RealLimits {
+    low: f64,
+    high: f64,
+}
+
 impl ScalarType for f64 {
     type C = f64;
+    type Limits = RealLimits;
     const NAME: &'static str = "Real";
+
+    fn table<M>(accessors: &Accessors<M>) -> &[Accessor<M, f64>] {
+        &accessors.real
+    }
+
+    fn slot<M>(kind: &VariableKind<M>) -> Option<usize> {
+        match *kind {
+            VariableKind::Real { slot, .. } => slot,
+            _ => None,
+        }
+    }
+
+    #[inline]
+    fn slots<M: FmuModel>(model: &M) -> &[f64] {
+        model.real_slots()
+    }
+
+    #[inline]
+    fn slots_mut<M: FmuModel>(model: &mut M) -> &mut [f64] {
+        model.real_slots_mut()
+    }
+
+    fn limits(bounds: Option<Bounds>) -> RealLimits {
+        let (min, max) = match bounds {
+            Some(Bounds::Real { min, max }) => (min, max),
+            _ => (None, None),
+        };
+        // `f64::max`/`min` ignore a NaN bound, as `check_range` does.
+        RealLimits {
+            low: min.map_or(-f64::MAX, |min| min.max(-f64::MAX)),
+            high: max.map_or(f64::MAX, |max| max.min(f64::MAX)),
+        }
+    }
+
+    #[inline]
+    fn fits(self, limits: &RealLimits, _: &[EnumerationType]) -> bool {
+        self >= limits.low && self <= limits.high
+    }
+
+    fn is_unbounded(limits: &RealLimits) -> bool {
+        limits.low == -f64::MAX && limits.high == f64::MAX
+    }
+
+    /// All finite, tested without a branch per value.
+    #[inline]
+    fn all_fit_unbounded(values: &[f64]) -> bool {
+        values
+            .iter()
+            .fold(true, |all, value| all & (value.abs() <= f64::MAX))
+    }
+
+    fn plan<M>(plans: &SetPlans<M>) -> &SetPlan<M, f64> {
+        &plans.real
+    }
+
+    fn plan_mut<M>(plans: &mut SetPlans<M>) -> &mut SetPlan<M, f64> {
+        &mut plans.real
+    }
 
     fn bounds<M>(kind: &VariableKind<M>) -> Option<Bounds> {
         match *kind {
@@ -245,9 +335,78 @@ impl ScalarType for f64 {
     }
 }
 
+/// An Integer's accepted range, or the enumeration type whose items an Enumeration takes.
+#[derive(Clone, Copy, Debug)]
+pub enum IntegerLimits {
+    Range { low: i32, high: i32 },
+    Enumeration(&'static str),
+}
+
 impl ScalarType for i32 {
     type C = std::ffi::c_int;
+    type Limits = IntegerLimits;
     const NAME: &'static str = "Integer";
+
+    fn table<M>(accessors: &Accessors<M>) -> &[Accessor<M, i32>] {
+        &accessors.integer
+    }
+
+    fn slot<M>(_: &VariableKind<M>) -> Option<usize> {
+        None
+    }
+
+    fn slots<M: FmuModel>(_: &M) -> &[i32] {
+        &[]
+    }
+
+    fn slots_mut<M: FmuModel>(_: &mut M) -> &mut [i32] {
+        &mut []
+    }
+
+    fn limits(bounds: Option<Bounds>) -> IntegerLimits {
+        match bounds {
+            Some(Bounds::Enumeration(type_name)) => IntegerLimits::Enumeration(type_name),
+            Some(Bounds::Integer { min, max }) => IntegerLimits::Range {
+                low: min.unwrap_or(i32::MIN),
+                high: max.unwrap_or(i32::MAX),
+            },
+            _ => IntegerLimits::Range {
+                low: i32::MIN,
+                high: i32::MAX,
+            },
+        }
+    }
+
+    fn fits(self, limits: &IntegerLimits, types: &[EnumerationType]) -> bool {
+        match *limits {
+            IntegerLimits::Range { low, high } => (low..=high).contains(&self),
+            IntegerLimits::Enumeration(type_name) => {
+                check_enumeration(self, type_name, types).is_ok()
+            }
+        }
+    }
+
+    fn is_unbounded(limits: &IntegerLimits) -> bool {
+        matches!(
+            limits,
+            IntegerLimits::Range {
+                low: i32::MIN,
+                high: i32::MAX
+            }
+        )
+    }
+
+    fn all_fit_unbounded(_: &[std::ffi::c_int]) -> bool {
+        true
+    }
+
+    fn plan<M>(plans: &SetPlans<M>) -> &SetPlan<M, i32> {
+        &plans.integer
+    }
+
+    fn plan_mut<M>(plans: &mut SetPlans<M>) -> &mut SetPlan<M, i32> {
+        &mut plans.integer
+    }
 
     fn bounds<M>(kind: &VariableKind<M>) -> Option<Bounds> {
         match *kind {
@@ -294,7 +453,46 @@ impl ScalarType for i32 {
 
 impl ScalarType for bool {
     type C = super::types::Fmi2Boolean;
+    type Limits = ();
     const NAME: &'static str = "Boolean";
+
+    fn table<M>(accessors: &Accessors<M>) -> &[Accessor<M, bool>] {
+        &accessors.boolean
+    }
+
+    fn slot<M>(_: &VariableKind<M>) -> Option<usize> {
+        None
+    }
+
+    fn slots<M: FmuModel>(_: &M) -> &[bool] {
+        &[]
+    }
+
+    fn slots_mut<M: FmuModel>(_: &mut M) -> &mut [bool] {
+        &mut []
+    }
+
+    fn limits(_: Option<Bounds>) {}
+
+    fn fits(self, _: &(), _: &[EnumerationType]) -> bool {
+        true
+    }
+
+    fn is_unbounded(_: &()) -> bool {
+        true
+    }
+
+    fn all_fit_unbounded(_: &[super::types::Fmi2Boolean]) -> bool {
+        true
+    }
+
+    fn plan<M>(plans: &SetPlans<M>) -> &SetPlan<M, bool> {
+        &plans.boolean
+    }
+
+    fn plan_mut<M>(plans: &mut SetPlans<M>) -> &mut SetPlan<M, bool> {
+        &mut plans.boolean
+    }
 
     fn bounds<M>(kind: &VariableKind<M>) -> Option<Bounds> {
         match *kind {
@@ -373,6 +571,7 @@ mod tests {
                 max: None,
                 get: |_| 0.0,
                 set: Some(|_, _| {}),
+                slot: None,
             },
         }
     }
@@ -452,6 +651,7 @@ mod tests {
             max: None,
             get: |_| 0.0,
             set: None,
+            slot: None,
         };
         for state in SETTABLE_STATES {
             assert_eq!(

@@ -48,6 +48,12 @@ pub enum VariableKind<M> {
         max: Option<f64>,
         get: fn(&M) -> f64,
         set: Option<fn(&mut M, f64)>,
+        /// The element of [`crate::fmi2::FmuModel::real_slots`] that holds the value, if the
+        /// model keeps it there: the FMI layer then reads and writes that element itself,
+        /// without calling `get` or `set`, which must read and write the same element (the
+        /// adapters' `declare` helpers build all three from one index). For the values a
+        /// master sets every communication step.
+        slot: Option<usize>,
     },
     Integer {
         min: Option<i32>,

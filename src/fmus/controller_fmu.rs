@@ -2,33 +2,78 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::declare::{enumeration_parameter, input, output, parameter, tunable};
+use super::declare::{enumeration_parameter, output, parameter, slot_input, tunable};
 use crate::control::{
     CascadeController, CascadeParams, ControlMode, ControllerInputs, ControllerOutputs,
 };
 use crate::fmi2::{DefaultExperiment, EnumerationType, FmuModel, StepLog, StepOutcome, Variable};
+use crate::kinematics::Pose;
 
 /// The controller's FMU state: parameters as set, the inputs, and the controller once
 /// initialized.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct ControllerFmu {
     params: CascadeParams,
-    inputs: ControllerInputs,
+    /// The nine inputs, the FMI layer's slots (a master's fmi2SetReal writes them in
+    /// place), in the order of the fields of the `ControllerInputs` they stand for (see
+    /// [`Input`]): serialized, they are the same nine numbers in the same order.
+    inputs: [f64; INPUTS],
     controller: Option<CascadeController>,
 }
 
+/// The inputs, by their element of [`ControllerFmu::inputs`].
+#[derive(Clone, Copy)]
+#[repr(usize)]
+enum Input {
+    RollRef,
+    PitchRef,
+    HeaveRef,
+    Roll,
+    Pitch,
+    Heave,
+    Q1,
+    Q2,
+    Q3,
+}
+
+const INPUTS: usize = 9;
+
+/// Element `input` of the slots, as a const generic argument.
+const fn at(input: Input) -> usize {
+    input as usize
+}
+
+/// The outputs before the controller exists (readable in the Error state after a failed
+/// initialization): all zero, `ControllerOutputs::default()`.
+const NO_OUTPUTS: ControllerOutputs = ControllerOutputs::ZERO;
+
 impl ControllerFmu {
-    fn outputs(&self) -> ControllerOutputs {
+    /// The controller's outputs, by reference: a getter reads one number of them per call,
+    /// every communication step.
+    fn outputs(&self) -> &ControllerOutputs {
         self.controller
             .as_ref()
-            .map(|c| *c.outputs())
-            .unwrap_or_default()
+            .map_or(&NO_OUTPUTS, |c| c.outputs())
+    }
+
+    /// The inputs as the controller takes them.
+    fn controller_inputs(&self) -> ControllerInputs {
+        let [roll_ref, pitch_ref, heave_ref, roll, pitch, heave, q1, q2, q3] = self.inputs;
+        ControllerInputs {
+            reference: Pose::new(roll_ref, pitch_ref, heave_ref),
+            measured_pose: Pose::new(roll, pitch, heave),
+            measured_strokes: [q1, q2, q3],
+        }
     }
 }
 
 /// The most controller samples one communication step may run, so that a mistyped step size
 /// (1e9 s) is refused at once instead of computing for hours.
 const MAX_SAMPLES_PER_STEP: f64 = 1e7;
+/// Steps up to this many samples pass [`FmuModel::check_step_size`] without the division
+/// the exact count needs: `h ≤ 0.5·MAX·T_inner` guarantees `h / T_inner ≤ MAX` whatever the
+/// rounding, so only the rare long steps are counted exactly.
+const SURELY_ALLOWED_SAMPLES: f64 = 0.5 * MAX_SAMPLES_PER_STEP;
 
 static CONTROL_MODE: EnumerationType = EnumerationType {
     name: "ControlMode",
@@ -64,10 +109,8 @@ impl FmuModel for ControllerFmu {
         let params = CascadeParams::default();
         // Measurements start at the home pose, so a controller run alone with its defaults
         // sits at rest instead of chasing strokes of 0.
-        let inputs = ControllerInputs {
-            measured_strokes: [params.geometry.home_stroke; 3],
-            ..ControllerInputs::default()
-        };
+        let mut inputs = [0.0; INPUTS];
+        inputs[at(Input::Q1)..=at(Input::Q3)].fill(params.geometry.home_stroke);
         Self {
             params,
             inputs,
@@ -77,6 +120,14 @@ impl FmuModel for ControllerFmu {
 
     fn variables() -> &'static [Variable<Self>] {
         CONTROLLER_VARIABLES
+    }
+
+    fn real_slots(&self) -> &[f64] {
+        &self.inputs
+    }
+
+    fn real_slots_mut(&mut self) -> &mut [f64] {
+        &mut self.inputs
     }
 
     fn enumeration_types() -> &'static [EnumerationType] {
@@ -115,30 +166,44 @@ impl FmuModel for ControllerFmu {
 
     /// The limit counts the samples of the controller that will run them: in a restored
     /// state its `T_inner` is the one it was built with.
+    #[inline]
     fn check_step_size(&self, h: f64) -> Result<(), String> {
         let t_inner = self
             .controller
             .as_ref()
             .map_or(self.params.t_inner, |c| c.params().t_inner);
-        let samples = h / t_inner;
-        if samples > MAX_SAMPLES_PER_STEP {
-            return Err(format!(
-                "a step of {h} s needs {samples:.3e} joint-controller samples of T_inner = {} s; \
-                 one step may run at most {MAX_SAMPLES_PER_STEP:e} ({} s)",
-                t_inner,
-                MAX_SAMPLES_PER_STEP * t_inner
-            ));
+        if h <= SURELY_ALLOWED_SAMPLES * t_inner {
+            return Ok(());
         }
-        Ok(())
+        step_too_long(h, t_inner)
     }
 
+    /// Inlined into the FMI layer's fmi2DoStep (another crate), with the controller step.
+    #[inline]
     fn do_step(&mut self, t: f64, h: f64, log: &mut dyn StepLog) -> StepOutcome {
+        let inputs = self.controller_inputs();
         let Some(controller) = self.controller.as_mut() else {
             return StepOutcome::Discarded("the controller was not initialized".into());
         };
-        let events = controller.do_step(t, h, &self.inputs);
+        let events = controller.do_step(t, h, &inputs);
         super::workspace_log::report(&events, log)
     }
+}
+
+/// Counts the samples of a long step exactly; refuses it beyond the limit.
+#[cold]
+#[inline(never)]
+fn step_too_long(h: f64, t_inner: f64) -> Result<(), String> {
+    let samples = h / t_inner;
+    if samples > MAX_SAMPLES_PER_STEP {
+        return Err(format!(
+            "a step of {h} s needs {samples:.3e} joint-controller samples of T_inner = {} s; \
+             one step may run at most {MAX_SAMPLES_PER_STEP:e} ({} s)",
+            t_inner,
+            MAX_SAMPLES_PER_STEP * t_inner
+        ));
+    }
+    Ok(())
 }
 
 type M = ControllerFmu;
@@ -146,25 +211,16 @@ type M = ControllerFmu;
 #[rustfmt::skip]
 static CONTROLLER_VARIABLES: &[Variable<M>] = &[
     // Inputs: references.
-    input("roll_ref", "Roll reference", "rad",
-        |m: &M| m.inputs.reference.roll, |m: &mut M, v| m.inputs.reference.roll = v),
-    input("pitch_ref", "Pitch reference", "rad",
-        |m: &M| m.inputs.reference.pitch, |m: &mut M, v| m.inputs.reference.pitch = v),
-    input("heave_ref", "Heave reference, from home", "m",
-        |m: &M| m.inputs.reference.heave, |m: &mut M, v| m.inputs.reference.heave = v),
+    slot_input::<M, { at(Input::RollRef) }>("roll_ref", "Roll reference", "rad"),
+    slot_input::<M, { at(Input::PitchRef) }>("pitch_ref", "Pitch reference", "rad"),
+    slot_input::<M, { at(Input::HeaveRef) }>("heave_ref", "Heave reference, from home", "m"),
     // Inputs: measurements (connect to the plant's outputs of the same name).
-    input("q[1]", "Measured stroke of actuator 1", "m",
-        |m: &M| m.inputs.measured_strokes[0], |m: &mut M, v| m.inputs.measured_strokes[0] = v),
-    input("q[2]", "Measured stroke of actuator 2", "m",
-        |m: &M| m.inputs.measured_strokes[1], |m: &mut M, v| m.inputs.measured_strokes[1] = v),
-    input("q[3]", "Measured stroke of actuator 3", "m",
-        |m: &M| m.inputs.measured_strokes[2], |m: &mut M, v| m.inputs.measured_strokes[2] = v),
-    input("roll", "Measured roll (IMU)", "rad",
-        |m: &M| m.inputs.measured_pose.roll, |m: &mut M, v| m.inputs.measured_pose.roll = v),
-    input("pitch", "Measured pitch (IMU)", "rad",
-        |m: &M| m.inputs.measured_pose.pitch, |m: &mut M, v| m.inputs.measured_pose.pitch = v),
-    input("heave", "Measured heave (encoder), from home", "m",
-        |m: &M| m.inputs.measured_pose.heave, |m: &mut M, v| m.inputs.measured_pose.heave = v),
+    slot_input::<M, { at(Input::Q1) }>("q[1]", "Measured stroke of actuator 1", "m"),
+    slot_input::<M, { at(Input::Q2) }>("q[2]", "Measured stroke of actuator 2", "m"),
+    slot_input::<M, { at(Input::Q3) }>("q[3]", "Measured stroke of actuator 3", "m"),
+    slot_input::<M, { at(Input::Roll) }>("roll", "Measured roll (IMU)", "rad"),
+    slot_input::<M, { at(Input::Pitch) }>("pitch", "Measured pitch (IMU)", "rad"),
+    slot_input::<M, { at(Input::Heave) }>("heave", "Measured heave (encoder), from home", "m"),
     // Outputs.
     output("u[1]", "Valve command of actuator 1, relative to the valve's neutral point", "V",
         |m: &M| m.outputs().u[0]),
@@ -252,3 +308,77 @@ static CONTROLLER_VARIABLES: &[Variable<M>] = &[
     parameter("home_stroke", "Stroke of every leg at the home pose (heave = 0)", "m",
         |m: &M| m.params.geometry.home_stroke, |m: &mut M, v| m.params.geometry.home_stroke = v),
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fmi2::VariableKind;
+
+    fn variable(name: &str) -> &'static Variable<ControllerFmu> {
+        CONTROLLER_VARIABLES
+            .iter()
+            .find(|v| v.name == name)
+            .unwrap_or_else(|| panic!("no variable {name}"))
+    }
+
+    /// Each input variable, written through its declaration, arrives where the controller
+    /// reads that input: the slot order and [`ControllerFmu::controller_inputs`] agree.
+    #[test]
+    fn inputs_reach_the_controller_by_name() {
+        let names = [
+            "roll_ref",
+            "pitch_ref",
+            "heave_ref",
+            "q[1]",
+            "q[2]",
+            "q[3]",
+            "roll",
+            "pitch",
+            "heave",
+        ];
+        let mut model = ControllerFmu::new_default();
+        for (k, name) in names.iter().enumerate() {
+            match variable(name).kind {
+                VariableKind::Real { set: Some(set), .. } => set(&mut model, 10.0 + k as f64),
+                _ => panic!("{name} is not a settable Real"),
+            }
+        }
+        let inputs = model.controller_inputs();
+        let read = [
+            inputs.reference.roll,
+            inputs.reference.pitch,
+            inputs.reference.heave,
+            inputs.measured_strokes[0],
+            inputs.measured_strokes[1],
+            inputs.measured_strokes[2],
+            inputs.measured_pose.roll,
+            inputs.measured_pose.pitch,
+            inputs.measured_pose.heave,
+        ];
+        let expected: Vec<f64> = (0..9).map(|k| 10.0 + k as f64).collect();
+        assert_eq!(read.to_vec(), expected);
+    }
+
+    /// The inputs are serialized exactly as the `ControllerInputs` the state held before
+    /// they became slots, so the state layout (and `STATE_VERSION`) did not change. Each
+    /// slot gets a different value: the order counts.
+    #[test]
+    fn the_inputs_keep_their_serialized_form() {
+        let mut model = ControllerFmu::new_default();
+        for (k, slot) in model.real_slots_mut().iter_mut().enumerate() {
+            *slot = 0.1 * k as f64 - 0.3;
+        }
+        let as_struct = postcard::to_stdvec(&model.controller_inputs()).unwrap();
+        let as_slots = postcard::to_stdvec(&model.inputs).unwrap();
+        assert_eq!(as_slots, as_struct);
+    }
+
+    #[test]
+    fn default_inputs_hold_the_home_strokes() {
+        let inputs = ControllerFmu::new_default().controller_inputs();
+        let home = CascadeParams::default().geometry.home_stroke;
+        assert_eq!(inputs.measured_strokes, [home; 3]);
+        assert_eq!(inputs.reference, Pose::HOME);
+        assert_eq!(inputs.measured_pose, Pose::HOME);
+    }
+}

@@ -1,7 +1,7 @@
 //! Short constructors for variable declarations, so each adapter's table reads as a list of
 //! variables rather than a wall of struct literals.
 
-use crate::fmi2::{Causality, Initial, Variability, Variable, VariableKind};
+use crate::fmi2::{Causality, FmuModel, Initial, Variability, Variable, VariableKind};
 
 /// A Real with a getter and an optional setter; `unit` "" means dimensionless (no unit).
 #[allow(clippy::too_many_arguments)]
@@ -33,6 +33,7 @@ const fn real<M>(
             max: None,
             get,
             set,
+            slot: None,
         },
     }
 }
@@ -55,6 +56,38 @@ pub const fn input<M>(
         get,
         Some(set),
     )
+}
+
+/// A continuous Real input kept in element `I` of the model's
+/// [`FmuModel::real_slots`](crate::fmi2::FmuModel::real_slots), which the FMI layer writes in
+/// place; its getter and setter access the same element.
+pub const fn slot_input<M: FmuModel, const I: usize>(
+    name: &'static str,
+    description: &'static str,
+    unit: &'static str,
+) -> Variable<M> {
+    let mut variable = input(
+        name,
+        description,
+        unit,
+        read_slot::<M, I>,
+        write_slot::<M, I>,
+    );
+    if let VariableKind::Real { slot, .. } = &mut variable.kind {
+        *slot = Some(I);
+    }
+    variable
+}
+
+/// Element `I` of the model's slots (0 if it has none that long, which a test rules out).
+fn read_slot<M: FmuModel, const I: usize>(model: &M) -> f64 {
+    model.real_slots().get(I).copied().unwrap_or_default()
+}
+
+fn write_slot<M: FmuModel, const I: usize>(model: &mut M, value: f64) {
+    if let Some(slot) = model.real_slots_mut().get_mut(I) {
+        *slot = value;
+    }
 }
 
 /// A continuous Real output computed by the model.

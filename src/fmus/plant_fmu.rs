@@ -2,7 +2,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::declare::{calculated_parameter, input, integer_parameter, output, parameter, tunable};
+use super::declare::{
+    calculated_parameter, integer_parameter, output, parameter, slot_input, tunable,
+};
 use crate::fmi2::{DefaultExperiment, FmuModel, StepLog, StepOutcome, Variable};
 use crate::plant::{Plant, PlantOutputs, PlantParams};
 
@@ -11,16 +13,17 @@ use crate::plant::{Plant, PlantOutputs, PlantParams};
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct PlantFmu {
     params: PlantParams,
+    /// The valve commands `u[1..3]`, the FMI layer's slots (fmi2SetReal writes them in place).
     u: [f64; 3],
     plant: Option<Plant>,
 }
 
 impl PlantFmu {
-    fn outputs(&self) -> PlantOutputs {
-        self.plant
-            .as_ref()
-            .map(|p| *p.outputs())
-            .unwrap_or_default()
+    /// One number of the plant's outputs, read in place (a getter runs per variable and
+    /// communication step); 0, as in `PlantOutputs::default()`, before the plant exists.
+    #[inline]
+    fn output(&self, pick: impl Fn(&PlantOutputs) -> f64) -> f64 {
+        self.plant.as_ref().map_or(0.0, |p| pick(p.outputs()))
     }
 
     /// `z0` as the geometry defines it; finite (0) even for parameters that `initialize`
@@ -54,6 +57,14 @@ impl FmuModel for PlantFmu {
 
     fn variables() -> &'static [Variable<Self>] {
         PLANT_VARIABLES
+    }
+
+    fn real_slots(&self) -> &[f64] {
+        &self.u
+    }
+
+    fn real_slots_mut(&mut self) -> &mut [f64] {
+        &mut self.u
     }
 
     fn default_experiment() -> DefaultExperiment {
@@ -93,30 +104,27 @@ type M = PlantFmu;
 
 #[rustfmt::skip]
 static PLANT_VARIABLES: &[Variable<M>] = &[
-    // Inputs.
-    input("u[1]", "Valve command of actuator 1, relative to the valve's neutral point", "V",
-        |m: &M| m.u[0], |m: &mut M, v| m.u[0] = v),
-    input("u[2]", "Valve command of actuator 2, relative to the valve's neutral point", "V",
-        |m: &M| m.u[1], |m: &mut M, v| m.u[1] = v),
-    input("u[3]", "Valve command of actuator 3, relative to the valve's neutral point", "V",
-        |m: &M| m.u[2], |m: &mut M, v| m.u[2] = v),
+    // Inputs, kept in `u`, the FMI layer's slots.
+    slot_input::<M, 0>("u[1]", "Valve command of actuator 1, relative to the valve's neutral point", "V"),
+    slot_input::<M, 1>("u[2]", "Valve command of actuator 2, relative to the valve's neutral point", "V"),
+    slot_input::<M, 2>("u[3]", "Valve command of actuator 3, relative to the valve's neutral point", "V"),
     // Outputs.
     output("q[1]", "Stroke of actuator 1 as its linear potentiometer reads it", "m",
-        |m: &M| m.outputs().measured.strokes[0]),
+        |m: &M| m.output(|o| o.measured.strokes[0])),
     output("q[2]", "Stroke of actuator 2 as its linear potentiometer reads it", "m",
-        |m: &M| m.outputs().measured.strokes[1]),
+        |m: &M| m.output(|o| o.measured.strokes[1])),
     output("q[3]", "Stroke of actuator 3 as its linear potentiometer reads it", "m",
-        |m: &M| m.outputs().measured.strokes[2]),
+        |m: &M| m.output(|o| o.measured.strokes[2])),
     output("roll", "Roll as the IMU measures it (K_M_roll * true + noise)", "rad",
-        |m: &M| m.outputs().measured.pose.roll),
+        |m: &M| m.output(|o| o.measured.pose.roll)),
     output("pitch", "Pitch as the IMU measures it (K_M_pitch * true + noise)", "rad",
-        |m: &M| m.outputs().measured.pose.pitch),
+        |m: &M| m.output(|o| o.measured.pose.pitch)),
     output("heave", "Heave from home as the encoder measures it (K_M_heave * true + noise)", "m",
-        |m: &M| m.outputs().measured.pose.heave),
-    output("roll_true", "True roll of the platform", "rad", |m: &M| m.outputs().true_pose.roll),
-    output("pitch_true", "True pitch of the platform", "rad", |m: &M| m.outputs().true_pose.pitch),
+        |m: &M| m.output(|o| o.measured.pose.heave)),
+    output("roll_true", "True roll of the platform", "rad", |m: &M| m.output(|o| o.true_pose.roll)),
+    output("pitch_true", "True pitch of the platform", "rad", |m: &M| m.output(|o| o.true_pose.pitch)),
     output("heave_true", "True heave of the platform centre from home", "m",
-        |m: &M| m.outputs().true_pose.heave),
+        |m: &M| m.output(|o| o.true_pose.heave)),
     // Geometry (as built).
     parameter("base_radius", "Radius of the circle of base joints a_i", "m",
         |m: &M| m.params.geometry.base_radius, |m: &mut M, v| m.params.geometry.base_radius = v),

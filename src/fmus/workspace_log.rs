@@ -5,7 +5,17 @@
 use crate::control::StepEvents;
 use crate::fmi2::{StepLog, StepOutcome};
 
+#[inline]
 pub fn report(events: &StepEvents, log: &mut dyn StepLog) -> StepOutcome {
+    if !(events.non_finite_input || events.has_workspace_event()) {
+        return StepOutcome::Completed;
+    }
+    report_events(events, log)
+}
+
+#[cold]
+#[inline(never)]
+fn report_events(events: &StepEvents, log: &mut dyn StepLog) -> StepOutcome {
     let mut outcome = StepOutcome::Completed;
     if events.non_finite_input {
         log.warning(format_args!(

@@ -79,6 +79,7 @@ const fn bounded_real<M>(
             max,
             get,
             set,
+            slot: None,
         },
     }
 }

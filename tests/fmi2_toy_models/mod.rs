@@ -80,6 +80,7 @@ macro_rules! toy_plant {
                             max: Some(5.0),
                             get: |m| m.u,
                             set: Some(|m, v| m.u = v),
+                            slot: None,
                         },
                     },
                     Variable {
@@ -95,6 +96,7 @@ macro_rules! toy_plant {
                             max: None,
                             get: |m| m.q,
                             set: None,
+                            slot: None,
                         },
                     },
                     Variable {
@@ -110,6 +112,7 @@ macro_rules! toy_plant {
                             max: None,
                             get: |m| m.roll,
                             set: None,
+                            slot: None,
                         },
                     },
                     Variable {
@@ -125,6 +128,7 @@ macro_rules! toy_plant {
                             max: None,
                             get: |m| m.gain,
                             set: Some(|m, v| m.gain = v),
+                            slot: None,
                         },
                     },
                     Variable {
@@ -140,6 +144,7 @@ macro_rules! toy_plant {
                             max: None,
                             get: |m| m.omega,
                             set: Some(|m, v| m.omega = v),
+                            slot: None,
                         },
                     },
                     Variable {
@@ -204,6 +209,7 @@ macro_rules! toy_plant {
                             max: None,
                             get: |m| m.natural_frequency,
                             set: None,
+                            slot: None,
                         },
                     },
                     Variable {
@@ -219,6 +225,7 @@ macro_rules! toy_plant {
                             max: None,
                             get: |m| m.speed,
                             set: None,
+                            slot: None,
                         },
                     },
                     Variable {
@@ -234,6 +241,7 @@ macro_rules! toy_plant {
                             max: None,
                             get: |m| m.tiny,
                             set: Some(|m, v| m.tiny = v),
+                            slot: None,
                         },
                     },
                     Variable {
@@ -249,6 +257,7 @@ macro_rules! toy_plant {
                             max: None,
                             get: |m| m.accel,
                             set: Some(|m, v| m.accel = v),
+                            slot: None,
                         },
                     },
                     Variable {
@@ -264,6 +273,7 @@ macro_rules! toy_plant {
                             max: None,
                             get: |m| m.field,
                             set: Some(|m, v| m.field = v),
+                            slot: None,
                         },
                     },
                 ];
@@ -384,6 +394,7 @@ macro_rules! real {
                 max: $max,
                 get: |m| m.x,
                 set: Some(|m, v| m.x = v),
+                slot: None,
             },
         }
     };
