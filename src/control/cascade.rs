@@ -47,19 +47,6 @@ pub struct ControllerOutputs {
     pub x_c: Pose,
 }
 
-impl ControllerOutputs {
-    /// All zero: the `Default`, as a constant that can be borrowed for `'static`.
-    pub const ZERO: ControllerOutputs = ControllerOutputs {
-        u: [0.0; 3],
-        q_ref: [0.0; 3],
-        x_c: Pose {
-            roll: 0.0,
-            pitch: 0.0,
-            heave: 0.0,
-        },
-    };
-}
-
 /// What happened during one `do_step`, for the FMI layer to log. A plain `Copy` value so the
 /// controller itself never logs or allocates.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -178,7 +165,8 @@ impl CascadeController {
         let inputs_finite = inputs.is_finite();
         let mut events = StepEvents {
             samples: due.end - due.start,
-            non_finite_input: !(inputs_finite && t.is_finite() && h.is_finite()),
+            // `abs() <= MAX` is `is_finite` as a plain compare (see `SampleClock::due`).
+            non_finite_input: !(inputs_finite && t.abs() <= f64::MAX && h.abs() <= f64::MAX),
             ..StepEvents::default()
         };
         if inputs_finite {
@@ -925,11 +913,6 @@ mod tests {
             measured_strokes: [f64::MAX; 3],
         };
         assert!(huge.is_finite(), "finite values whose sum overflows");
-    }
-
-    #[test]
-    fn zero_outputs_are_the_default() {
-        assert_eq!(ControllerOutputs::ZERO, ControllerOutputs::default());
     }
 
     #[test]

@@ -63,7 +63,9 @@ impl SampleClock {
     /// time) are skipped: their inputs are unknown.
     #[inline]
     pub(super) fn due(&self, t: f64, h: f64) -> Range<u64> {
-        if !(t.abs() < f64::INFINITY && (0.0..f64::INFINITY).contains(&h)) {
+        // Finite `t`, finite `h ≥ 0`, as plain compares: `is_finite` combined with other
+        // compares becomes an integer class test several times as long.
+        if !(t.abs() <= f64::MAX && (0.0..=f64::MAX).contains(&h)) {
             return self.next..self.next;
         }
         let first = self.first_index_at_or_after(t).max(self.next);

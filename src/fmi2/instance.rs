@@ -414,18 +414,21 @@ impl<M: FmuModel> Instance<M> {
 
     /// fmi2DoStep from `t` over `h`. On success the instance's time becomes exactly `t + h`
     /// as the master computes it, so masters stepping `n·h` do not drift from the FMU.
+    #[inline(always)]
     pub fn do_step(&mut self, t: f64, h: f64) -> CallResult {
-        self.log_call(format_args!(
-            "fmi2DoStep(currentCommunicationPoint = {t}, communicationStepSize = {h})"
-        ));
-        if !(h.is_finite() && h > 0.0) {
+        if self.logger.will_send(LogCategory::Calls) {
+            self.log_step(t, h);
+        }
+        // Finite and > 0, as two plain compares (`is_finite` next to another compare
+        // becomes an integer class test).
+        if !(h > 0.0 && h <= f64::MAX) {
             return Err(CallError::BadNumber {
                 argument: "communicationStepSize",
                 value: h,
                 requirement: "finite and > 0",
             });
         }
-        if !t.is_finite() {
+        if !finite(t) {
             return Err(CallError::BadNumber {
                 argument: "currentCommunicationPoint",
                 value: t,
@@ -440,7 +443,7 @@ impl<M: FmuModel> Instance<M> {
             });
         }
         let end = t + h;
-        if !end.is_finite() {
+        if !finite(end) {
             return Err(CallError::BadNumber {
                 argument: "communicationStepSize",
                 value: h,
@@ -479,6 +482,14 @@ impl<M: FmuModel> Instance<M> {
                 Ok(Fmi2Status::Discard)
             }
         }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn log_step(&self, t: f64, h: f64) {
+        self.log_call(format_args!(
+            "fmi2DoStep(currentCommunicationPoint = {t}, communicationStepSize = {h})"
+        ));
     }
 
     // ----- status inquiry ----------------------------------------------------------------
@@ -713,6 +724,13 @@ fn non_finite_real<M: FmuModel>(model: &M) -> Option<&'static str> {
             VariableKind::Real { get, .. } if !get(model).is_finite() => Some(variable.name),
             _ => None,
         })
+}
+
+/// `x.is_finite()` as one float compare, for the per-step checks: LLVM turns `is_finite`
+/// combined with other compares into an integer class test several times as long.
+#[inline]
+fn finite(x: f64) -> bool {
+    x.abs() <= f64::MAX
 }
 
 /// Writes one checked value: into its slot if it has one, else through its setter.

@@ -43,17 +43,13 @@ const fn at(input: Input) -> usize {
     input as usize
 }
 
-/// The outputs before the controller exists (readable in the Error state after a failed
-/// initialization): all zero, `ControllerOutputs::default()`.
-const NO_OUTPUTS: ControllerOutputs = ControllerOutputs::ZERO;
-
 impl ControllerFmu {
-    /// The controller's outputs, by reference: a getter reads one number of them per call,
-    /// every communication step.
-    fn outputs(&self) -> &ControllerOutputs {
-        self.controller
-            .as_ref()
-            .map_or(&NO_OUTPUTS, |c| c.outputs())
+    /// One number of the controller's outputs, read in place (a getter runs per variable and
+    /// communication step); 0, as in `ControllerOutputs::default()`, before the controller
+    /// exists (readable in the Error state after a failed initialization).
+    #[inline]
+    fn output(&self, pick: impl Fn(&ControllerOutputs) -> f64) -> f64 {
+        self.controller.as_ref().map_or(0.0, |c| pick(c.outputs()))
     }
 
     /// The inputs as the controller takes them.
@@ -223,18 +219,18 @@ static CONTROLLER_VARIABLES: &[Variable<M>] = &[
     slot_input::<M, { at(Input::Heave) }>("heave", "Measured heave (encoder), from home", "m"),
     // Outputs.
     output("u[1]", "Valve command of actuator 1, relative to the valve's neutral point", "V",
-        |m: &M| m.outputs().u[0]),
+        |m: &M| m.output(|o| o.u[0])),
     output("u[2]", "Valve command of actuator 2, relative to the valve's neutral point", "V",
-        |m: &M| m.outputs().u[1]),
+        |m: &M| m.output(|o| o.u[1])),
     output("u[3]", "Valve command of actuator 3, relative to the valve's neutral point", "V",
-        |m: &M| m.outputs().u[2]),
-    output("q_ref[1]", "Stroke set-point of actuator 1", "m", |m: &M| m.outputs().q_ref[0]),
-    output("q_ref[2]", "Stroke set-point of actuator 2", "m", |m: &M| m.outputs().q_ref[1]),
-    output("q_ref[3]", "Stroke set-point of actuator 3", "m", |m: &M| m.outputs().q_ref[2]),
+        |m: &M| m.output(|o| o.u[2])),
+    output("q_ref[1]", "Stroke set-point of actuator 1", "m", |m: &M| m.output(|o| o.q_ref[0])),
+    output("q_ref[2]", "Stroke set-point of actuator 2", "m", |m: &M| m.output(|o| o.q_ref[1])),
+    output("q_ref[3]", "Stroke set-point of actuator 3", "m", |m: &M| m.output(|o| o.q_ref[2])),
     output("roll_c", "Task-space command x_c: roll (the reference in joint mode)", "rad",
-        |m: &M| m.outputs().x_c.roll),
-    output("pitch_c", "Task-space command x_c: pitch", "rad", |m: &M| m.outputs().x_c.pitch),
-    output("heave_c", "Task-space command x_c: heave", "m", |m: &M| m.outputs().x_c.heave),
+        |m: &M| m.output(|o| o.x_c.roll)),
+    output("pitch_c", "Task-space command x_c: pitch", "rad", |m: &M| m.output(|o| o.x_c.pitch)),
+    output("heave_c", "Task-space command x_c: heave", "m", |m: &M| m.output(|o| o.x_c.heave)),
     // Loops.
     enumeration_parameter("mode", "Which loops the controller closes", "ControlMode",
         // The FMI layer refuses values that are not items of ControlMode before the setter.
@@ -371,6 +367,27 @@ mod tests {
         let as_struct = postcard::to_stdvec(&model.controller_inputs()).unwrap();
         let as_slots = postcard::to_stdvec(&model.inputs).unwrap();
         assert_eq!(as_slots, as_struct);
+    }
+
+    /// Before `initialize` (readable after a failed one) every output reads what
+    /// `ControllerOutputs::default()` holds.
+    #[test]
+    fn outputs_before_initialization_are_the_default() {
+        let model = ControllerFmu::new_default();
+        let default = ControllerOutputs::default();
+        let expected = [
+            ("u[1]", default.u[0]),
+            ("u[3]", default.u[2]),
+            ("q_ref[2]", default.q_ref[1]),
+            ("roll_c", default.x_c.roll),
+            ("heave_c", default.x_c.heave),
+        ];
+        for (name, value) in expected {
+            let VariableKind::Real { get, .. } = variable(name).kind else {
+                panic!("{name} is not a Real");
+            };
+            assert_eq!(get(&model).to_bits(), value.to_bits(), "{name}");
+        }
     }
 
     #[test]
