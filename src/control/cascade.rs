@@ -652,6 +652,47 @@ mod tests {
         }
     }
 
+    /// One step over many samples gives what one step per sample gives with the same held
+    /// inputs, in every mode, outputs, events and states alike; references that clamp and
+    /// come back are included.
+    #[test]
+    fn long_steps_equal_one_step_per_sample() {
+        for mode in ControlMode::ALL {
+            let mut long = controller(mode);
+            let mut short = controller(mode);
+            let mut t = 0.0;
+            for k in 0..200u32 {
+                let w = f64::from(k);
+                let roll = if k % 50 < 10 {
+                    0.9
+                } else {
+                    0.05 * (0.3 * w).sin()
+                };
+                let reference = Pose::new(roll, -0.04 * (0.2 * w).cos(), 0.03 * (0.1 * w).sin());
+                let measured = Pose::new(0.5 * roll, 0.01, -0.01 * (0.05 * w).cos());
+                let step = inputs(reference, measured, [0.25, 0.26 - 1e-4 * w, 0.24]);
+                let samples = 1 + k % 7;
+                let h = f64::from(samples) * T_IN;
+                let events = long.do_step(t, h, &step);
+                let (mut clamp_started, mut clamp_ended) = ([None; 3], [None; 3]);
+                for j in 0..samples {
+                    let e = short.do_step(t + f64::from(j) * T_IN, T_IN, &step);
+                    for leg in 0..3 {
+                        clamp_started[leg] = clamp_started[leg].or(e.clamp_started[leg]);
+                        clamp_ended[leg] = e.clamp_ended[leg].or(clamp_ended[leg]);
+                    }
+                }
+                assert_eq!(long.outputs(), short.outputs(), "{mode} step {k}");
+                assert_eq!(events.clamp_started, clamp_started, "{mode} step {k}");
+                assert_eq!(events.clamp_ended, clamp_ended, "{mode} step {k}");
+                assert_eq!(events.clamped, short.clamped_legs(), "{mode} step {k}");
+                t += h;
+            }
+            assert_eq!(long.joints, short.joints, "{mode}");
+            assert_eq!(long.task, short.task, "{mode}");
+        }
+    }
+
     #[test]
     fn joint_commands_are_the_joint_controllers_of_the_stroke_error() {
         let params = CascadeParams::with_mode(ControlMode::Joint);
