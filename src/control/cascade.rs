@@ -25,10 +25,13 @@ pub struct ControllerInputs {
 }
 
 impl ControllerInputs {
+    /// Whether all nine values are finite. `x·0` is `±0` for every finite `x` and NaN for
+    /// infinities and NaN, so the sum of those products is 0 exactly when all are finite:
+    /// one test instead of nine, on every controller step.
     pub fn is_finite(&self) -> bool {
-        self.reference.is_finite()
-            && self.measured_pose.is_finite()
-            && self.measured_strokes.iter().all(|q| q.is_finite())
+        let zero = |pose: &Pose| pose.roll * 0.0 + pose.pitch * 0.0 + pose.heave * 0.0;
+        let [q1, q2, q3] = self.measured_strokes;
+        zero(&self.reference) + zero(&self.measured_pose) + (q1 * 0.0 + q2 * 0.0 + q3 * 0.0) == 0.0
     }
 }
 
@@ -64,6 +67,7 @@ pub struct StepEvents {
 
 impl StepEvents {
     /// Whether a workspace clamp started or ended on any leg.
+    #[inline]
     pub fn has_workspace_event(&self) -> bool {
         self.clamp_started
             .iter()
@@ -153,21 +157,22 @@ impl CascadeController {
     ///
     /// Non-finite inputs are refused, not propagated: the step's samples pass without changing
     /// any state or output, and `non_finite_input` is set (the FMI layer rejects them earlier).
+    /// Inlined into the FMU adapter's step (in the FMU library's crate), so that the
+    /// events, which the adapter only inspects, need not be built in memory.
+    #[inline]
     pub fn do_step(&mut self, t: f64, h: f64, inputs: &ControllerInputs) -> StepEvents {
         let due = self.clock.due(t, h);
+        let inputs_finite = inputs.is_finite();
         let mut events = StepEvents {
             samples: due.end - due.start,
-            clamped: self.clamped,
-            non_finite_input: !(t.is_finite() && h.is_finite()),
+            // `abs() <= MAX` is `is_finite` as a plain compare (see `SampleClock::due`).
+            non_finite_input: !(inputs_finite && t.abs() <= f64::MAX && h.abs() <= f64::MAX),
             ..StepEvents::default()
         };
-        if !inputs.is_finite() {
-            events.non_finite_input = true;
-            self.clock.advance_to(due.end);
-            return events;
-        }
-        for n in due.clone() {
-            self.run_sample(n, inputs, &mut events);
+        if inputs_finite {
+            for n in due.clone() {
+                self.run_sample(n, inputs, &mut events);
+            }
         }
         self.clock.advance_to(due.end);
         events.clamped = self.clamped;
@@ -235,38 +240,54 @@ impl CascadeController {
         Ok(())
     }
 
-    /// Inner sample `n`: the task update first (at outer samples), then the joint update
-    /// with the new `q_ref`.
+    /// Inner sample `n`: new set-points where they are due (every sample in joint mode, at
+    /// outer samples in the cascade modes), then the joint update with the new `q_ref`.
+    ///
+    /// Most samples of the cascade modes only run the three joint controllers, so that is
+    /// all this function holds; the set-point update is kept out of line, where its many
+    /// intermediate values do not cost the common sample register spills.
+    #[inline]
     fn run_sample(&mut self, n: u64, inputs: &ControllerInputs, events: &mut StepEvents) {
-        let strokes = match self.params.mode {
-            ControlMode::Joint => {
-                self.outputs.x_c = inputs.reference;
-                Some(self.geometry.strokes(&inputs.reference))
-            }
+        let set_points_due = match self.params.mode {
+            ControlMode::Joint => true,
             ControlMode::Cascade | ControlMode::CascadeFeedforward => {
-                let outer = !self.task.started || n.checked_rem(self.outer_ratio) == Some(0);
-                outer.then(|| self.task_update(inputs))
+                !self.task.started || n.checked_rem(self.outer_ratio) == Some(0)
             }
         };
-        if let Some(strokes) = strokes {
-            let command = clamp_strokes(&strokes, self.geometry.stroke, &self.outputs.q_ref);
-            self.outputs.q_ref = command.q_ref;
-            let time = self.clock.time_of(n);
-            for leg in 0..3 {
-                match (self.clamped[leg], command.outside[leg]) {
-                    (false, true) => {
-                        events.clamp_started[leg].get_or_insert(time);
-                    }
-                    (true, false) => events.clamp_ended[leg] = Some(time),
-                    _ => {}
-                }
-            }
-            self.clamped = command.outside;
+        if set_points_due {
+            self.update_set_points(n, inputs, events);
         }
         for leg in 0..3 {
             let error = self.outputs.q_ref[leg] - inputs.measured_strokes[leg];
             self.outputs.u[leg] = self.joints[leg].update(error);
         }
+    }
+
+    /// New joint set-points at sample `n`: `q_ref = IK(y_ref)` in joint mode, the task
+    /// update's in the cascade modes; clamped to the stroke range, with the clamp's onsets
+    /// and ends recorded in `events`.
+    #[inline(never)]
+    fn update_set_points(&mut self, n: u64, inputs: &ControllerInputs, events: &mut StepEvents) {
+        let strokes = match self.params.mode {
+            ControlMode::Joint => {
+                self.outputs.x_c = inputs.reference;
+                self.geometry.strokes(&inputs.reference)
+            }
+            ControlMode::Cascade | ControlMode::CascadeFeedforward => self.task_update(inputs),
+        };
+        let command = clamp_strokes(&strokes, self.geometry.stroke, &self.outputs.q_ref);
+        self.outputs.q_ref = command.q_ref;
+        let time = self.clock.time_of(n);
+        for leg in 0..3 {
+            match (self.clamped[leg], command.outside[leg]) {
+                (false, true) => {
+                    events.clamp_started[leg].get_or_insert(time);
+                }
+                (true, false) => events.clamp_ended[leg] = Some(time),
+                _ => {}
+            }
+        }
+        self.clamped = command.outside;
     }
 
     /// One outer sample of (16) (or its feedforward variant); returns the strokes of the
@@ -631,6 +652,47 @@ mod tests {
         }
     }
 
+    /// One step over many samples gives what one step per sample gives with the same held
+    /// inputs, in every mode, outputs, events and states alike; references that clamp and
+    /// come back are included.
+    #[test]
+    fn long_steps_equal_one_step_per_sample() {
+        for mode in ControlMode::ALL {
+            let mut long = controller(mode);
+            let mut short = controller(mode);
+            let mut t = 0.0;
+            for k in 0..200u32 {
+                let w = f64::from(k);
+                let roll = if k % 50 < 10 {
+                    0.9
+                } else {
+                    0.05 * (0.3 * w).sin()
+                };
+                let reference = Pose::new(roll, -0.04 * (0.2 * w).cos(), 0.03 * (0.1 * w).sin());
+                let measured = Pose::new(0.5 * roll, 0.01, -0.01 * (0.05 * w).cos());
+                let step = inputs(reference, measured, [0.25, 0.26 - 1e-4 * w, 0.24]);
+                let samples = 1 + k % 7;
+                let h = f64::from(samples) * T_IN;
+                let events = long.do_step(t, h, &step);
+                let (mut clamp_started, mut clamp_ended) = ([None; 3], [None; 3]);
+                for j in 0..samples {
+                    let e = short.do_step(t + f64::from(j) * T_IN, T_IN, &step);
+                    for leg in 0..3 {
+                        clamp_started[leg] = clamp_started[leg].or(e.clamp_started[leg]);
+                        clamp_ended[leg] = e.clamp_ended[leg].or(clamp_ended[leg]);
+                    }
+                }
+                assert_eq!(long.outputs(), short.outputs(), "{mode} step {k}");
+                assert_eq!(events.clamp_started, clamp_started, "{mode} step {k}");
+                assert_eq!(events.clamp_ended, clamp_ended, "{mode} step {k}");
+                assert_eq!(events.clamped, short.clamped_legs(), "{mode} step {k}");
+                t += h;
+            }
+            assert_eq!(long.joints, short.joints, "{mode}");
+            assert_eq!(long.task, short.task, "{mode}");
+        }
+    }
+
     #[test]
     fn joint_commands_are_the_joint_controllers_of_the_stroke_error() {
         let params = CascadeParams::with_mode(ControlMode::Joint);
@@ -854,6 +916,44 @@ mod tests {
             resumed.do_step(t, 7e-3, &windowed_inputs(k as usize));
         }
         assert_eq!(resumed, c);
+    }
+
+    #[test]
+    fn inputs_are_finite_exactly_when_each_of_the_nine_is() {
+        let specials = [
+            0.0,
+            -0.0,
+            1.0,
+            -f64::MAX,
+            f64::MAX,
+            f64::MIN_POSITIVE / 8.0,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        for position in 0..9 {
+            for value in specials {
+                let mut values = [0.25; 9];
+                values[position] = value;
+                let [a, b, c, d, e, f, q1, q2, q3] = values;
+                let inputs = ControllerInputs {
+                    reference: Pose::new(a, b, c),
+                    measured_pose: Pose::new(d, e, f),
+                    measured_strokes: [q1, q2, q3],
+                };
+                assert_eq!(
+                    inputs.is_finite(),
+                    values.iter().all(|v| v.is_finite()),
+                    "{values:?}"
+                );
+            }
+        }
+        let huge = ControllerInputs {
+            reference: Pose::new(f64::MAX, f64::MAX, f64::MAX),
+            measured_pose: Pose::new(f64::MAX, -f64::MAX, f64::MAX),
+            measured_strokes: [f64::MAX; 3],
+        };
+        assert!(huge.is_finite(), "finite values whose sum overflows");
     }
 
     #[test]
