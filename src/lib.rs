@@ -16,3 +16,5 @@ pub mod params;
 pub mod plant;
 pub mod sampling;
 pub mod sensors;
+#[cfg(test)]
+mod test_numbers;

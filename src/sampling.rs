@@ -122,6 +122,7 @@ pub fn current_index(start: f64, period: f64, t: f64) -> u64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_numbers::Numbers;
 
     #[test]
     fn master_communication_points_land_on_their_instant() {
@@ -157,23 +158,6 @@ mod tests {
         for x in cases {
             let want = if x.ceil() > 0.0 { x.ceil() as u64 } else { 0 };
             assert_eq!(ceil_to_index(x), want, "{x}");
-        }
-    }
-
-    /// A xorshift generator: reproducible test inputs without a dependency.
-    struct Numbers(u64);
-
-    impl Numbers {
-        fn next(&mut self) -> u64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            self.0
-        }
-
-        /// Uniform in [0, 1).
-        fn unit(&mut self) -> f64 {
-            (self.next() >> 11) as f64 / (1u64 << 53) as f64
         }
     }
 

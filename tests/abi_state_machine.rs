@@ -45,7 +45,8 @@ use std::ptr;
 
 use fmi_host::{
     capturing_callbacks, status_name, value_references, FmuState, Instance, Library, LogSink,
-    Status, DISCARD, DO_STEP_STATUS, ERROR, LAST_SUCCESSFUL_TIME, OK, PENDING_STATUS, TERMINATED,
+    Status, CONTROLLER_INPUTS, DISCARD, DO_STEP_STATUS, ERROR, LAST_SUCCESSFUL_TIME, OK,
+    PENDING_STATUS, TERMINATED,
 };
 use pneumatic_platform::fmi2::model_description::model_guid;
 use pneumatic_platform::fmi2::FmuModel;
@@ -941,17 +942,7 @@ fn controller_steps_never_fail() {
     // (huge references, measurements far outside the workspace) every step completes.
     type M = ControllerFmu;
     let fmu = controller();
-    let inputs = value_references::<M>(&[
-        "roll_ref",
-        "pitch_ref",
-        "heave_ref",
-        "q[1]",
-        "q[2]",
-        "q[3]",
-        "roll",
-        "pitch",
-        "heave",
-    ]);
+    let inputs = value_references::<M>(&CONTROLLER_INPUTS);
     for (i, magnitude) in [0.0, 0.3, 10.0, 1e6, 1e300, f64::MAX]
         .into_iter()
         .enumerate()

@@ -2,6 +2,7 @@
 //! matrix exponential, Runge-Kutta integration, and the limits' own definitions.
 
 use super::*;
+use crate::test_numbers::Numbers;
 use nalgebra::{Complex, Matrix3, Matrix4, Vector3, Vector4};
 
 fn actuator(params: ActuatorParams) -> Actuator {
@@ -600,30 +601,15 @@ fn lightly_damped_very_long_step_is_refused_not_hung() {
     );
 }
 
-/// xorshift64: a reproducible stream of test cases without a dependency.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-}
-
 /// A random state near an end stop (where every kind of event happens), a random command
 /// (also beyond `u_max`) and one of the two identified models.
-fn random_case(rng: &mut Rng) -> (ActuatorParams, ActuatorState, f64) {
-    let p = if rng.next() < 0.5 {
+fn random_case(rng: &mut Numbers) -> (ActuatorParams, ActuatorState, f64) {
+    let p = if rng.unit() < 0.5 {
         ActuatorParams::actuator_1()
     } else {
         ActuatorParams::actuators_2_3()
     };
-    let y = if rng.next() < 0.5 {
+    let y = if rng.unit() < 0.5 {
         rng.range(0.0, 0.01)
     } else {
         rng.range(0.49, 0.5)
@@ -638,7 +624,7 @@ fn slicing_invariance_in_random_cases_near_the_limits() {
     // grows at the jerk `w`, so it inherits the impact time's conditioning: a position
     // rounded to ulp(0.5) ≈ 1e-16 m at impact speed v moves the impact by 1e-16/v s and the
     // acceleration by |w|·1e-16/v (up to 1.2e-11 m/s² seen in 20 000 cases); hence 1e-10.
-    let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+    let mut rng = Numbers(0x9E37_79B9_7F4A_7C15);
     let mut modes = std::collections::HashSet::new();
     for _ in 0..2000 {
         let (p, start, u) = random_case(&mut rng);
@@ -737,7 +723,7 @@ fn reference_hybrid(
 fn hybrid_steps_agree_with_micro_stepping_in_random_cases() {
     // Tolerances are a few times the reference's own O(dt) error at dt = 1 µs (seen: 5e-7 m,
     // 3e-5 m/s, 1.3e-3 m/s²); a missed or misplaced event differs by orders more.
-    let mut rng = Rng(0x1234_5678_9ABC_DEF1);
+    let mut rng = Numbers(0x1234_5678_9ABC_DEF1);
     for _ in 0..300 {
         let (p, start, u) = random_case(&mut rng);
         let got = actuator(p).advance(&start, u, 0.02).unwrap();
@@ -756,10 +742,10 @@ fn long_steps_match_many_short_steps_in_random_cases() {
     // changes sign several times inside a step and the velocity and stroke overshoot between
     // the step ends: the sub-interval subdivision and the energy bounds must find every
     // interior crossing. Tolerances allow the rounding of up to 500 short steps and events.
-    let mut rng = Rng(0x2545_F491_4F6C_DD1D);
+    let mut rng = Numbers(0x2545_F491_4F6C_DD1D);
     let mut modes = std::collections::HashSet::new();
     for _ in 0..300 {
-        let p = if rng.next() < 0.5 {
+        let p = if rng.unit() < 0.5 {
             ActuatorParams::actuator_1()
         } else {
             ActuatorParams::actuators_2_3()
@@ -771,8 +757,8 @@ fn long_steps_match_many_short_steps_in_random_cases() {
         );
         // Mostly small commands, whose steady speed is near the limit, so the oscillating
         // velocity overshoots it between step ends.
-        let u = rng.range(-1.0, 1.0) * if rng.next() < 0.8 { 0.6 } else { 6.0 };
-        let n = [50, 130, 500][(rng.next() * 3.0) as usize % 3];
+        let u = rng.range(-1.0, 1.0) * if rng.unit() < 0.8 { 0.6 } else { 6.0 };
+        let n = [50, 130, 500][(rng.unit() * 3.0) as usize % 3];
         let mut a = actuator(p);
         let long = a.advance(&start, u, n as f64 * 1e-3).unwrap();
         let short = run(&mut a, start, u, 1e-3, n);

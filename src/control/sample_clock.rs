@@ -107,6 +107,7 @@ impl SampleClock {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_numbers::Numbers;
 
     #[test]
     fn steps_of_any_size_cover_each_instant_once() {
@@ -161,21 +162,6 @@ mod tests {
             let first = index(t).max(self.next);
             let end = index(t + h).max(first);
             first..end
-        }
-    }
-
-    struct Numbers(u64);
-
-    impl Numbers {
-        fn next(&mut self) -> u64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            self.0
-        }
-
-        fn unit(&mut self) -> f64 {
-            (self.next() >> 11) as f64 / (1u64 << 53) as f64
         }
     }
 

@@ -90,13 +90,10 @@ mod tests {
 
     #[test]
     fn arbitrary_bit_patterns_round_trip() {
-        // xorshift64: deterministic, covers every exponent range.
-        let mut state = 0x9E37_79B9_7F4A_7C15_u64;
+        // Random bit patterns cover every exponent range.
+        let mut numbers = crate::test_numbers::Numbers(0x9E37_79B9_7F4A_7C15);
         for _ in 0..20_000 {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            let value = f64::from_bits(state);
+            let value = f64::from_bits(numbers.next());
             if value.is_finite() {
                 assert_exact(value);
             }
