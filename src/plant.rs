@@ -317,7 +317,8 @@ mod tests {
             plant.step([0.3 * s, -0.2 * s, 0.25 * s], t, h).unwrap();
             if k >= 3 {
                 iterations[plant.last_fk_iterations().min(3) as usize] += 1;
-                certified += u32::from(plant.last_fk_evaluations() == 0);
+                certified +=
+                    u32::from(plant.last_fk_iterations() == 1 && plant.last_fk_evaluations() == 0);
             }
             assert!(distance(&plant.outputs().true_pose, &cold_pose(&plant)) < 1e-13);
         }

@@ -113,6 +113,8 @@ mod tests {
             (None, Some(1.0)),
             (Some(-1.0), Some(1.0)),
             (Some(f64::NEG_INFINITY), Some(f64::INFINITY)),
+            (Some(f64::INFINITY), None),
+            (None, Some(f64::NEG_INFINITY)),
             (Some(f64::NAN), Some(f64::NAN)),
             (Some(2.0), Some(1.0)),
         ];

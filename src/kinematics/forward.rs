@@ -2,7 +2,9 @@ use super::{Geometry, KinematicsError, LegEvaluation, Pose};
 
 /// Newton stops when every leg-length residual is below this times the longest leg (at
 /// least 1 m): a few dozen ulps, so the pose does not depend (beyond ~1e-14) on where the
-/// warm start came from, on any size of platform.
+/// warm start came from, on any size of platform. `certainly_converged` spends half of it
+/// on the Taylor remainder and leaves half (5e-15 m per metre) for the rounding of the two
+/// length evaluations, about 2–4e-15 today: lowering this needs that budget revisited.
 pub const FK_RESIDUAL_TOLERANCE: f64 = 1e-14;
 /// A residual within this many tolerances that no Newton step can reduce is rounding noise
 /// of the lengths themselves: accepted as converged rather than reported as a failure.
