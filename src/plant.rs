@@ -21,6 +21,9 @@ use crate::sensors::{Measurement, SensorParams};
 /// start: it comes from a step far longer than the motion's time scale, where the last pose,
 /// on the right branch of the mechanism for sure, is the safer start.
 const PREDICTION_LIMIT: f64 = 1e-2;
+/// The largest leg-length residual, m, of the pose in a plant accepted from serialized bytes:
+/// far above what forward kinematics leaves (about 1e-14 m), far below any real deviation.
+const CONSISTENT_POSE_RESIDUAL: f64 = 1e-9;
 
 /// Plant parameters. The stroke, valve range and speed limit are single values shared by the
 /// three actuators and the geometry, as on the real platform.
@@ -232,6 +235,77 @@ impl Plant {
         Ok(())
     }
 
+    /// Checks a plant decoded from serialized bytes: accepted only if its own parameters give
+    /// it. The derived geometry and the actuators must be the ones the parameters build, the
+    /// actuator states valid, the clock finite and not before the start, and the pose the
+    /// one the strokes give (to [`CONSISTENT_POSE_RESIDUAL`]), so an edited or foreign state
+    /// is refused instead of stepping a mechanism nobody configured.
+    pub fn check_consistent(&self) -> Result<(), String> {
+        let geometry = self
+            .params
+            .geometry
+            .build()
+            .map_err(|e| format!("its parameters are invalid: {e}"))?;
+        self.params
+            .sensors
+            .validate()
+            .map_err(|e| format!("its parameters are invalid: {e}"))?;
+        if self.geometry != geometry {
+            return Err("its derived geometry does not match its parameters".into());
+        }
+        for leg in 0..3 {
+            if *self.actuators[leg].params() != actuator_params(&self.params, leg) {
+                return Err(format!(
+                    "actuator {} does not match its parameters",
+                    leg + 1
+                ));
+            }
+            self.actuators[leg]
+                .validate_state(&self.states[leg])
+                .map_err(|e| format!("the state of actuator {}: {e}", leg + 1))?;
+        }
+        if !(self.start_time.is_finite() && self.time.is_finite() && self.time >= self.start_time) {
+            return Err(format!(
+                "its time {} is not finite or before its start time {}",
+                self.time, self.start_time
+            ));
+        }
+        let strokes = self.states.map(|s| s.position);
+        let outputs = &self.outputs;
+        let poses = [
+            outputs.true_pose,
+            self.earlier_poses[0],
+            self.earlier_poses[1],
+        ];
+        if outputs.true_strokes != strokes
+            || !poses
+                .iter()
+                .all(|p| p.to_array().iter().all(|x| x.is_finite()))
+        {
+            return Err("its outputs are not finite or not the strokes of its actuators".into());
+        }
+        let lengths = geometry.leg_lengths(&outputs.true_pose);
+        let residuals: [f64; 3] = std::array::from_fn(|leg| {
+            (lengths[leg] - geometry.length_of_stroke(leg, strokes[leg])).abs()
+        });
+        if !residuals.iter().all(|r| *r <= CONSISTENT_POSE_RESIDUAL) {
+            return Err(format!(
+                "its pose is not the one its strokes give (leg length residuals {:.1e}, {:.1e}, \
+                 {:.1e} m)",
+                residuals[0], residuals[1], residuals[2]
+            ));
+        }
+        let measured = self
+            .params
+            .sensors
+            .measure_finite(&outputs.true_pose, &strokes, self.start_time, self.time)
+            .map_err(|e| format!("its sensors cannot read its pose: {e}"))?;
+        if outputs.measured != measured {
+            return Err("its measured outputs are not what its sensors read".into());
+        }
+        Ok(())
+    }
+
     /// `3·x_n − 3·x_{n−1} + x_{n−2}`, if within [`PREDICTION_LIMIT`] of `x_n`.
     fn extrapolated_pose(&self) -> Option<Pose> {
         let now = self.outputs.true_pose.to_array();
@@ -329,6 +403,45 @@ mod tests {
         // The one Newton step is almost always certified converged from its size, so the
         // landing pose is not evaluated (and the pose still equals the cold solve's above).
         assert!(certified > 2500, "{certified} of 2997");
+    }
+
+    #[test]
+    fn only_plants_their_parameters_give_are_consistent() {
+        let mut plant = Plant::new(PlantParams::default(), 0.0).unwrap();
+        for k in 0..300 {
+            let s = (2.0 * k as f64 * 1e-3).sin();
+            plant
+                .step([0.3 * s, -0.2, 0.25], k as f64 * 1e-3, 1e-3)
+                .unwrap();
+        }
+        assert_eq!(plant.check_consistent(), Ok(()));
+        let mut noisy = plant.clone();
+        let mut sensors = noisy.params.sensors;
+        sensors.sigma_q = 1e-4;
+        noisy.set_sensor_params(sensors).unwrap();
+        assert_eq!(noisy.check_consistent(), Ok(()), "a tuned plant is its own");
+        let altered: [fn(&mut Plant); 10] = [
+            |p| p.geometry.z0 += 1e-6,
+            |p| p.params.geometry.leg_length_offset[1] = 0.0,
+            |p| p.params.actuators[2].v_max *= 2.0,
+            |p| p.states[0].velocity = 1e3,
+            |p| p.time = p.start_time - 1.0,
+            |p| p.start_time = f64::NAN,
+            // A pose the strokes do not give, read consistently by the sensors.
+            |p| {
+                p.outputs.true_pose.roll += 1e-6;
+                let (pose, strokes) = (p.outputs.true_pose, p.outputs.true_strokes);
+                p.outputs = p.observe(pose, strokes, p.time).unwrap();
+            },
+            |p| p.outputs.true_strokes[1] += 1e-6,
+            |p| p.earlier_poses[1].heave = f64::INFINITY,
+            |p| p.outputs.measured.strokes[2] += 1e-6,
+        ];
+        for (i, alter) in altered.iter().enumerate() {
+            let mut bad = plant.clone();
+            alter(&mut bad);
+            assert!(bad.check_consistent().is_err(), "alteration {i} accepted");
+        }
     }
 
     #[test]

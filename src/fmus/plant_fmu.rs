@@ -89,6 +89,18 @@ impl FmuModel for PlantFmu {
         }
     }
 
+    /// Only a plant its own parameters give, run with the parameters the FMU reports, is
+    /// accepted from serialized bytes: see [`Plant::check_consistent`].
+    fn check_deserialized(&self) -> Result<(), String> {
+        match &self.plant {
+            Some(plant) if *plant.params() != self.params => {
+                Err("the plant does not run with the parameters the FMU reports".into())
+            }
+            Some(plant) => plant.check_consistent(),
+            None => Ok(()),
+        }
+    }
+
     fn do_step(&mut self, t: f64, h: f64, _log: &mut dyn StepLog) -> StepOutcome {
         let Some(plant) = self.plant.as_mut() else {
             return StepOutcome::Discarded("the plant was not initialized".into());
