@@ -271,20 +271,15 @@ impl Plant {
             ));
         }
         let strokes = self.states.map(|s| s.position);
-        let outputs = &self.outputs;
-        let poses = [
-            outputs.true_pose,
-            self.earlier_poses[0],
-            self.earlier_poses[1],
-        ];
-        if outputs.true_strokes != strokes
-            || !poses
-                .iter()
-                .all(|p| p.to_array().iter().all(|x| x.is_finite()))
+        let pose = self.outputs.true_pose;
+        let poses = [pose, self.earlier_poses[0], self.earlier_poses[1]];
+        if !poses
+            .iter()
+            .all(|p| p.to_array().iter().all(|x| x.is_finite()))
         {
-            return Err("its outputs are not finite or not the strokes of its actuators".into());
+            return Err("its poses are not finite".into());
         }
-        let lengths = geometry.leg_lengths(&outputs.true_pose);
+        let lengths = geometry.leg_lengths(&pose);
         let residuals: [f64; 3] = std::array::from_fn(|leg| {
             (lengths[leg] - geometry.length_of_stroke(leg, strokes[leg])).abs()
         });
@@ -295,13 +290,11 @@ impl Plant {
                 residuals[0], residuals[1], residuals[2]
             ));
         }
-        let measured = self
-            .params
-            .sensors
-            .measure_finite(&outputs.true_pose, &strokes, self.start_time, self.time)
+        let observed = self
+            .observe(pose, strokes, self.time)
             .map_err(|e| format!("its sensors cannot read its pose: {e}"))?;
-        if outputs.measured != measured {
-            return Err("its measured outputs are not what its sensors read".into());
+        if observed != self.outputs {
+            return Err("its outputs are not what its actuators and sensors give".into());
         }
         Ok(())
     }
