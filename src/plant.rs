@@ -237,9 +237,10 @@ impl Plant {
 
     /// Checks a plant decoded from serialized bytes: accepted only if its own parameters give
     /// it. The derived geometry and the actuators must be the ones the parameters build, the
-    /// actuator states valid, the clock finite and not before the start, and the pose the
-    /// one the strokes give (to [`CONSISTENT_POSE_RESIDUAL`]), so an edited or foreign state
-    /// is refused instead of stepping a mechanism nobody configured.
+    /// actuator states valid, the clock finite and not before the start, the pose the one
+    /// the strokes give (to [`CONSISTENT_POSE_RESIDUAL`]) and the outputs what the sensors
+    /// read there, so an edited or foreign state is refused instead of stepping a mechanism
+    /// nobody configured.
     pub fn check_consistent(&self) -> Result<(), String> {
         let geometry = self
             .params
