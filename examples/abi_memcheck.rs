@@ -269,14 +269,16 @@ fn motion_cueing(cueing: &Library, system: &Library, steps: usize) {
     other.free_state(other_state);
     drop(run); // `slot` is left for fmi2FreeInstance
 
-    // 7. Error: an invalid parameter at fmi2ExitInitializationMode; then reset and run.
+    // 7. Error: an invalid parameter at fmi2ExitInitializationMode (omega_heave 2000 rad/s:
+    // inside its declared max, above the Nyquist rule of the 1 ms period); then reset and run.
+    let omega_heave = value_references::<M>(&["omega_heave"]);
     let c = Instance::new::<M>(cueing, "cueing-error-state");
     unsafe {
         assert_eq!((cueing.enter_initialization_mode)(c.component), OK);
-        assert_eq!(c.set_real(&knee, &[1.0]), OK);
+        assert_eq!(c.set_real(&omega_heave, &[2000.0]), OK);
         refused(
             (cueing.exit_initialization_mode)(c.component),
-            "invalid guard_knee",
+            "omega_heave above the Nyquist rule",
         );
         let in_error = c.get_state();
         let error_bytes = c.serialize(in_error);
@@ -470,14 +472,15 @@ fn system_refused_calls(system: &Library, plant: &Library, bytes: &[u8]) {
 }
 
 fn system_error_and_step_failed_states(system: &Library) {
-    // Error: an invalid parameter at fmi2ExitInitializationMode; then reset and run.
+    // Error: an invalid parameter at fmi2ExitInitializationMode (stroke 0: inside the declared
+    // min = 0, refused by the model's "> 0"); then reset and run.
     let c = Instance::new::<MotionSystemFmu>(system, "system-error-state");
     let stroke = value_references::<MotionSystemFmu>(&["stroke"]);
     let mode = value_references::<MotionSystemFmu>(&["mode"]);
     unsafe {
         assert_eq!((system.enter_initialization_mode)(c.component), OK);
         refused(c.set_integer(&mode, &[4]), "mode 4");
-        assert_eq!(c.set_real(&stroke, &[-1.0]), OK);
+        assert_eq!(c.set_real(&stroke, &[0.0]), OK);
         refused(
             (system.exit_initialization_mode)(c.component),
             "invalid stroke",

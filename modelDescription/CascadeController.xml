@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CascadeController" guid="{98e1ef65-3eb4-7b48-c27c-80bb400daddf}" description="Kinematic task-space cascade controller of the SIMPRO platform (Izaguirre, Hernandez, Urquijo): decoupled joint controllers (7)/(8) at 1 ms inside a task-space integral loop (16) at 60 ms, with the nominal inverse kinematics" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CascadeController" guid="{8e3cf5d7-9ed2-a794-172d-8631a23e0e15}" description="Kinematic task-space cascade controller of the SIMPRO platform (Izaguirre, Hernandez, Urquijo): decoupled joint controllers (7)/(8) every T_inner inside a task-space integral loop (16) every T_outer, with the nominal inverse kinematics" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="CascadeController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -102,31 +102,31 @@
       <Integer min="1" max="3" start="2"/>
     </ScalarVariable>
     <ScalarVariable name="K_I[1]" valueReference="19" description="Task integral gain of roll, eq. (14)" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="1/s" start="3"/>
+      <Real unit="1/s" min="0" start="3"/>
     </ScalarVariable>
     <ScalarVariable name="K_I[2]" valueReference="20" description="Task integral gain of pitch, eq. (14)" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="1/s" start="3"/>
+      <Real unit="1/s" min="0" start="3"/>
     </ScalarVariable>
     <ScalarVariable name="K_I[3]" valueReference="21" description="Task integral gain of heave, eq. (14)" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="1/s" start="3"/>
+      <Real unit="1/s" min="0" start="3"/>
     </ScalarVariable>
     <ScalarVariable name="T_inner" valueReference="22" description="Sample period of the joint controllers" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.001"/>
+      <Real unit="s" min="0" start="0.001"/>
     </ScalarVariable>
     <ScalarVariable name="T_outer" valueReference="23" description="Sample period of the task loop; a whole multiple of T_inner" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.06"/>
+      <Real unit="s" min="0" start="0.06"/>
     </ScalarVariable>
     <ScalarVariable name="u_max" valueReference="24" description="Valve command limit |u| &lt;= u_max; the joint integrators stop winding up there" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V" start="5"/>
+      <Real unit="V" min="0" start="5"/>
     </ScalarVariable>
     <ScalarVariable name="jc_gain[1]" valueReference="25" description="Gain of joint controller 1, eq. (7)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V/m" start="265"/>
+      <Real unit="V/m" min="0" start="265"/>
     </ScalarVariable>
     <ScalarVariable name="jc_gain[2]" valueReference="26" description="Gain of joint controller 2, eq. (8)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V/m" start="32"/>
+      <Real unit="V/m" min="0" start="32"/>
     </ScalarVariable>
     <ScalarVariable name="jc_gain[3]" valueReference="27" description="Gain of joint controller 3, eq. (8)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V/m" start="32"/>
+      <Real unit="V/m" min="0" start="32"/>
     </ScalarVariable>
     <ScalarVariable name="jc_num_b1[1]" valueReference="28" description="Numerator s coefficient of joint controller 1" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" start="7.726"/>
@@ -156,34 +156,34 @@
       <Real unit="1/s" start="3.03"/>
     </ScalarVariable>
     <ScalarVariable name="jc_den_a1[1]" valueReference="37" description="Denominator s coefficient of joint controller 1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="146.7"/>
+      <Real unit="1/s" min="0" start="146.7"/>
     </ScalarVariable>
     <ScalarVariable name="jc_den_a1[2]" valueReference="38" description="Denominator s coefficient of joint controller 2" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="146.7"/>
+      <Real unit="1/s" min="0" start="146.7"/>
     </ScalarVariable>
     <ScalarVariable name="jc_den_a1[3]" valueReference="39" description="Denominator s coefficient of joint controller 3" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="146.7"/>
+      <Real unit="1/s" min="0" start="146.7"/>
     </ScalarVariable>
     <ScalarVariable name="jc_den_a0[1]" valueReference="40" description="Denominator constant of joint controller 1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" start="6267"/>
+      <Real unit="1/s2" min="0" start="6267"/>
     </ScalarVariable>
     <ScalarVariable name="jc_den_a0[2]" valueReference="41" description="Denominator constant of joint controller 2" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" start="6267"/>
+      <Real unit="1/s2" min="0" start="6267"/>
     </ScalarVariable>
     <ScalarVariable name="jc_den_a0[3]" valueReference="42" description="Denominator constant of joint controller 3" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" start="6267"/>
+      <Real unit="1/s2" min="0" start="6267"/>
     </ScalarVariable>
     <ScalarVariable name="design" valueReference="43" description="Joint-controller design: 1 paper (eq. 7, 8: cancels the identified actuator poles; loses its margins at payload 1.5, unstable at 2), 2 robust (ours: rjc_* controllers with phase margin &gt;= 45 deg and gain margin &gt;= 6 dB at every payload 0.5-2, a speed- and acceleration-limited set-point and its speed fed forward)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="rjc_gain[1]" valueReference="44" description="Gain of robust joint controller 1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V/m" start="850"/>
+      <Real unit="V/m" min="0" start="850"/>
     </ScalarVariable>
     <ScalarVariable name="rjc_gain[2]" valueReference="45" description="Gain of robust joint controller 2" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V/m" start="850"/>
+      <Real unit="V/m" min="0" start="850"/>
     </ScalarVariable>
     <ScalarVariable name="rjc_gain[3]" valueReference="46" description="Gain of robust joint controller 3" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V/m" start="850"/>
+      <Real unit="V/m" min="0" start="850"/>
     </ScalarVariable>
     <ScalarVariable name="rjc_num_b1[1]" valueReference="47" description="Numerator s coefficient of robust joint controller 1" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" start="8.8"/>
@@ -213,43 +213,43 @@
       <Real unit="1/s" start="0.6"/>
     </ScalarVariable>
     <ScalarVariable name="rjc_den_a1[1]" valueReference="56" description="Denominator s coefficient of robust joint controller 1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="220"/>
+      <Real unit="1/s" min="0" start="220"/>
     </ScalarVariable>
     <ScalarVariable name="rjc_den_a1[2]" valueReference="57" description="Denominator s coefficient of robust joint controller 2" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="260"/>
+      <Real unit="1/s" min="0" start="260"/>
     </ScalarVariable>
     <ScalarVariable name="rjc_den_a1[3]" valueReference="58" description="Denominator s coefficient of robust joint controller 3" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="260"/>
+      <Real unit="1/s" min="0" start="260"/>
     </ScalarVariable>
     <ScalarVariable name="rjc_den_a0[1]" valueReference="59" description="Denominator constant of robust joint controller 1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" start="12100"/>
+      <Real unit="1/s2" min="0" start="12100"/>
     </ScalarVariable>
     <ScalarVariable name="rjc_den_a0[2]" valueReference="60" description="Denominator constant of robust joint controller 2" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" start="67600"/>
+      <Real unit="1/s2" min="0" start="67600"/>
     </ScalarVariable>
     <ScalarVariable name="rjc_den_a0[3]" valueReference="61" description="Denominator constant of robust joint controller 3" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" start="67600"/>
+      <Real unit="1/s2" min="0" start="67600"/>
     </ScalarVariable>
     <ScalarVariable name="ff_velocity_gain[1]" valueReference="62" description="Set-point speed fed forward to valve 1 (cascade_ff, and the robust design in every mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V.s/m" start="1.0284552845528456"/>
+      <Real unit="V.s/m" min="0" start="1.0284552845528456"/>
     </ScalarVariable>
     <ScalarVariable name="ff_velocity_gain[2]" valueReference="63" description="Set-point speed fed forward to valve 2 (cascade_ff, and the robust design in every mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V.s/m" start="0.671812749003984"/>
+      <Real unit="V.s/m" min="0" start="0.671812749003984"/>
     </ScalarVariable>
     <ScalarVariable name="ff_velocity_gain[3]" valueReference="64" description="Set-point speed fed forward to valve 3 (cascade_ff, and the robust design in every mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V.s/m" start="0.671812749003984"/>
+      <Real unit="V.s/m" min="0" start="0.671812749003984"/>
     </ScalarVariable>
     <ScalarVariable name="set_point_speed_limit" valueReference="65" description="Fastest set-point speed: the robust design's set-point moves no faster, cascade_ff feeds no faster speed forward (the piston's v_max is 0.6 m/s)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="0.6"/>
+      <Real unit="m/s" min="0" start="0.6"/>
     </ScalarVariable>
     <ScalarVariable name="set_point_acceleration_limit" valueReference="66" description="Largest acceleration of the robust design's shaped set-point" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="1.5"/>
+      <Real unit="m/s2" min="0" start="1.5"/>
     </ScalarVariable>
     <ScalarVariable name="base_radius" valueReference="67" description="Nominal radius of the circle of base joints" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.55"/>
+      <Real unit="m" min="0" start="0.55"/>
     </ScalarVariable>
     <ScalarVariable name="platform_radius" valueReference="68" description="Nominal radius of the circle of platform joints" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.5"/>
+      <Real unit="m" min="0" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="azimuth[1]" valueReference="69" description="Azimuth of leg 1 about z" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="3.141592653589793"/>
@@ -261,13 +261,13 @@
       <Real unit="rad" displayUnit="deg" start="-1.0471975511965976"/>
     </ScalarVariable>
     <ScalarVariable name="l_min" valueReference="72" description="Nominal pin-to-pin length at zero stroke" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.65"/>
+      <Real unit="m" min="0" start="0.65"/>
     </ScalarVariable>
     <ScalarVariable name="stroke" valueReference="73" description="Piston stroke; set-points are clamped to [0, stroke]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.5"/>
+      <Real unit="m" min="0" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="home_stroke" valueReference="74" description="Stroke of every leg at the home pose (heave = 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.25"/>
+      <Real unit="m" min="0" start="0.25"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MotionCueing" guid="{46473e1a-ddb3-7ab6-7554-8efd1ed54b93}" description="Classical washout motion cueing (Reid &amp; Nahon) for the SIMPRO roll-pitch-heave platform: from the vehicle's specific force and angular velocity at the driver's head to platform references inside the workspace (SPEC §9)" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MotionCueing" guid="{722c52bd-ca71-9a39-bab2-74ef99bdd409}" description="Classical washout motion cueing (Reid &amp; Nahon) for the SIMPRO roll-pitch-heave platform: from the vehicle's specific force and angular velocity at the driver's head to platform references inside the workspace (docs/specification.md §9)" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MotionCueing" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -104,73 +104,73 @@
       <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <ScalarVariable name="k_f" valueReference="21" description="Scale of the longitudinal and lateral specific force" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.62"/>
+      <Real min="0" max="10" start="0.62"/>
     </ScalarVariable>
     <ScalarVariable name="k_z" valueReference="22" description="Scale of the vertical specific force (heave channel)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.005"/>
+      <Real min="0" max="10" start="0.005"/>
     </ScalarVariable>
     <ScalarVariable name="k_omega" valueReference="23" description="Scale of the roll and pitch rates" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1"/>
+      <Real min="0" max="10" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="omega_tilt" valueReference="24" description="Natural frequency of the tilt-coordination low-pass w^2/(s^2 + 2 zeta w s + w^2)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="8"/>
+      <Real unit="1/s" min="0.001" max="100000" start="8"/>
     </ScalarVariable>
     <ScalarVariable name="zeta_tilt" valueReference="25" description="Damping of the tilt-coordination low-pass" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1"/>
+      <Real min="0.001" max="10" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="tilt_rate_max" valueReference="26" description="Tilt rate limit (below the perception threshold of rotation)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" displayUnit="deg/s" start="0.0834"/>
+      <Real unit="rad/s" displayUnit="deg/s" min="1e-6" max="10" start="0.0834"/>
     </ScalarVariable>
     <ScalarVariable name="tilt_acceleration_max" valueReference="27" description="Tilt acceleration limit, so that the rate limit does not jerk" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s2" displayUnit="deg/s2" start="0.698"/>
+      <Real unit="rad/s2" displayUnit="deg/s2" min="1e-6" max="1000" start="0.698"/>
     </ScalarVariable>
     <ScalarVariable name="tilt_max" valueReference="28" description="Tilt angle limit" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="0.337"/>
+      <Real unit="rad" displayUnit="deg" min="1e-6" max="0.99" start="0.337"/>
     </ScalarVariable>
     <ScalarVariable name="omega_roll" valueReference="29" description="Natural frequency of the roll-rate high-pass s^2/(s^2 + 2 zeta w s + w^2)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="1"/>
+      <Real unit="1/s" min="0.001" max="100000" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="omega_pitch" valueReference="30" description="Natural frequency of the pitch-rate high-pass" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="0.8"/>
+      <Real unit="1/s" min="0.001" max="100000" start="0.8"/>
     </ScalarVariable>
     <ScalarVariable name="zeta_rotation" valueReference="31" description="Damping of the rotation high-passes" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1"/>
+      <Real min="0.001" max="10" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="omega_heave" valueReference="32" description="Natural frequency of the heave high-pass s^2/(s^2 + 2 zeta w s + w^2) * s/(s + w_b)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="10"/>
+      <Real unit="1/s" min="0.001" max="100000" start="10"/>
     </ScalarVariable>
     <ScalarVariable name="zeta_heave" valueReference="33" description="Damping of the heave high-pass" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1"/>
+      <Real min="0.001" max="10" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="omega_heave_break" valueReference="34" description="Break frequency w_b of the heave high-pass's first-order part (returns the heave home)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="1"/>
+      <Real unit="1/s" min="0.001" max="100000" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="T_cueing" valueReference="35" description="Sample period of the washout's own clock (Tustin with pre-warping)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.001"/>
+      <Real unit="s" min="0.00001" max="0.1" start="0.001"/>
     </ScalarVariable>
     <ScalarVariable name="stroke_margin" valueReference="36" description="The references keep every nominal stroke within [stroke_margin, stroke - stroke_margin]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.01"/>
+      <Real unit="m" min="0" max="1" start="0.01"/>
     </ScalarVariable>
     <ScalarVariable name="v_max" valueReference="37" description="Piston speed limit of the platform" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="0.6"/>
+      <Real unit="m/s" min="0.001" max="100" start="0.6"/>
     </ScalarVariable>
     <ScalarVariable name="rate_fraction" valueReference="38" description="The references keep every stroke rate within rate_fraction * v_max" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.8"/>
+      <Real min="0.001" max="1" start="0.8"/>
     </ScalarVariable>
     <ScalarVariable name="guard_knee" valueReference="39" description="Fraction of the way to the workspace boundary that passes unchanged; beyond it the reference is scaled back smoothly" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.7"/>
+      <Real min="0.01" max="0.99" start="0.7"/>
     </ScalarVariable>
     <ScalarVariable name="gravity" valueReference="40" description="Gravity in the vehicle model's specific force: a vehicle at rest reads f_z = gravity (set it to the vehicle model's value)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="9.80665"/>
+      <Real unit="m/s2" min="9" max="10.5" start="9.80665"/>
     </ScalarVariable>
     <ScalarVariable name="head_height" valueReference="41" description="Height of the driver's head above the platform centre, where the simulator cues are computed" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.6"/>
+      <Real unit="m" min="-5" max="5" start="0.6"/>
     </ScalarVariable>
     <ScalarVariable name="base_radius" valueReference="42" description="Nominal radius of the circle of base joints" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.55"/>
+      <Real unit="m" min="0" start="0.55"/>
     </ScalarVariable>
     <ScalarVariable name="platform_radius" valueReference="43" description="Nominal radius of the circle of platform joints" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.5"/>
+      <Real unit="m" min="0" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="azimuth[1]" valueReference="44" description="Azimuth of leg 1 about z" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="3.141592653589793"/>
@@ -182,13 +182,13 @@
       <Real unit="rad" displayUnit="deg" start="-1.0471975511965976"/>
     </ScalarVariable>
     <ScalarVariable name="l_min" valueReference="47" description="Nominal pin-to-pin length at zero stroke" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.65"/>
+      <Real unit="m" min="0" start="0.65"/>
     </ScalarVariable>
     <ScalarVariable name="stroke" valueReference="48" description="Piston stroke" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.5"/>
+      <Real unit="m" min="0" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="home_stroke" valueReference="49" description="Stroke of every leg at the home pose (heave = 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.25"/>
+      <Real unit="m" min="0" start="0.25"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

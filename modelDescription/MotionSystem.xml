@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MotionSystem" guid="{62760c40-05ae-8e3b-0d34-7f64032cfddd}" description="SIMPRO 3-DOF pneumatic motion platform with its kinematic task-space cascade controller, closed inside one FMU: the joint loops run at T_inner whatever the master's communication step (SPEC §8)" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MotionSystem" guid="{29e6c67a-fe51-e0e5-1172-f35d763d7f71}" description="SIMPRO 3-DOF pneumatic motion platform with its kinematic task-space cascade controller, closed inside one FMU: the joint loops run at T_inner whatever the master's communication step (docs/specification.md §8)" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MotionSystem" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -87,31 +87,31 @@
       <Integer min="1" max="3" start="2"/>
     </ScalarVariable>
     <ScalarVariable name="K_I[1]" valueReference="13" description="Task integral gain of roll, eq. (14)" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="1/s" start="3"/>
+      <Real unit="1/s" min="0" start="3"/>
     </ScalarVariable>
     <ScalarVariable name="K_I[2]" valueReference="14" description="Task integral gain of pitch, eq. (14)" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="1/s" start="3"/>
+      <Real unit="1/s" min="0" start="3"/>
     </ScalarVariable>
     <ScalarVariable name="K_I[3]" valueReference="15" description="Task integral gain of heave, eq. (14)" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="1/s" start="3"/>
+      <Real unit="1/s" min="0" start="3"/>
     </ScalarVariable>
     <ScalarVariable name="T_inner" valueReference="16" description="Sample period of the joint controllers" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.001"/>
+      <Real unit="s" min="0" start="0.001"/>
     </ScalarVariable>
     <ScalarVariable name="T_outer" valueReference="17" description="Sample period of the task loop; a whole multiple of T_inner" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.06"/>
+      <Real unit="s" min="0" start="0.06"/>
     </ScalarVariable>
     <ScalarVariable name="u_max" valueReference="18" description="Valve command limit |u| &lt;= u_max; the joint integrators stop winding up there" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V" start="5"/>
+      <Real unit="V" min="0" start="5"/>
     </ScalarVariable>
     <ScalarVariable name="jc_gain[1]" valueReference="19" description="Gain of joint controller 1, eq. (7)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V/m" start="265"/>
+      <Real unit="V/m" min="0" start="265"/>
     </ScalarVariable>
     <ScalarVariable name="jc_gain[2]" valueReference="20" description="Gain of joint controller 2, eq. (8)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V/m" start="32"/>
+      <Real unit="V/m" min="0" start="32"/>
     </ScalarVariable>
     <ScalarVariable name="jc_gain[3]" valueReference="21" description="Gain of joint controller 3, eq. (8)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V/m" start="32"/>
+      <Real unit="V/m" min="0" start="32"/>
     </ScalarVariable>
     <ScalarVariable name="jc_num_b1[1]" valueReference="22" description="Numerator s coefficient of joint controller 1" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" start="7.726"/>
@@ -141,34 +141,34 @@
       <Real unit="1/s" start="3.03"/>
     </ScalarVariable>
     <ScalarVariable name="jc_den_a1[1]" valueReference="31" description="Denominator s coefficient of joint controller 1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="146.7"/>
+      <Real unit="1/s" min="0" start="146.7"/>
     </ScalarVariable>
     <ScalarVariable name="jc_den_a1[2]" valueReference="32" description="Denominator s coefficient of joint controller 2" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="146.7"/>
+      <Real unit="1/s" min="0" start="146.7"/>
     </ScalarVariable>
     <ScalarVariable name="jc_den_a1[3]" valueReference="33" description="Denominator s coefficient of joint controller 3" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="146.7"/>
+      <Real unit="1/s" min="0" start="146.7"/>
     </ScalarVariable>
     <ScalarVariable name="jc_den_a0[1]" valueReference="34" description="Denominator constant of joint controller 1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" start="6267"/>
+      <Real unit="1/s2" min="0" start="6267"/>
     </ScalarVariable>
     <ScalarVariable name="jc_den_a0[2]" valueReference="35" description="Denominator constant of joint controller 2" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" start="6267"/>
+      <Real unit="1/s2" min="0" start="6267"/>
     </ScalarVariable>
     <ScalarVariable name="jc_den_a0[3]" valueReference="36" description="Denominator constant of joint controller 3" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" start="6267"/>
+      <Real unit="1/s2" min="0" start="6267"/>
     </ScalarVariable>
     <ScalarVariable name="design" valueReference="37" description="Joint-controller design: 1 paper (eq. 7, 8: cancels the identified actuator poles; loses its margins at payload 1.5, unstable at 2), 2 robust (ours: rjc_* controllers with phase margin &gt;= 45 deg and gain margin &gt;= 6 dB at every payload 0.5-2, a speed- and acceleration-limited set-point and its speed fed forward)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="rjc_gain[1]" valueReference="38" description="Gain of robust joint controller 1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V/m" start="850"/>
+      <Real unit="V/m" min="0" start="850"/>
     </ScalarVariable>
     <ScalarVariable name="rjc_gain[2]" valueReference="39" description="Gain of robust joint controller 2" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V/m" start="850"/>
+      <Real unit="V/m" min="0" start="850"/>
     </ScalarVariable>
     <ScalarVariable name="rjc_gain[3]" valueReference="40" description="Gain of robust joint controller 3" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V/m" start="850"/>
+      <Real unit="V/m" min="0" start="850"/>
     </ScalarVariable>
     <ScalarVariable name="rjc_num_b1[1]" valueReference="41" description="Numerator s coefficient of robust joint controller 1" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" start="8.8"/>
@@ -198,43 +198,43 @@
       <Real unit="1/s" start="0.6"/>
     </ScalarVariable>
     <ScalarVariable name="rjc_den_a1[1]" valueReference="50" description="Denominator s coefficient of robust joint controller 1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="220"/>
+      <Real unit="1/s" min="0" start="220"/>
     </ScalarVariable>
     <ScalarVariable name="rjc_den_a1[2]" valueReference="51" description="Denominator s coefficient of robust joint controller 2" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="260"/>
+      <Real unit="1/s" min="0" start="260"/>
     </ScalarVariable>
     <ScalarVariable name="rjc_den_a1[3]" valueReference="52" description="Denominator s coefficient of robust joint controller 3" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="260"/>
+      <Real unit="1/s" min="0" start="260"/>
     </ScalarVariable>
     <ScalarVariable name="rjc_den_a0[1]" valueReference="53" description="Denominator constant of robust joint controller 1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" start="12100"/>
+      <Real unit="1/s2" min="0" start="12100"/>
     </ScalarVariable>
     <ScalarVariable name="rjc_den_a0[2]" valueReference="54" description="Denominator constant of robust joint controller 2" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" start="67600"/>
+      <Real unit="1/s2" min="0" start="67600"/>
     </ScalarVariable>
     <ScalarVariable name="rjc_den_a0[3]" valueReference="55" description="Denominator constant of robust joint controller 3" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" start="67600"/>
+      <Real unit="1/s2" min="0" start="67600"/>
     </ScalarVariable>
     <ScalarVariable name="ff_velocity_gain[1]" valueReference="56" description="Set-point speed fed forward to valve 1 (cascade_ff, and the robust design in every mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V.s/m" start="1.0284552845528456"/>
+      <Real unit="V.s/m" min="0" start="1.0284552845528456"/>
     </ScalarVariable>
     <ScalarVariable name="ff_velocity_gain[2]" valueReference="57" description="Set-point speed fed forward to valve 2 (cascade_ff, and the robust design in every mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V.s/m" start="0.671812749003984"/>
+      <Real unit="V.s/m" min="0" start="0.671812749003984"/>
     </ScalarVariable>
     <ScalarVariable name="ff_velocity_gain[3]" valueReference="58" description="Set-point speed fed forward to valve 3 (cascade_ff, and the robust design in every mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V.s/m" start="0.671812749003984"/>
+      <Real unit="V.s/m" min="0" start="0.671812749003984"/>
     </ScalarVariable>
     <ScalarVariable name="set_point_speed_limit" valueReference="59" description="Fastest set-point speed: the robust design's set-point moves no faster, cascade_ff feeds no faster speed forward (the piston's v_max is 0.6 m/s)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="0.6"/>
+      <Real unit="m/s" min="0" start="0.6"/>
     </ScalarVariable>
     <ScalarVariable name="set_point_acceleration_limit" valueReference="60" description="Largest acceleration of the robust design's shaped set-point" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="1.5"/>
+      <Real unit="m/s2" min="0" start="1.5"/>
     </ScalarVariable>
     <ScalarVariable name="base_radius" valueReference="61" description="Nominal radius of the circle of base joints" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.55"/>
+      <Real unit="m" min="0" start="0.55"/>
     </ScalarVariable>
     <ScalarVariable name="platform_radius" valueReference="62" description="Nominal radius of the circle of platform joints" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.5"/>
+      <Real unit="m" min="0" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="azimuth[1]" valueReference="63" description="Azimuth of leg 1 about z" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="3.141592653589793"/>
@@ -246,13 +246,13 @@
       <Real unit="rad" displayUnit="deg" start="-1.0471975511965976"/>
     </ScalarVariable>
     <ScalarVariable name="l_min" valueReference="66" description="Nominal pin-to-pin length at zero stroke" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.65"/>
+      <Real unit="m" min="0" start="0.65"/>
     </ScalarVariable>
     <ScalarVariable name="stroke" valueReference="67" description="Piston stroke; set-points are clamped to [0, stroke]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.5"/>
+      <Real unit="m" min="0" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="home_stroke" valueReference="68" description="Stroke of every leg at the home pose (heave = 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.25"/>
+      <Real unit="m" min="0" start="0.25"/>
     </ScalarVariable>
     <ScalarVariable name="q[1]" valueReference="69" description="Stroke of actuator 1 as its linear potentiometer reads it" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
@@ -312,46 +312,46 @@
       <Real unit="m" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="initial_stroke[1]" valueReference="88" description="Stroke of actuator 1 at the start, at rest (set it with home_stroke to start elsewhere than 0.25 m)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.25"/>
+      <Real unit="m" min="0" start="0.25"/>
     </ScalarVariable>
     <ScalarVariable name="initial_stroke[2]" valueReference="89" description="Stroke of actuator 2 at the start, at rest (set it with home_stroke to start elsewhere than 0.25 m)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.25"/>
+      <Real unit="m" min="0" start="0.25"/>
     </ScalarVariable>
     <ScalarVariable name="initial_stroke[3]" valueReference="90" description="Stroke of actuator 3 at the start, at rest (set it with home_stroke to start elsewhere than 0.25 m)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.25"/>
+      <Real unit="m" min="0" start="0.25"/>
     </ScalarVariable>
     <ScalarVariable name="b0[1]" valueReference="91" description="Gain b0 of actuator 1, eq. (4)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/(V.s3)" start="246"/>
+      <Real unit="m/(V.s3)" min="0" start="246"/>
     </ScalarVariable>
     <ScalarVariable name="b0[2]" valueReference="92" description="Gain b0 of actuator 2, eq. (5)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/(V.s3)" start="2008"/>
+      <Real unit="m/(V.s3)" min="0" start="2008"/>
     </ScalarVariable>
     <ScalarVariable name="b0[3]" valueReference="93" description="Gain b0 of actuator 3, eq. (5)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/(V.s3)" start="2008"/>
+      <Real unit="m/(V.s3)" min="0" start="2008"/>
     </ScalarVariable>
     <ScalarVariable name="c1[1]" valueReference="94" description="Damping coefficient c1 = 2 xi wn of actuator 1, eq. (4)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="7.73"/>
+      <Real unit="1/s" min="0" start="7.73"/>
     </ScalarVariable>
     <ScalarVariable name="c1[2]" valueReference="95" description="Damping coefficient c1 of actuator 2, eq. (5)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="7.28"/>
+      <Real unit="1/s" min="0" start="7.28"/>
     </ScalarVariable>
     <ScalarVariable name="c1[3]" valueReference="96" description="Damping coefficient c1 of actuator 3, eq. (5)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="7.28"/>
+      <Real unit="1/s" min="0" start="7.28"/>
     </ScalarVariable>
     <ScalarVariable name="c0[1]" valueReference="97" description="Stiffness coefficient c0 = wn^2 of actuator 1, eq. (4)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" start="253"/>
+      <Real unit="1/s2" min="0" start="253"/>
     </ScalarVariable>
     <ScalarVariable name="c0[2]" valueReference="98" description="Stiffness coefficient c0 of actuator 2, eq. (5)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" start="1349"/>
+      <Real unit="1/s2" min="0" start="1349"/>
     </ScalarVariable>
     <ScalarVariable name="c0[3]" valueReference="99" description="Stiffness coefficient c0 of actuator 3, eq. (5)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" start="1349"/>
+      <Real unit="1/s2" min="0" start="1349"/>
     </ScalarVariable>
     <ScalarVariable name="v_max" valueReference="100" description="Piston speed limit |dy/dt| &lt;= v_max" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="0.6"/>
+      <Real unit="m/s" min="0" start="0.6"/>
     </ScalarVariable>
-    <ScalarVariable name="payload" valueReference="101" description="Moving-mass ratio m, 0.5 to 2 (1 = the rig the models (4), (5) were identified on; a driver and a cabin mock-up up to 2): every actuator runs with b0/m, c1/m, c0/m (SPEC §11)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1"/>
+    <ScalarVariable name="payload" valueReference="101" description="Moving-mass ratio m, within min and max (1 = the rig the models (4), (5) were identified on; max = a driver and a cabin mock-up): every actuator runs with b0/m, c1/m, c0/m (docs/specification.md §11)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.5" max="2" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="K_M_roll" valueReference="102" description="Measuring gain of the IMU roll" causality="parameter" variability="tunable" initial="exact">
       <Real start="1"/>
@@ -363,19 +363,19 @@
       <Real start="1"/>
     </ScalarVariable>
     <ScalarVariable name="sigma_roll" valueReference="105" description="Standard deviation of the roll noise" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="0"/>
+      <Real unit="rad" displayUnit="deg" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="sigma_pitch" valueReference="106" description="Standard deviation of the pitch noise" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="0"/>
+      <Real unit="rad" displayUnit="deg" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="sigma_heave" valueReference="107" description="Standard deviation of the heave noise" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="m" start="0"/>
+      <Real unit="m" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="sigma_q" valueReference="108" description="Standard deviation of the stroke-sensor noise" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="m" start="0"/>
+      <Real unit="m" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="sensor_period" valueReference="109" description="Period at which the sensor noise is redrawn and held; the true values are read at every communication point" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.001"/>
+      <Real unit="s" min="0" start="0.001"/>
     </ScalarVariable>
     <ScalarVariable name="noise_seed" valueReference="110" description="Seed of the sensor noise: the same seed, the same run" causality="parameter" variability="fixed" initial="exact">
       <Integer start="1"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PneumaticPlatform" guid="{849a64ea-c8e1-4be5-e7fe-d8c5d4c9fc78}" description="SIMPRO 3-DOF pneumatic motion platform (RPSU-2SPS: roll, pitch, heave): three electro-pneumatic actuators (4)/(5) with valve saturation, speed limit and end stops, the as-built mechanism, and its stroke, IMU and encoder sensors" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PneumaticPlatform" guid="{307c6f00-84c9-5440-9e99-75134aa97d67}" description="SIMPRO 3-DOF pneumatic motion platform (RPSU-2SPS: roll, pitch, heave): three electro-pneumatic actuators (4)/(5) with valve saturation, speed limit and end stops, the as-built mechanism, and its stroke, IMU and encoder sensors" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="PneumaticPlatform" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -75,10 +75,10 @@
       <Real unit="m"/>
     </ScalarVariable>
     <ScalarVariable name="base_radius" valueReference="12" description="Radius of the circle of base joints a_i" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.55"/>
+      <Real unit="m" min="0" start="0.55"/>
     </ScalarVariable>
     <ScalarVariable name="platform_radius" valueReference="13" description="Radius of the circle of platform joints b_i" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.5"/>
+      <Real unit="m" min="0" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="azimuth[1]" valueReference="14" description="Azimuth of leg 1 about z (180 deg: front, on the longitudinal axis)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="3.141592653589793"/>
@@ -90,13 +90,13 @@
       <Real unit="rad" displayUnit="deg" start="-1.0471975511965976"/>
     </ScalarVariable>
     <ScalarVariable name="l_min" valueReference="17" description="Pin-to-pin length of a leg at zero stroke" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.65"/>
+      <Real unit="m" min="0" start="0.65"/>
     </ScalarVariable>
     <ScalarVariable name="stroke" valueReference="18" description="Piston stroke; the end stops are at 0 and stroke" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.5"/>
+      <Real unit="m" min="0" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="home_stroke" valueReference="19" description="Stroke of every leg at the home pose, which defines heave = 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.25"/>
+      <Real unit="m" min="0" start="0.25"/>
     </ScalarVariable>
     <ScalarVariable name="z0" valueReference="20" description="Height of the platform centre at the home pose" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m"/>
@@ -129,49 +129,49 @@
       <Real unit="m" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="initial_stroke[1]" valueReference="30" description="Stroke of actuator 1 at the start, at rest (set it with home_stroke to start elsewhere than 0.25 m)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.25"/>
+      <Real unit="m" min="0" start="0.25"/>
     </ScalarVariable>
     <ScalarVariable name="initial_stroke[2]" valueReference="31" description="Stroke of actuator 2 at the start, at rest (set it with home_stroke to start elsewhere than 0.25 m)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.25"/>
+      <Real unit="m" min="0" start="0.25"/>
     </ScalarVariable>
     <ScalarVariable name="initial_stroke[3]" valueReference="32" description="Stroke of actuator 3 at the start, at rest (set it with home_stroke to start elsewhere than 0.25 m)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.25"/>
+      <Real unit="m" min="0" start="0.25"/>
     </ScalarVariable>
     <ScalarVariable name="b0[1]" valueReference="33" description="Gain b0 of actuator 1, eq. (4)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/(V.s3)" start="246"/>
+      <Real unit="m/(V.s3)" min="0" start="246"/>
     </ScalarVariable>
     <ScalarVariable name="b0[2]" valueReference="34" description="Gain b0 of actuator 2, eq. (5)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/(V.s3)" start="2008"/>
+      <Real unit="m/(V.s3)" min="0" start="2008"/>
     </ScalarVariable>
     <ScalarVariable name="b0[3]" valueReference="35" description="Gain b0 of actuator 3, eq. (5)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/(V.s3)" start="2008"/>
+      <Real unit="m/(V.s3)" min="0" start="2008"/>
     </ScalarVariable>
     <ScalarVariable name="c1[1]" valueReference="36" description="Damping coefficient c1 = 2 xi wn of actuator 1, eq. (4)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="7.73"/>
+      <Real unit="1/s" min="0" start="7.73"/>
     </ScalarVariable>
     <ScalarVariable name="c1[2]" valueReference="37" description="Damping coefficient c1 of actuator 2, eq. (5)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="7.28"/>
+      <Real unit="1/s" min="0" start="7.28"/>
     </ScalarVariable>
     <ScalarVariable name="c1[3]" valueReference="38" description="Damping coefficient c1 of actuator 3, eq. (5)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="7.28"/>
+      <Real unit="1/s" min="0" start="7.28"/>
     </ScalarVariable>
     <ScalarVariable name="c0[1]" valueReference="39" description="Stiffness coefficient c0 = wn^2 of actuator 1, eq. (4)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" start="253"/>
+      <Real unit="1/s2" min="0" start="253"/>
     </ScalarVariable>
     <ScalarVariable name="c0[2]" valueReference="40" description="Stiffness coefficient c0 of actuator 2, eq. (5)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" start="1349"/>
+      <Real unit="1/s2" min="0" start="1349"/>
     </ScalarVariable>
     <ScalarVariable name="c0[3]" valueReference="41" description="Stiffness coefficient c0 of actuator 3, eq. (5)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" start="1349"/>
+      <Real unit="1/s2" min="0" start="1349"/>
     </ScalarVariable>
     <ScalarVariable name="u_max" valueReference="42" description="Valve command saturation |u| &lt;= u_max (MPYE-5: 0-10 V around 5 V)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V" start="5"/>
+      <Real unit="V" min="0" start="5"/>
     </ScalarVariable>
     <ScalarVariable name="v_max" valueReference="43" description="Piston speed limit |dy/dt| &lt;= v_max" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="0.6"/>
+      <Real unit="m/s" min="0" start="0.6"/>
     </ScalarVariable>
-    <ScalarVariable name="payload" valueReference="44" description="Moving-mass ratio m, 0.5 to 2 (1 = the rig the models (4), (5) were identified on; a driver and a cabin mock-up up to 2): every actuator runs with b0/m, c1/m, c0/m (SPEC §11)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1"/>
+    <ScalarVariable name="payload" valueReference="44" description="Moving-mass ratio m, within min and max (1 = the rig the models (4), (5) were identified on; max = a driver and a cabin mock-up): every actuator runs with b0/m, c1/m, c0/m (docs/specification.md §11)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.5" max="2" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="K_M_roll" valueReference="45" description="Measuring gain of the IMU roll" causality="parameter" variability="tunable" initial="exact">
       <Real start="1"/>
@@ -183,19 +183,19 @@
       <Real start="1"/>
     </ScalarVariable>
     <ScalarVariable name="sigma_roll" valueReference="48" description="Standard deviation of the roll noise" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="0"/>
+      <Real unit="rad" displayUnit="deg" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="sigma_pitch" valueReference="49" description="Standard deviation of the pitch noise" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="0"/>
+      <Real unit="rad" displayUnit="deg" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="sigma_heave" valueReference="50" description="Standard deviation of the heave noise" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="m" start="0"/>
+      <Real unit="m" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="sigma_q" valueReference="51" description="Standard deviation of the stroke-sensor noise" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="m" start="0"/>
+      <Real unit="m" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="sensor_period" valueReference="52" description="Period at which the sensor noise is redrawn and held; the true values are read at every communication point" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.001"/>
+      <Real unit="s" min="0" start="0.001"/>
     </ScalarVariable>
     <ScalarVariable name="noise_seed" valueReference="53" description="Seed of the sensor noise: the same seed, the same run" causality="parameter" variability="fixed" initial="exact">
       <Integer start="1"/>

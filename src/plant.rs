@@ -14,7 +14,7 @@ use crate::kinematics::{
     forward_kinematics, forward_kinematics_from, Geometry, GeometryParams, KinematicsError,
     LegEvaluation, Pose,
 };
-use crate::params::{element_name, ParamError};
+use crate::params::{element_name, ParamError, Range};
 use crate::sensors::{Measurement, SensorParams};
 
 /// A pose extrapolated further than this from the last one (rad, m) is not used as the warm
@@ -50,6 +50,13 @@ pub struct PlantParams {
 /// are an extrapolation nobody identified.
 pub const PAYLOAD_RANGE: (f64, f64) = (0.5, 2.0);
 
+/// [`PAYLOAD_RANGE`] as the validation checks it and the FMU declares it (`min`/`max`).
+pub const PAYLOAD: Range = Range::closed(PAYLOAD_RANGE.0, PAYLOAD_RANGE.1);
+
+/// Where a stroke may start, whatever the stroke is: from the lower end stop up; the upper
+/// end stop `stroke` is a rule between two parameters, checked when the plant is built.
+pub const STROKE_POSITION: Range = Range::NON_NEGATIVE;
+
 impl Default for PlantParams {
     fn default() -> Self {
         let geometry = GeometryParams::as_built();
@@ -83,7 +90,7 @@ impl PlantParams {
     /// Refuses a payload outside [`PAYLOAD_RANGE`] (or not finite), naming the parameter.
     pub fn validate_payload(&self) -> Result<(), ParamError> {
         let (lo, hi) = PAYLOAD_RANGE;
-        if self.payload.is_finite() && (lo..=hi).contains(&self.payload) {
+        if PAYLOAD.contains(self.payload) {
             Ok(())
         } else {
             Err(ParamError::new(
@@ -226,11 +233,13 @@ impl Plant {
             Actuator::new(actuator_params(&params, 2), 2)?,
         ];
         for (leg, &s0) in params.initial_strokes.iter().enumerate() {
-            if !(s0.is_finite() && (0.0..=geometry.stroke).contains(&s0)) {
+            let name = element_name("initial_stroke", leg);
+            STROKE_POSITION.check(name.as_str(), s0)?;
+            if s0 > geometry.stroke {
                 return Err(ParamError::new(
-                    element_name("initial_stroke", leg),
+                    name,
                     s0,
-                    format!("must lie in [0, stroke] = [0, {}] m", geometry.stroke),
+                    format!("{} = {} m", GeometryParams::AT_MOST_STROKE, geometry.stroke),
                 )
                 .into());
             }

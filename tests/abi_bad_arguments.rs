@@ -1011,6 +1011,18 @@ fn settable_reals_of(side: Side) -> Vec<(c_uint, &'static str, Causality, Variab
     }
 }
 
+/// Whether `value` lies inside the `[min, max]` variable `vr` of `M` declares (FMI 2.0
+/// bounds are inclusive): outside it the FMI layer refuses fmi2SetReal before the model
+/// sees the value.
+fn within_declared<M: FmuModel>(vr: c_uint, value: f64) -> bool {
+    match M::variables()[vr as usize].kind {
+        VariableKind::Real { min, max, .. } => {
+            min.is_none_or(|m| value >= m) && max.is_none_or(|m| value <= m)
+        }
+        _ => true,
+    }
+}
+
 const NOT_FINITE: [f64; 3] = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
 
 /// Sets `value` on `vr` and checks the refusal names the variable and that the variable kept
@@ -1117,13 +1129,10 @@ fn invalid_tunable_values_are_refused_and_the_previous_ones_kept() {
         h.mid_run(&format!("{side:?} {name} = {value}"), side, |i, _| {
             let mut before = [f64::NAN];
             assert_eq!(i.get_real(&[vr], &mut before), OK);
+            // Refused against the declared min (0) by the FMI layer, or by the model's own
+            // check of tunables ("rejected, the previous ones are kept"): named either way.
             let status = i.set_real(&[vr], &[value]);
-            assert_refused(
-                i,
-                "fmi2SetReal",
-                status,
-                &["rejected, the previous ones are kept", name],
-            );
+            assert_refused(i, "fmi2SetReal", status, &[name]);
             let mut after = [f64::NAN];
             assert_eq!(i.get_real(&[vr], &mut after), OK);
             assert_eq!(after[0].to_bits(), before[0].to_bits());
@@ -1139,12 +1148,7 @@ fn invalid_tunable_values_are_refused_and_the_previous_ones_kept() {
         let mut before = [f64::NAN; 2];
         assert_eq!(i.get_real(&vrs, &mut before), OK);
         let status = i.set_real(&vrs, &[2.0 * before[0] + 1e-4, -1.0]);
-        assert_refused(
-            i,
-            "fmi2SetReal",
-            status,
-            &["rejected, the previous ones are kept", "K_I[2]"],
-        );
+        assert_refused(i, "fmi2SetReal", status, &["K_I[2]"]);
         let mut after = [f64::NAN; 2];
         assert_eq!(i.get_real(&vrs, &mut after), OK);
         assert_eq!(after.map(f64::to_bits), before.map(f64::to_bits));
@@ -1251,6 +1255,12 @@ fn extreme_finite_values<M: FmuModel>(library: &Library) {
                     OK
                 );
                 assert_eq!((library.enter_initialization_mode)(i.component), OK);
+            }
+            if !within_declared::<M>(vr, value) {
+                // Refused against the declared range, naming the variable; nothing changed.
+                let status = i.set_real(&[vr], &[value]);
+                assert_refused(&i, "fmi2SetReal", status, &[&format!("variable {name} ")]);
+                continue;
             }
             assert_eq!(i.set_real(&[vr], &[value]), OK, "{context}");
             assert_readable_reals_finite::<M>(&i, &context);
@@ -2121,9 +2131,10 @@ fn the_motion_cueing_fmu_repeats_the_in_process_washout_bit_for_bit() {
 
 #[test]
 fn invalid_motion_cueing_parameters_are_refused_at_initialization_by_name() {
-    // Each value (finite, so fmi2SetReal accepts it) breaks one rule of the washout's
-    // parameters; fmi2ExitInitializationMode refuses it naming the parameter and enters
-    // Error; fmi2Reset brings back the defaults, which initialize and step.
+    // Each value breaks one rule of the washout's parameters: outside the declared
+    // [min, max] fmi2SetReal refuses it, else fmi2ExitInitializationMode does, naming the
+    // parameter, and enters Error; fmi2Reset brings back the defaults, which initialize and
+    // step.
     type M = CueingFmu;
     let library = Library::motion_cueing();
     let cases: &[(&str, f64, &[&str])] = &[
@@ -2175,6 +2186,12 @@ fn invalid_motion_cueing_parameters_are_refused_at_initialization_by_name() {
                 OK
             );
             assert_eq!((library.enter_initialization_mode)(i.component), OK);
+            if !within_declared::<M>(vr[0], value) {
+                // Outside the declared [min, max]: refused at once, naming the parameter.
+                let status = i.set_real(&vr, &[value]);
+                assert_refused(&i, "fmi2SetReal", status, &[name]);
+                continue;
+            }
             assert_eq!(i.set_real(&vr, &[value]), OK, "{name} = {value}");
             let status = (library.exit_initialization_mode)(i.component);
             assert_refused(&i, "fmi2ExitInitializationMode", status, named);

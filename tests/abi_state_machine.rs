@@ -116,7 +116,8 @@ struct Fmu {
     /// model without Integer variables, whose Integer rows then pass nvr = 0 (as the
     /// Boolean rows do), so the fixed-parameter exception of fmi2SetInteger does not apply.
     integer_parameter: Option<(c_uint, c_int)>,
-    /// A parameter value that fmi2ExitInitializationMode refuses, and its name.
+    /// A parameter value that fmi2ExitInitializationMode refuses, and its name: inside the
+    /// declared [min, max], which fmi2SetReal would refuse at once.
     invalid_parameter: (c_uint, f64, &'static str),
     step_failure: Option<StepFailure>,
     /// Serialized state of another instance of the model, taken in StepComplete.
@@ -154,7 +155,7 @@ fn plant() -> Fmu {
         input: vr::<M>("u[1]"),
         output: vr::<M>("q[1]"),
         integer_parameter: Some((vr::<M>("noise_seed"), 7)),
-        invalid_parameter: (vr::<M>("stroke"), -1.0, "stroke"),
+        invalid_parameter: (vr::<M>("stroke"), 0.0, "stroke"),
         step_failure: Some(StepFailure {
             parameters: with_vr(&geometry),
             inputs: with_vr(&commands),
@@ -202,7 +203,7 @@ fn motion_system() -> Fmu {
         input: vr::<M>("heave_ref"),
         output: vr::<M>("heave_true"),
         integer_parameter: Some((vr::<M>("mode"), 1)),
-        invalid_parameter: (vr::<M>("stroke"), -1.0, "stroke"),
+        invalid_parameter: (vr::<M>("stroke"), 0.0, "stroke"),
         step_failure: Some(StepFailure {
             parameters: with_vr(&geometry),
             inputs: with_vr(&references),
@@ -221,7 +222,7 @@ fn motion_cueing() -> Fmu {
         input: vr::<M>("f_x"),
         output: vr::<M>("pitch_ref"),
         integer_parameter: None,
-        invalid_parameter: (vr::<M>("guard_knee"), 1.0, "guard_knee"),
+        invalid_parameter: (vr::<M>("omega_heave"), 2000.0, "omega_heave"),
         step_failure: None,
         valid_bytes,
         library,

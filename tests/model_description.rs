@@ -650,6 +650,7 @@ toy_model!(
             display_unit: None,
             min: None,
             max: None,
+            min_exclusive: false,
             get: Getter::Fn(|_| f64::NAN),
             set: None,
             slot: None,
@@ -857,12 +858,12 @@ fn documentation_lists_connectors_and_parameters_escaped() {
     assert!(html.contains("feed-forward &amp; integrator &lt;ours&gt;"));
 
     let section = |title: &str| {
-        let start = html.find(&format!("<h2>{title}</h2>")).expect(title);
+        let start = html.find(&format!(">{title}</h2>")).expect(title);
         let end = html[start..].find("</table>").expect("table end") + start;
         html[start..end].to_owned()
     };
     let connectors = section("Connectors");
-    let parameters = section("Parameters");
+    let parameters = section("Parameters and valid ranges");
     let row = |table: &str, name: &str| {
         table
             .lines()
@@ -878,7 +879,16 @@ fn documentation_lists_connectors_and_parameters_escaped() {
             "{}",
             variable.name
         );
-        assert_eq!(in_parameters, variable.causality == Causality::Parameter);
+        // Calculated parameters are listed with the parameters, their value "(calculated)".
+        assert_eq!(
+            in_parameters,
+            matches!(
+                variable.causality,
+                Causality::Parameter | Causality::CalculatedParameter
+            ),
+            "{}",
+            variable.name
+        );
     }
     let roll = row(&connectors, "roll").expect("roll");
     assert!(
@@ -887,7 +897,7 @@ fn documentation_lists_connectors_and_parameters_escaped() {
     );
     let gain = row(&parameters, "gain").expect("gain");
     assert!(
-        gain.contains("<td>0.246</td>") && gain.contains("m/(V.s3)"),
+        gain.contains("<td>0.246 m/(V.s3)</td>") && gain.contains("<td>m/(V.s3)</td>"),
         "{gain}"
     );
     let mode = row(&parameters, "mode").expect("mode");
@@ -897,5 +907,5 @@ fn documentation_lists_connectors_and_parameters_escaped() {
     );
     // Default from new_default: the retuned toy documents its own gain.
     let retuned = documentation_html::<ToyPlantRetuned>();
-    assert!(retuned.contains("<td>0.5</td>"));
+    assert!(retuned.contains("<td>0.5 m/(V.s3)</td>"));
 }

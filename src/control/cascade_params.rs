@@ -11,7 +11,9 @@ use crate::params::{element_name, require_non_negative, require_positive, ParamE
 const RATIO_TOLERANCE: f64 = 1e-9;
 /// Largest accepted `T_outer / T_inner`: far beyond any use, and small enough that the
 /// sample arithmetic stays exact in both `u64` and `f64`.
-const MAX_RATIO: f64 = 1e9;
+const MAX_RATIO: f64 = CascadeParams::MAX_RATIO;
+/// See [`CascadeParams::WHOLE_MULTIPLE`].
+const WHOLE_MULTIPLE: &str = CascadeParams::WHOLE_MULTIPLE;
 
 /// Everything the controller is configured with; the field names follow the FMU's parameters.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -117,6 +119,12 @@ impl CascadeParams {
         validate_k_i(&self.k_i)
     }
 
+    /// Largest accepted `T_outer / T_inner` (the documentation page states it).
+    pub(crate) const MAX_RATIO: f64 = 1e9;
+    /// How a `T_outer` that is no whole multiple of `T_inner` is refused: the text of the
+    /// requirement, which the documentation's rule for `T_outer` matches.
+    pub const WHOLE_MULTIPLE: &str = "must be a whole multiple";
+
     /// Inner samples per outer sample, `T_outer / T_inner`, checked to be a whole number.
     pub fn outer_ratio(&self) -> Result<u64, ParamError> {
         require_positive("T_inner", self.t_inner)?;
@@ -129,7 +137,7 @@ impl CascadeParams {
                 "T_outer",
                 self.t_outer,
                 format!(
-                    "must be a whole multiple (1 to {MAX_RATIO:e}) of T_inner = {} s",
+                    "{WHOLE_MULTIPLE} (1 to {MAX_RATIO:e}) of T_inner = {} s",
                     self.t_inner
                 ),
             ));

@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::kinematics::GeometryParams;
-use crate::params::ParamError;
+use crate::params::{ParamError, Range};
 
 /// Standard gravity, m/s²: the specific force of a vehicle at rest is `+G` up.
 pub const G: f64 = 9.80665;
@@ -98,74 +98,97 @@ impl Default for CueingParams {
 }
 
 impl CueingParams {
+    // The range of each parameter, as `validate` checks it and the FMU declares it (min/max).
+    /// Why a frequency above half the Nyquist frequency of `T_cueing` is refused, as the
+    /// message says it (the documentation's rule for every `omega_*` matches it).
+    pub const BELOW_NYQUIST: &'static str = "at most half the Nyquist frequency of T_cueing";
+    /// Why a `stroke_margin` that leaves no room for the home stroke is refused.
+    pub const HOME_INSIDE_MARGINS: &'static str = "must leave the home stroke";
+    /// `k_f`, `k_z`, `k_omega`.
+    pub const SCALE: Range = Range::closed(0.0, 10.0);
+    /// Every filter frequency, rad/s; `validate` also keeps it at most half the Nyquist
+    /// frequency of `T_cueing` (a rule between two parameters, which no `max` can declare).
+    pub const FREQUENCY: Range = Range::closed(1e-3, RANGE_FREQUENCY);
+    /// Every damping ratio.
+    pub const DAMPING: Range = Range::closed(1e-3, 10.0);
+    /// `tilt_rate_max`, rad/s.
+    pub const TILT_RATE: Range = Range::closed(1e-6, 10.0);
+    /// `tilt_acceleration_max`, rad/s².
+    pub const TILT_ACCELERATION: Range = Range::closed(1e-6, 1e3);
+    /// `tilt_max`, rad.
+    pub const TILT_ANGLE: Range = Range::closed(1e-6, 0.99);
+    /// `T_cueing`, s.
+    pub const PERIOD: Range = Range::closed(RANGE_PERIOD.0, RANGE_PERIOD.1);
+    /// `stroke_margin`, m; `validate` also keeps the home stroke inside the margins.
+    pub const STROKE_MARGIN: Range = Range::closed(0.0, 1.0);
+    /// `v_max`, m/s.
+    pub const SPEED: Range = Range::closed(1e-3, 100.0);
+    /// `rate_fraction`.
+    pub const RATE_FRACTION: Range = Range::closed(1e-3, 1.0);
+    /// `guard_knee`.
+    pub const GUARD_KNEE: Range = Range::closed(0.01, 0.99);
+    /// `head_height`, m.
+    pub const HEAD_HEIGHT: Range = Range::closed(-5.0, 5.0);
+    /// `gravity`, m/s².
+    pub const GRAVITY: Range = Range::closed(9.0, 10.5);
+
     /// The range each parameter must lie in, `(name, value, min, max)`: wide enough for any
     /// washout a user means, narrow enough that no filter, limit or finite difference can
     /// overflow (a damping of 1e300 rounds a Tustin denominator to 0; a period of 1e-12 s
     /// makes a heave acceleration infinite). The FMU declares the same ranges as min/max.
     pub fn ranges(&self) -> [(&'static str, f64, f64, f64); 21] {
         let nyquist_half = 0.5 * std::f64::consts::PI / self.period.max(RANGE_PERIOD.0);
+        let fixed = |name, value, range: Range| {
+            (
+                name,
+                value,
+                range.min.unwrap_or(f64::NEG_INFINITY),
+                range.max.unwrap_or(f64::INFINITY),
+            )
+        };
+        // A frequency's upper bound is the lower of its own and half the Nyquist frequency.
+        let frequency = |name, value| {
+            let (name, value, min, max) = fixed(name, value, Self::FREQUENCY);
+            (name, value, min, max.min(nyquist_half))
+        };
         [
-            ("k_f", self.k_f, 0.0, 10.0),
-            ("k_z", self.k_z, 0.0, 10.0),
-            ("k_omega", self.k_omega, 0.0, 10.0),
-            (
-                "omega_tilt",
-                self.omega_tilt,
-                1e-3,
-                nyquist_half.min(RANGE_FREQUENCY),
-            ),
-            ("zeta_tilt", self.zeta_tilt, 1e-3, 10.0),
-            ("tilt_rate_max", self.tilt_rate_max, 1e-6, 10.0),
-            (
+            fixed("k_f", self.k_f, Self::SCALE),
+            fixed("k_z", self.k_z, Self::SCALE),
+            fixed("k_omega", self.k_omega, Self::SCALE),
+            frequency("omega_tilt", self.omega_tilt),
+            fixed("zeta_tilt", self.zeta_tilt, Self::DAMPING),
+            fixed("tilt_rate_max", self.tilt_rate_max, Self::TILT_RATE),
+            fixed(
                 "tilt_acceleration_max",
                 self.tilt_acceleration_max,
-                1e-6,
-                1e3,
+                Self::TILT_ACCELERATION,
             ),
-            ("tilt_max", self.tilt_max, 1e-6, 0.99),
-            (
-                "omega_roll",
-                self.omega_roll,
-                1e-3,
-                nyquist_half.min(RANGE_FREQUENCY),
-            ),
-            (
-                "omega_pitch",
-                self.omega_pitch,
-                1e-3,
-                nyquist_half.min(RANGE_FREQUENCY),
-            ),
-            ("zeta_rotation", self.zeta_rotation, 1e-3, 10.0),
-            (
-                "omega_heave",
-                self.omega_heave,
-                1e-3,
-                nyquist_half.min(RANGE_FREQUENCY),
-            ),
-            ("zeta_heave", self.zeta_heave, 1e-3, 10.0),
-            (
-                "omega_heave_break",
-                self.omega_heave_break,
-                1e-3,
-                nyquist_half.min(RANGE_FREQUENCY),
-            ),
-            ("T_cueing", self.period, RANGE_PERIOD.0, RANGE_PERIOD.1),
-            ("stroke_margin", self.stroke_margin, 0.0, 1.0),
-            ("v_max", self.v_max, 1e-3, 100.0),
-            ("rate_fraction", self.rate_fraction, 1e-3, 1.0),
-            ("guard_knee", self.guard_knee, 0.01, 0.99),
-            ("head_height", self.head_height, -5.0, 5.0),
-            ("gravity", self.gravity, 9.0, 10.5),
+            fixed("tilt_max", self.tilt_max, Self::TILT_ANGLE),
+            frequency("omega_roll", self.omega_roll),
+            frequency("omega_pitch", self.omega_pitch),
+            fixed("zeta_rotation", self.zeta_rotation, Self::DAMPING),
+            frequency("omega_heave", self.omega_heave),
+            fixed("zeta_heave", self.zeta_heave, Self::DAMPING),
+            frequency("omega_heave_break", self.omega_heave_break),
+            fixed("T_cueing", self.period, Self::PERIOD),
+            fixed("stroke_margin", self.stroke_margin, Self::STROKE_MARGIN),
+            fixed("v_max", self.v_max, Self::SPEED),
+            fixed("rate_fraction", self.rate_fraction, Self::RATE_FRACTION),
+            fixed("guard_knee", self.guard_knee, Self::GUARD_KNEE),
+            fixed("head_height", self.head_height, Self::HEAD_HEIGHT),
+            fixed("gravity", self.gravity, Self::GRAVITY),
         ]
     }
 
     pub fn validate(&self) -> Result<(), ParamError> {
         for (name, value, min, max) in self.ranges() {
             if !(value >= min && value <= max) {
-                let why = if name.starts_with("omega") && max < RANGE_FREQUENCY {
+                // Only a frequency above half the Nyquist frequency breaks that rule; one
+                // below its own min breaks its declared range.
+                let why = if name.starts_with("omega") && max < RANGE_FREQUENCY && value > max {
                     format!(
-                        "must lie in [{min}, {max}] (at most half the Nyquist frequency of \
-                         T_cueing = {} s)",
+                        "must lie in [{min}, {max}] ({} = {} s)",
+                        Self::BELOW_NYQUIST,
                         self.period
                     )
                 } else {
@@ -180,7 +203,10 @@ impl CueingParams {
             return Err(ParamError::new(
                 "stroke_margin",
                 self.stroke_margin,
-                format!("must leave the home stroke {home} m inside [margin, stroke - margin]"),
+                format!(
+                    "{} {home} m inside [margin, stroke - margin]",
+                    Self::HOME_INSIDE_MARGINS
+                ),
             ));
         }
         Ok(())

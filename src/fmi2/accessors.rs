@@ -97,6 +97,7 @@ mod tests {
                 display_unit: None,
                 min,
                 max,
+                min_exclusive: false,
                 get: Getter::Fn(|m| m.0),
                 set: Some(crate::fmi2::Setter::Fn(|m, v| m.0 = v)),
                 slot: None,

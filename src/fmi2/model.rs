@@ -57,6 +57,21 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// How and with what communication step to use the FMU, for its documentation page
     /// (plain text; empty: no such section).
     const USAGE: &'static str = "";
+    /// The sections of the documentation page between the description and the variable
+    /// tables, `(title, body)`: what the FMU computes (its equations, with the parameters'
+    /// names), how to wire it, which communication step to take. The body is an HTML
+    /// fragment, well-formed (each element closed), without scripts or external resources.
+    fn documentation() -> Vec<(&'static str, &'static str)> {
+        Vec::new()
+    }
+
+    /// The rules a parameter must satisfy that involve other parameters, `(name, rule)` in
+    /// plain text: no `min`/`max` can declare them (`home_stroke <= stroke`), so the
+    /// documentation page states them beside the declared range.
+    fn parameter_rules() -> Vec<(&'static str, &'static str)> {
+        Vec::new()
+    }
+
     /// The version of the serialized state layout; bump it whenever the struct changes.
     const STATE_VERSION: u32;
     /// True when no output depends directly on an input: outputs change only in

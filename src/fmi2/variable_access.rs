@@ -121,18 +121,59 @@ fn has_setter<M>(kind: &VariableKind<M>) -> bool {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ValueRefusal {
     NotFinite,
-    BelowMin(f64),
-    AboveMax(f64),
+    /// Below the declared `min`; the whole declared range, for the message.
+    BelowMin(DeclaredRange),
+    /// Above the declared `max`; the whole declared range, for the message.
+    AboveMax(DeclaredRange),
     /// Not an item of the named enumeration type (or the type is not declared).
     NotAnItem(&'static str),
+}
+
+/// A variable's declared `min`/`max`, and whether the model refuses `min` itself: what a
+/// refusal states so that the user sees the whole rule, not only the bound crossed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DeclaredRange {
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    /// `> min` rather than `>= min` (see [`VariableKind::Real`]'s `min_exclusive`).
+    pub min_exclusive: bool,
+}
+
+impl DeclaredRange {
+    /// No bounds: any finite value.
+    pub const UNBOUNDED: DeclaredRange = DeclaredRange {
+        min: None,
+        max: None,
+        min_exclusive: false,
+    };
+}
+
+impl fmt::Display for DeclaredRange {
+    /// `valid: > 0`, `valid: >= 0`, `valid: <= 10`, `valid range [0.5, 2]`, `valid range (0, 2]`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let open = if self.min_exclusive { "(" } else { "[" };
+        let low = if self.min_exclusive { ">" } else { ">=" };
+        match (self.min, self.max) {
+            (Some(min), Some(max)) => write!(f, "valid range {open}{min}, {max}]"),
+            (Some(min), None) => write!(f, "valid: {low} {min}"),
+            (None, Some(max)) => write!(f, "valid: <= {max}"),
+            (None, None) => f.write_str("valid: any finite value"),
+        }
+    }
 }
 
 impl fmt::Display for ValueRefusal {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             ValueRefusal::NotFinite => f.write_str("the value is not a finite number"),
-            ValueRefusal::BelowMin(min) => write!(f, "the value is below min = {min}"),
-            ValueRefusal::AboveMax(max) => write!(f, "the value is above max = {max}"),
+            ValueRefusal::BelowMin(range) => match range.min {
+                Some(min) => write!(f, "the value is below min = {min} ({range})"),
+                None => write!(f, "the value is out of range ({range})"),
+            },
+            ValueRefusal::AboveMax(range) => match range.max {
+                Some(max) => write!(f, "the value is above max = {max} ({range})"),
+                None => write!(f, "the value is out of range ({range})"),
+            },
             ValueRefusal::NotAnItem(type_name) => {
                 write!(f, "the value is not an item of the enumeration {type_name}")
             }
@@ -140,21 +181,27 @@ impl fmt::Display for ValueRefusal {
     }
 }
 
-pub fn check_real(value: f64, min: Option<f64>, max: Option<f64>) -> Result<(), ValueRefusal> {
+pub fn check_real(value: f64, range: DeclaredRange) -> Result<(), ValueRefusal> {
     if !value.is_finite() {
         return Err(ValueRefusal::NotFinite);
     }
-    check_range(value, min, max)
+    check_range(value, range)
 }
 
 pub fn check_integer(value: i32, min: Option<i32>, max: Option<i32>) -> Result<(), ValueRefusal> {
-    check_range(f64::from(value), min.map(f64::from), max.map(f64::from))
+    let range = DeclaredRange {
+        min: min.map(f64::from),
+        max: max.map(f64::from),
+        min_exclusive: false,
+    };
+    check_range(f64::from(value), range)
 }
 
-fn check_range(value: f64, min: Option<f64>, max: Option<f64>) -> Result<(), ValueRefusal> {
-    match (min, max) {
-        (Some(min), _) if value < min => Err(ValueRefusal::BelowMin(min)),
-        (_, Some(max)) if value > max => Err(ValueRefusal::AboveMax(max)),
+/// FMI 2.0 bounds are inclusive: `min` itself passes here even when the model refuses it.
+fn check_range(value: f64, range: DeclaredRange) -> Result<(), ValueRefusal> {
+    match (range.min, range.max) {
+        (Some(min), _) if value < min => Err(ValueRefusal::BelowMin(range)),
+        (_, Some(max)) if value > max => Err(ValueRefusal::AboveMax(range)),
         _ => Ok(()),
     }
 }
@@ -178,7 +225,7 @@ pub fn check_enumeration(
 /// The declared limits a written value must respect.
 #[derive(Clone, Copy, Debug)]
 pub enum Bounds {
-    Real { min: Option<f64>, max: Option<f64> },
+    Real(DeclaredRange),
     Integer { min: Option<i32>, max: Option<i32> },
     Enumeration(&'static str),
     Free,
@@ -262,7 +309,7 @@ impl ScalarType for f64 {
 
     fn limits(bounds: Option<Bounds>) -> RealLimits {
         let (min, max) = match bounds {
-            Some(Bounds::Real { min, max }) => (min, max),
+            Some(Bounds::Real(range)) => (range.min, range.max),
             _ => (None, None),
         };
         // `f64::max`/`min` ignore a NaN bound, as `check_range` does.
@@ -299,7 +346,16 @@ impl ScalarType for f64 {
 
     fn bounds<M>(kind: &VariableKind<M>) -> Option<Bounds> {
         match *kind {
-            VariableKind::Real { min, max, .. } => Some(Bounds::Real { min, max }),
+            VariableKind::Real {
+                min,
+                max,
+                min_exclusive,
+                ..
+            } => Some(Bounds::Real(DeclaredRange {
+                min,
+                max,
+                min_exclusive,
+            })),
             _ => None,
         }
     }
@@ -328,8 +384,8 @@ impl ScalarType for f64 {
 
     fn check(self, bounds: Bounds, _: &[EnumerationType]) -> Result<(), ValueRefusal> {
         match bounds {
-            Bounds::Real { min, max } => check_real(self, min, max),
-            _ => check_real(self, None, None),
+            Bounds::Real(range) => check_real(self, range),
+            _ => check_real(self, DeclaredRange::UNBOUNDED),
         }
     }
 
@@ -572,6 +628,7 @@ mod tests {
                 display_unit: None,
                 min: None,
                 max: None,
+                min_exclusive: false,
                 get: Getter::Fn(|_| 0.0),
                 set: Some(Setter::Fn(|_, _| {})),
                 slot: None,
@@ -652,6 +709,7 @@ mod tests {
             display_unit: None,
             min: None,
             max: None,
+            min_exclusive: false,
             get: Getter::Fn(|_| 0.0),
             set: None,
             slot: None,
@@ -666,26 +724,41 @@ mod tests {
 
     #[test]
     fn values_are_checked_against_the_declaration() {
+        let unbounded = DeclaredRange::UNBOUNDED;
         assert_eq!(
-            check_real(f64::NAN, None, None),
+            check_real(f64::NAN, unbounded),
             Err(ValueRefusal::NotFinite)
         );
         assert_eq!(
-            check_real(f64::INFINITY, None, None),
+            check_real(f64::INFINITY, unbounded),
             Err(ValueRefusal::NotFinite)
         );
+        let positive = DeclaredRange {
+            min: Some(0.0),
+            max: None,
+            min_exclusive: true,
+        };
         assert_eq!(
-            check_real(-0.5, Some(0.0), None),
-            Err(ValueRefusal::BelowMin(0.0))
+            check_real(-0.5, positive),
+            Err(ValueRefusal::BelowMin(positive))
         );
-        assert_eq!(
-            check_real(2.0, Some(0.0), Some(1.0)),
-            Err(ValueRefusal::AboveMax(1.0))
-        );
-        assert_eq!(check_real(1.0, Some(0.0), Some(1.0)), Ok(()));
+        // FMI bounds are inclusive: the model, not the FMI layer, refuses a strict min.
+        assert_eq!(check_real(0.0, positive), Ok(()));
+        let unit = DeclaredRange {
+            min: Some(0.0),
+            max: Some(1.0),
+            min_exclusive: false,
+        };
+        assert_eq!(check_real(2.0, unit), Err(ValueRefusal::AboveMax(unit)));
+        assert_eq!(check_real(1.0, unit), Ok(()));
+        let counts = DeclaredRange {
+            min: Some(0.0),
+            max: Some(3.0),
+            min_exclusive: false,
+        };
         assert_eq!(
             check_integer(-1, Some(0), Some(3)),
-            Err(ValueRefusal::BelowMin(0.0))
+            Err(ValueRefusal::BelowMin(counts))
         );
         assert_eq!(check_integer(3, Some(0), Some(3)), Ok(()));
         let types = [EnumerationType {
@@ -701,6 +774,54 @@ mod tests {
         assert_eq!(
             check_enumeration(1, "Other", &types),
             Err(ValueRefusal::NotAnItem("Other"))
+        );
+    }
+
+    /// A refusal states the whole declared range and whether its min is strict.
+    #[test]
+    fn refusals_state_the_declared_range() {
+        let positive = DeclaredRange {
+            min: Some(0.0),
+            max: None,
+            min_exclusive: true,
+        };
+        assert_eq!(
+            check_real(-1.0, positive).unwrap_err().to_string(),
+            "the value is below min = 0 (valid: > 0)"
+        );
+        let non_negative = DeclaredRange {
+            min_exclusive: false,
+            ..positive
+        };
+        assert_eq!(
+            check_real(-1.0, non_negative).unwrap_err().to_string(),
+            "the value is below min = 0 (valid: >= 0)"
+        );
+        let payload = DeclaredRange {
+            min: Some(0.5),
+            max: Some(2.0),
+            min_exclusive: false,
+        };
+        assert_eq!(
+            check_real(3.0, payload).unwrap_err().to_string(),
+            "the value is above max = 2 (valid range [0.5, 2])"
+        );
+        let open = DeclaredRange {
+            min_exclusive: true,
+            ..payload
+        };
+        assert_eq!(
+            check_real(0.1, open).unwrap_err().to_string(),
+            "the value is below min = 0.5 (valid range (0.5, 2])"
+        );
+        let capped = DeclaredRange {
+            min: None,
+            max: Some(10.0),
+            min_exclusive: false,
+        };
+        assert_eq!(
+            check_real(11.0, capped).unwrap_err().to_string(),
+            "the value is above max = 10 (valid: <= 10)"
         );
     }
 }

@@ -99,6 +99,11 @@ pub enum VariableKind<M> {
         display_unit: Option<&'static str>,
         min: Option<f64>,
         max: Option<f64>,
+        /// Whether the model refuses `min` itself (`> min`, a strict bound such as a length's
+        /// `> 0`). FMI 2.0 bounds are inclusive, so the XML declares `min` alone and fmi2SetReal
+        /// accepts it; the model refuses it at initialization. The documentation page and the
+        /// FMI layer's refusal messages state the strictness from here.
+        min_exclusive: bool,
         get: Getter<M, f64>,
         set: Option<Setter<M, f64>>,
         /// The element of [`crate::fmi2::FmuModel::real_slots`] that holds the value, if the
@@ -147,6 +152,7 @@ impl<M> Clone for VariableKind<M> {
                 display_unit,
                 min,
                 max,
+                min_exclusive,
                 get,
                 set,
                 slot,
@@ -155,6 +161,7 @@ impl<M> Clone for VariableKind<M> {
                 display_unit,
                 min,
                 max,
+                min_exclusive,
                 get,
                 set,
                 slot,

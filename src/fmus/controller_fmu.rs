@@ -2,13 +2,14 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::declare::{bounded_integer_parameter, output, parameter, slot_input, tunable};
+use super::declare::{bounded_integer_parameter, output, parameter, slot_input, tunable, within};
 use crate::control::{
     CascadeController, CascadeParams, ControlMode, ControllerInputs, ControllerMotion,
     ControllerOutputs, JointDesign,
 };
 use crate::fmi2::{DefaultExperiment, FmuModel, StepLog, StepOutcome, Variable};
 use crate::kinematics::Pose;
+use crate::params::Range;
 
 /// The controller's FMU state: parameters as set, the inputs, and the controller once
 /// initialized.
@@ -146,11 +147,24 @@ const SURELY_ALLOWED_SAMPLES: f64 = 0.5 * MAX_SAMPLES_PER_STEP;
 impl FmuModel for ControllerFmu {
     const MODEL_IDENTIFIER: &'static str = "CascadeController";
     const DESCRIPTION: &'static str = "Kinematic task-space cascade controller of the SIMPRO \
-        platform (Izaguirre, Hernandez, Urquijo): decoupled joint controllers (7)/(8) at 1 ms \
-        inside a task-space integral loop (16) at 60 ms, with the nominal inverse kinematics";
+        platform (Izaguirre, Hernandez, Urquijo): decoupled joint controllers (7)/(8) every \
+        T_inner inside a task-space integral loop (16) every T_outer, with the nominal inverse \
+        kinematics";
     const STATE_VERSION: u32 = 3;
     const NO_DIRECT_FEEDTHROUGH: bool = true;
-    const USAGE: &'static str = "Connect plant outputs to the controller inputs of the same name and controller u[i] to plant u[i]. The joint loops then close through the master, which holds the measurements for a whole communication step: step this loop at 1 ms (measured stable and meeting every SPEC §6 minimum result up to 3 ms; 5 ms oscillates, 10 ms hits the end stops; the controller logs a warning once when its step exceeds T_inner). For a longer step, as vehicle-dynamics co-simulations use, take MotionSystem.fmu instead: plant and controller in one FMU, exact at any communication step. Use this FMU apart only to put your own plant in the loop.";
+
+    fn documentation() -> Vec<super::pages::Section> {
+        use super::pages;
+        vec![
+            (pages::MODEL, pages::controller_model()),
+            (pages::WIRING, pages::two_fmu_wiring()),
+            (pages::STEP, pages::two_fmu_step()),
+        ]
+    }
+
+    fn parameter_rules() -> Vec<(&'static str, &'static str)> {
+        super::pages::texts(&<Self as super::pages::ParameterRules>::rules())
+    }
 
     fn new_default() -> Self {
         let params = CascadeParams::default();
@@ -250,7 +264,7 @@ fn warn_long_step(h: f64, t_inner: f64, log: &mut dyn StepLog) {
     log.warning(format_args!(
         "communication step {h} s is longer than T_inner = {t_inner} s: the joint loops close \
          through the master and see the measurements held for a whole step. The two-FMU loop \
-         was measured stable and accurate (every SPEC §6 minimum result met) up to \
+         was measured stable and accurate (every minimum result of docs/specification.md §6 met) up to \
          {LARGEST_STABLE_STEP} s; beyond it the joints lose accuracy, from 5 ms the platform \
          oscillates and from 10 ms it hits its end stops. Use MotionSystem.fmu (plant and \
          controller in one FMU, exact at any communication step) for longer steps"
@@ -314,25 +328,25 @@ static CONTROLLER_VARIABLES: &[Variable<M>] = &[
         // The FMI layer refuses values outside [min, max] before the setter.
         |m: &M| m.params.mode.to_fmi(),
         |m: &mut M, v| m.params.mode = ControlMode::from_fmi(v).unwrap_or(m.params.mode)),
-    tunable("K_I[1]", "Task integral gain of roll, eq. (14)", "1/s",
-        |m: &M| m.params.k_i[0], |m: &mut M, v| m.params.k_i[0] = v),
-    tunable("K_I[2]", "Task integral gain of pitch, eq. (14)", "1/s",
-        |m: &M| m.params.k_i[1], |m: &mut M, v| m.params.k_i[1] = v),
-    tunable("K_I[3]", "Task integral gain of heave, eq. (14)", "1/s",
-        |m: &M| m.params.k_i[2], |m: &mut M, v| m.params.k_i[2] = v),
-    parameter("T_inner", "Sample period of the joint controllers", "s",
-        |m: &M| m.params.t_inner, |m: &mut M, v| m.params.t_inner = v),
-    parameter("T_outer", "Sample period of the task loop; a whole multiple of T_inner", "s",
-        |m: &M| m.params.t_outer, |m: &mut M, v| m.params.t_outer = v),
-    parameter("u_max", "Valve command limit |u| <= u_max; the joint integrators stop winding up there", "V",
-        |m: &M| m.params.u_max, |m: &mut M, v| m.params.u_max = v),
+    within(Range::NON_NEGATIVE, tunable("K_I[1]", "Task integral gain of roll, eq. (14)", "1/s",
+        |m: &M| m.params.k_i[0], |m: &mut M, v| m.params.k_i[0] = v)),
+    within(Range::NON_NEGATIVE, tunable("K_I[2]", "Task integral gain of pitch, eq. (14)", "1/s",
+        |m: &M| m.params.k_i[1], |m: &mut M, v| m.params.k_i[1] = v)),
+    within(Range::NON_NEGATIVE, tunable("K_I[3]", "Task integral gain of heave, eq. (14)", "1/s",
+        |m: &M| m.params.k_i[2], |m: &mut M, v| m.params.k_i[2] = v)),
+    within(Range::POSITIVE, parameter("T_inner", "Sample period of the joint controllers", "s",
+        |m: &M| m.params.t_inner, |m: &mut M, v| m.params.t_inner = v)),
+    within(Range::POSITIVE, parameter("T_outer", "Sample period of the task loop; a whole multiple of T_inner", "s",
+        |m: &M| m.params.t_outer, |m: &mut M, v| m.params.t_outer = v)),
+    within(Range::POSITIVE, parameter("u_max", "Valve command limit |u| <= u_max; the joint integrators stop winding up there", "V",
+        |m: &M| m.params.u_max, |m: &mut M, v| m.params.u_max = v)),
     // Joint controllers (7)/(8): C(s) = jc_gain (s^2 + jc_num_b1 s + jc_num_b0)(s + jc_zero) / (s (s^2 + jc_den_a1 s + jc_den_a0)).
-    parameter("jc_gain[1]", "Gain of joint controller 1, eq. (7)", "V/m",
-        |m: &M| m.params.joint[0].gain, |m: &mut M, v| m.params.joint[0].gain = v),
-    parameter("jc_gain[2]", "Gain of joint controller 2, eq. (8)", "V/m",
-        |m: &M| m.params.joint[1].gain, |m: &mut M, v| m.params.joint[1].gain = v),
-    parameter("jc_gain[3]", "Gain of joint controller 3, eq. (8)", "V/m",
-        |m: &M| m.params.joint[2].gain, |m: &mut M, v| m.params.joint[2].gain = v),
+    within(Range::POSITIVE, parameter("jc_gain[1]", "Gain of joint controller 1, eq. (7)", "V/m",
+        |m: &M| m.params.joint[0].gain, |m: &mut M, v| m.params.joint[0].gain = v)),
+    within(Range::POSITIVE, parameter("jc_gain[2]", "Gain of joint controller 2, eq. (8)", "V/m",
+        |m: &M| m.params.joint[1].gain, |m: &mut M, v| m.params.joint[1].gain = v)),
+    within(Range::POSITIVE, parameter("jc_gain[3]", "Gain of joint controller 3, eq. (8)", "V/m",
+        |m: &M| m.params.joint[2].gain, |m: &mut M, v| m.params.joint[2].gain = v)),
     parameter("jc_num_b1[1]", "Numerator s coefficient of joint controller 1", "1/s",
         |m: &M| m.params.joint[0].num_b1, |m: &mut M, v| m.params.joint[0].num_b1 = v),
     parameter("jc_num_b1[2]", "Numerator s coefficient of joint controller 2", "1/s",
@@ -351,18 +365,18 @@ static CONTROLLER_VARIABLES: &[Variable<M>] = &[
         |m: &M| m.params.joint[1].zero, |m: &mut M, v| m.params.joint[1].zero = v),
     parameter("jc_zero[3]", "Real zero of joint controller 3", "1/s",
         |m: &M| m.params.joint[2].zero, |m: &mut M, v| m.params.joint[2].zero = v),
-    parameter("jc_den_a1[1]", "Denominator s coefficient of joint controller 1", "1/s",
-        |m: &M| m.params.joint[0].den_a1, |m: &mut M, v| m.params.joint[0].den_a1 = v),
-    parameter("jc_den_a1[2]", "Denominator s coefficient of joint controller 2", "1/s",
-        |m: &M| m.params.joint[1].den_a1, |m: &mut M, v| m.params.joint[1].den_a1 = v),
-    parameter("jc_den_a1[3]", "Denominator s coefficient of joint controller 3", "1/s",
-        |m: &M| m.params.joint[2].den_a1, |m: &mut M, v| m.params.joint[2].den_a1 = v),
-    parameter("jc_den_a0[1]", "Denominator constant of joint controller 1", "1/s2",
-        |m: &M| m.params.joint[0].den_a0, |m: &mut M, v| m.params.joint[0].den_a0 = v),
-    parameter("jc_den_a0[2]", "Denominator constant of joint controller 2", "1/s2",
-        |m: &M| m.params.joint[1].den_a0, |m: &mut M, v| m.params.joint[1].den_a0 = v),
-    parameter("jc_den_a0[3]", "Denominator constant of joint controller 3", "1/s2",
-        |m: &M| m.params.joint[2].den_a0, |m: &mut M, v| m.params.joint[2].den_a0 = v),
+    within(Range::POSITIVE, parameter("jc_den_a1[1]", "Denominator s coefficient of joint controller 1", "1/s",
+        |m: &M| m.params.joint[0].den_a1, |m: &mut M, v| m.params.joint[0].den_a1 = v)),
+    within(Range::POSITIVE, parameter("jc_den_a1[2]", "Denominator s coefficient of joint controller 2", "1/s",
+        |m: &M| m.params.joint[1].den_a1, |m: &mut M, v| m.params.joint[1].den_a1 = v)),
+    within(Range::POSITIVE, parameter("jc_den_a1[3]", "Denominator s coefficient of joint controller 3", "1/s",
+        |m: &M| m.params.joint[2].den_a1, |m: &mut M, v| m.params.joint[2].den_a1 = v)),
+    within(Range::POSITIVE, parameter("jc_den_a0[1]", "Denominator constant of joint controller 1", "1/s2",
+        |m: &M| m.params.joint[0].den_a0, |m: &mut M, v| m.params.joint[0].den_a0 = v)),
+    within(Range::POSITIVE, parameter("jc_den_a0[2]", "Denominator constant of joint controller 2", "1/s2",
+        |m: &M| m.params.joint[1].den_a0, |m: &mut M, v| m.params.joint[1].den_a0 = v)),
+    within(Range::POSITIVE, parameter("jc_den_a0[3]", "Denominator constant of joint controller 3", "1/s2",
+        |m: &M| m.params.joint[2].den_a0, |m: &mut M, v| m.params.joint[2].den_a0 = v)),
     // Which joint controllers run (ours: the robust design beside the paper's).
     bounded_integer_parameter("design",
         "Joint-controller design: 1 paper (eq. 7, 8: cancels the identified actuator poles; loses its margins at payload 1.5, unstable at 2), 2 robust (ours: rjc_* controllers with phase margin >= 45 deg and gain margin >= 6 dB at every payload 0.5-2, a speed- and acceleration-limited set-point and its speed fed forward)",
@@ -371,12 +385,12 @@ static CONTROLLER_VARIABLES: &[Variable<M>] = &[
         |m: &M| m.params.design.to_fmi(),
         |m: &mut M, v| m.params.design = JointDesign::from_fmi(v).unwrap_or(m.params.design)),
     // Robust joint controllers, same form as (7)/(8): C(s) = rjc_gain (s^2 + rjc_num_b1 s + rjc_num_b0)(s + rjc_zero) / (s (s^2 + rjc_den_a1 s + rjc_den_a0)).
-    parameter("rjc_gain[1]", "Gain of robust joint controller 1", "V/m",
-        |m: &M| m.params.robust_joint[0].gain, |m: &mut M, v| m.params.robust_joint[0].gain = v),
-    parameter("rjc_gain[2]", "Gain of robust joint controller 2", "V/m",
-        |m: &M| m.params.robust_joint[1].gain, |m: &mut M, v| m.params.robust_joint[1].gain = v),
-    parameter("rjc_gain[3]", "Gain of robust joint controller 3", "V/m",
-        |m: &M| m.params.robust_joint[2].gain, |m: &mut M, v| m.params.robust_joint[2].gain = v),
+    within(Range::POSITIVE, parameter("rjc_gain[1]", "Gain of robust joint controller 1", "V/m",
+        |m: &M| m.params.robust_joint[0].gain, |m: &mut M, v| m.params.robust_joint[0].gain = v)),
+    within(Range::POSITIVE, parameter("rjc_gain[2]", "Gain of robust joint controller 2", "V/m",
+        |m: &M| m.params.robust_joint[1].gain, |m: &mut M, v| m.params.robust_joint[1].gain = v)),
+    within(Range::POSITIVE, parameter("rjc_gain[3]", "Gain of robust joint controller 3", "V/m",
+        |m: &M| m.params.robust_joint[2].gain, |m: &mut M, v| m.params.robust_joint[2].gain = v)),
     parameter("rjc_num_b1[1]", "Numerator s coefficient of robust joint controller 1", "1/s",
         |m: &M| m.params.robust_joint[0].num_b1, |m: &mut M, v| m.params.robust_joint[0].num_b1 = v),
     parameter("rjc_num_b1[2]", "Numerator s coefficient of robust joint controller 2", "1/s",
@@ -395,46 +409,46 @@ static CONTROLLER_VARIABLES: &[Variable<M>] = &[
         |m: &M| m.params.robust_joint[1].zero, |m: &mut M, v| m.params.robust_joint[1].zero = v),
     parameter("rjc_zero[3]", "Real zero of robust joint controller 3", "1/s",
         |m: &M| m.params.robust_joint[2].zero, |m: &mut M, v| m.params.robust_joint[2].zero = v),
-    parameter("rjc_den_a1[1]", "Denominator s coefficient of robust joint controller 1", "1/s",
-        |m: &M| m.params.robust_joint[0].den_a1, |m: &mut M, v| m.params.robust_joint[0].den_a1 = v),
-    parameter("rjc_den_a1[2]", "Denominator s coefficient of robust joint controller 2", "1/s",
-        |m: &M| m.params.robust_joint[1].den_a1, |m: &mut M, v| m.params.robust_joint[1].den_a1 = v),
-    parameter("rjc_den_a1[3]", "Denominator s coefficient of robust joint controller 3", "1/s",
-        |m: &M| m.params.robust_joint[2].den_a1, |m: &mut M, v| m.params.robust_joint[2].den_a1 = v),
-    parameter("rjc_den_a0[1]", "Denominator constant of robust joint controller 1", "1/s2",
-        |m: &M| m.params.robust_joint[0].den_a0, |m: &mut M, v| m.params.robust_joint[0].den_a0 = v),
-    parameter("rjc_den_a0[2]", "Denominator constant of robust joint controller 2", "1/s2",
-        |m: &M| m.params.robust_joint[1].den_a0, |m: &mut M, v| m.params.robust_joint[1].den_a0 = v),
-    parameter("rjc_den_a0[3]", "Denominator constant of robust joint controller 3", "1/s2",
-        |m: &M| m.params.robust_joint[2].den_a0, |m: &mut M, v| m.params.robust_joint[2].den_a0 = v),
-    parameter("ff_velocity_gain[1]", "Set-point speed fed forward to valve 1 (cascade_ff, and the robust design in every mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off", "V.s/m",
-        |m: &M| m.params.ff_velocity_gain[0], |m: &mut M, v| m.params.ff_velocity_gain[0] = v),
-    parameter("ff_velocity_gain[2]", "Set-point speed fed forward to valve 2 (cascade_ff, and the robust design in every mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off", "V.s/m",
-        |m: &M| m.params.ff_velocity_gain[1], |m: &mut M, v| m.params.ff_velocity_gain[1] = v),
-    parameter("ff_velocity_gain[3]", "Set-point speed fed forward to valve 3 (cascade_ff, and the robust design in every mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off", "V.s/m",
-        |m: &M| m.params.ff_velocity_gain[2], |m: &mut M, v| m.params.ff_velocity_gain[2] = v),
-    parameter("set_point_speed_limit", "Fastest set-point speed: the robust design's set-point moves no faster, cascade_ff feeds no faster speed forward (the piston's v_max is 0.6 m/s)", "m/s",
-        |m: &M| m.params.set_point_speed_limit, |m: &mut M, v| m.params.set_point_speed_limit = v),
-    parameter("set_point_acceleration_limit", "Largest acceleration of the robust design's shaped set-point", "m/s2",
-        |m: &M| m.params.set_point_acceleration_limit, |m: &mut M, v| m.params.set_point_acceleration_limit = v),
+    within(Range::POSITIVE, parameter("rjc_den_a1[1]", "Denominator s coefficient of robust joint controller 1", "1/s",
+        |m: &M| m.params.robust_joint[0].den_a1, |m: &mut M, v| m.params.robust_joint[0].den_a1 = v)),
+    within(Range::POSITIVE, parameter("rjc_den_a1[2]", "Denominator s coefficient of robust joint controller 2", "1/s",
+        |m: &M| m.params.robust_joint[1].den_a1, |m: &mut M, v| m.params.robust_joint[1].den_a1 = v)),
+    within(Range::POSITIVE, parameter("rjc_den_a1[3]", "Denominator s coefficient of robust joint controller 3", "1/s",
+        |m: &M| m.params.robust_joint[2].den_a1, |m: &mut M, v| m.params.robust_joint[2].den_a1 = v)),
+    within(Range::POSITIVE, parameter("rjc_den_a0[1]", "Denominator constant of robust joint controller 1", "1/s2",
+        |m: &M| m.params.robust_joint[0].den_a0, |m: &mut M, v| m.params.robust_joint[0].den_a0 = v)),
+    within(Range::POSITIVE, parameter("rjc_den_a0[2]", "Denominator constant of robust joint controller 2", "1/s2",
+        |m: &M| m.params.robust_joint[1].den_a0, |m: &mut M, v| m.params.robust_joint[1].den_a0 = v)),
+    within(Range::POSITIVE, parameter("rjc_den_a0[3]", "Denominator constant of robust joint controller 3", "1/s2",
+        |m: &M| m.params.robust_joint[2].den_a0, |m: &mut M, v| m.params.robust_joint[2].den_a0 = v)),
+    within(Range::NON_NEGATIVE, parameter("ff_velocity_gain[1]", "Set-point speed fed forward to valve 1 (cascade_ff, and the robust design in every mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off", "V.s/m",
+        |m: &M| m.params.ff_velocity_gain[0], |m: &mut M, v| m.params.ff_velocity_gain[0] = v)),
+    within(Range::NON_NEGATIVE, parameter("ff_velocity_gain[2]", "Set-point speed fed forward to valve 2 (cascade_ff, and the robust design in every mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off", "V.s/m",
+        |m: &M| m.params.ff_velocity_gain[1], |m: &mut M, v| m.params.ff_velocity_gain[1] = v)),
+    within(Range::NON_NEGATIVE, parameter("ff_velocity_gain[3]", "Set-point speed fed forward to valve 3 (cascade_ff, and the robust design in every mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off", "V.s/m",
+        |m: &M| m.params.ff_velocity_gain[2], |m: &mut M, v| m.params.ff_velocity_gain[2] = v)),
+    within(Range::POSITIVE, parameter("set_point_speed_limit", "Fastest set-point speed: the robust design's set-point moves no faster, cascade_ff feeds no faster speed forward (the piston's v_max is 0.6 m/s)", "m/s",
+        |m: &M| m.params.set_point_speed_limit, |m: &mut M, v| m.params.set_point_speed_limit = v)),
+    within(Range::POSITIVE, parameter("set_point_acceleration_limit", "Largest acceleration of the robust design's shaped set-point", "m/s2",
+        |m: &M| m.params.set_point_acceleration_limit, |m: &mut M, v| m.params.set_point_acceleration_limit = v)),
     // Nominal geometry for the inverse kinematics (the controller knows no as-built deviation).
-    parameter("base_radius", "Nominal radius of the circle of base joints", "m",
-        |m: &M| m.params.geometry.base_radius, |m: &mut M, v| m.params.geometry.base_radius = v),
-    parameter("platform_radius", "Nominal radius of the circle of platform joints", "m",
+    within(Range::POSITIVE, parameter("base_radius", "Nominal radius of the circle of base joints", "m",
+        |m: &M| m.params.geometry.base_radius, |m: &mut M, v| m.params.geometry.base_radius = v)),
+    within(Range::POSITIVE, parameter("platform_radius", "Nominal radius of the circle of platform joints", "m",
         |m: &M| m.params.geometry.platform_radius,
-        |m: &mut M, v| m.params.geometry.platform_radius = v),
+        |m: &mut M, v| m.params.geometry.platform_radius = v)),
     parameter("azimuth[1]", "Azimuth of leg 1 about z", "rad",
         |m: &M| m.params.geometry.azimuth[0], |m: &mut M, v| m.params.geometry.azimuth[0] = v),
     parameter("azimuth[2]", "Azimuth of leg 2 about z", "rad",
         |m: &M| m.params.geometry.azimuth[1], |m: &mut M, v| m.params.geometry.azimuth[1] = v),
     parameter("azimuth[3]", "Azimuth of leg 3 about z", "rad",
         |m: &M| m.params.geometry.azimuth[2], |m: &mut M, v| m.params.geometry.azimuth[2] = v),
-    parameter("l_min", "Nominal pin-to-pin length at zero stroke", "m",
-        |m: &M| m.params.geometry.l_min, |m: &mut M, v| m.params.geometry.l_min = v),
-    parameter("stroke", "Piston stroke; set-points are clamped to [0, stroke]", "m",
-        |m: &M| m.params.geometry.stroke, |m: &mut M, v| m.params.geometry.stroke = v),
-    parameter("home_stroke", "Stroke of every leg at the home pose (heave = 0)", "m",
-        |m: &M| m.params.geometry.home_stroke, |m: &mut M, v| m.params.geometry.home_stroke = v),
+    within(Range::POSITIVE, parameter("l_min", "Nominal pin-to-pin length at zero stroke", "m",
+        |m: &M| m.params.geometry.l_min, |m: &mut M, v| m.params.geometry.l_min = v)),
+    within(Range::POSITIVE, parameter("stroke", "Piston stroke; set-points are clamped to [0, stroke]", "m",
+        |m: &M| m.params.geometry.stroke, |m: &mut M, v| m.params.geometry.stroke = v)),
+    within(Range::NON_NEGATIVE, parameter("home_stroke", "Stroke of every leg at the home pose (heave = 0)", "m",
+        |m: &M| m.params.geometry.home_stroke, |m: &mut M, v| m.params.geometry.home_stroke = v)),
 ];
 
 #[cfg(test)]

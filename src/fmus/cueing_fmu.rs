@@ -3,9 +3,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::declare::{output, parameter, slot_input};
+use super::declare::{output, parameter, slot_input, within};
 use crate::cueing::{CueingOutputs, CueingParams, MotionCueing, VehicleCues, G};
 use crate::fmi2::{DefaultExperiment, FmuModel, StepLog, StepOutcome, Variable};
+use crate::params::Range;
 
 /// The FMU state: parameters as set, the six inputs (the FMI layer's slots, in the order of
 /// [`VehicleCues`]' fields), and the washout once initialized.
@@ -18,7 +19,7 @@ pub struct CueingFmu {
 
 /// The most washout samples one communication step may run (a mistyped 1e9 s step is
 /// refused at once instead of computing for hours).
-const MAX_SAMPLES_PER_STEP: f64 = 1e7;
+pub(super) const MAX_SAMPLES_PER_STEP: f64 = 1e7;
 
 impl CueingFmu {
     /// The parameters as set.
@@ -61,17 +62,22 @@ impl FmuModel for CueingFmu {
     const MODEL_IDENTIFIER: &'static str = "MotionCueing";
     const DESCRIPTION: &'static str = "Classical washout motion cueing (Reid & Nahon) for the \
         SIMPRO roll-pitch-heave platform: from the vehicle's specific force and angular \
-        velocity at the driver's head to platform references inside the workspace (SPEC §9)";
-    const USAGE: &'static str = "Connect the vehicle model's specific force (f_x, f_y, f_z, \
-        m/s2, +9.81 up at rest) and angular velocity (omega_x, omega_y, omega_z, rad/s) at the \
-        driver's head, ISO 8855 vehicle axes (x forward, y left, z up), and feed roll_ref, \
-        pitch_ref and heave_ref to MotionSystem.fmu (platform axes: x backwards). The washout \
-        runs on its own T_cueing clock whatever the communication step; the inputs are held \
-        over a step. The references always stay inside the platform's workspace: strokes \
-        within [stroke_margin, stroke - stroke_margin] of the nominal geometry, stroke rates \
-        within rate_fraction * v_max.";
+        velocity at the driver's head to platform references inside the workspace (docs/specification.md §9)";
     const STATE_VERSION: u32 = 1;
     const NO_DIRECT_FEEDTHROUGH: bool = true;
+
+    fn documentation() -> Vec<super::pages::Section> {
+        use super::pages;
+        vec![
+            (pages::MODEL, pages::cueing_model()),
+            (pages::WIRING, pages::cueing_wiring()),
+            (pages::STEP, pages::cueing_step()),
+        ]
+    }
+
+    fn parameter_rules() -> Vec<(&'static str, &'static str)> {
+        super::pages::texts(&<Self as super::pages::ParameterRules>::rules())
+    }
 
     fn new_default() -> Self {
         Self {
@@ -173,38 +179,38 @@ static CUEING_VARIABLES: &[Variable<M>] = &[
     output("omega_sim_y", "Angular velocity the references give, about y (left)", "rad/s", |m: &M| m.simulator().angular_velocity[1]),
     output("omega_sim_z", "Angular velocity the references give, about z (up)", "rad/s", |m: &M| m.simulator().angular_velocity[2]),
     // Scaling.
-    parameter("k_f", "Scale of the longitudinal and lateral specific force", "", |m: &M| m.params.k_f, |m: &mut M, v| m.params.k_f = v),
-    parameter("k_z", "Scale of the vertical specific force (heave channel)", "", |m: &M| m.params.k_z, |m: &mut M, v| m.params.k_z = v),
-    parameter("k_omega", "Scale of the roll and pitch rates", "", |m: &M| m.params.k_omega, |m: &mut M, v| m.params.k_omega = v),
+    within(CueingParams::SCALE, parameter("k_f", "Scale of the longitudinal and lateral specific force", "", |m: &M| m.params.k_f, |m: &mut M, v| m.params.k_f = v)),
+    within(CueingParams::SCALE, parameter("k_z", "Scale of the vertical specific force (heave channel)", "", |m: &M| m.params.k_z, |m: &mut M, v| m.params.k_z = v)),
+    within(CueingParams::SCALE, parameter("k_omega", "Scale of the roll and pitch rates", "", |m: &M| m.params.k_omega, |m: &mut M, v| m.params.k_omega = v)),
     // Tilt coordination.
-    parameter("omega_tilt", "Natural frequency of the tilt-coordination low-pass w^2/(s^2 + 2 zeta w s + w^2)", "1/s", |m: &M| m.params.omega_tilt, |m: &mut M, v| m.params.omega_tilt = v),
-    parameter("zeta_tilt", "Damping of the tilt-coordination low-pass", "", |m: &M| m.params.zeta_tilt, |m: &mut M, v| m.params.zeta_tilt = v),
-    parameter("tilt_rate_max", "Tilt rate limit (below the perception threshold of rotation)", "rad/s", |m: &M| m.params.tilt_rate_max, |m: &mut M, v| m.params.tilt_rate_max = v),
-    parameter("tilt_acceleration_max", "Tilt acceleration limit, so that the rate limit does not jerk", "rad/s2", |m: &M| m.params.tilt_acceleration_max, |m: &mut M, v| m.params.tilt_acceleration_max = v),
-    parameter("tilt_max", "Tilt angle limit", "rad", |m: &M| m.params.tilt_max, |m: &mut M, v| m.params.tilt_max = v),
+    within(CueingParams::FREQUENCY, parameter("omega_tilt", "Natural frequency of the tilt-coordination low-pass w^2/(s^2 + 2 zeta w s + w^2)", "1/s", |m: &M| m.params.omega_tilt, |m: &mut M, v| m.params.omega_tilt = v)),
+    within(CueingParams::DAMPING, parameter("zeta_tilt", "Damping of the tilt-coordination low-pass", "", |m: &M| m.params.zeta_tilt, |m: &mut M, v| m.params.zeta_tilt = v)),
+    within(CueingParams::TILT_RATE, parameter("tilt_rate_max", "Tilt rate limit (below the perception threshold of rotation)", "rad/s", |m: &M| m.params.tilt_rate_max, |m: &mut M, v| m.params.tilt_rate_max = v)),
+    within(CueingParams::TILT_ACCELERATION, parameter("tilt_acceleration_max", "Tilt acceleration limit, so that the rate limit does not jerk", "rad/s2", |m: &M| m.params.tilt_acceleration_max, |m: &mut M, v| m.params.tilt_acceleration_max = v)),
+    within(CueingParams::TILT_ANGLE, parameter("tilt_max", "Tilt angle limit", "rad", |m: &M| m.params.tilt_max, |m: &mut M, v| m.params.tilt_max = v)),
     // Rotation.
-    parameter("omega_roll", "Natural frequency of the roll-rate high-pass s^2/(s^2 + 2 zeta w s + w^2)", "1/s", |m: &M| m.params.omega_roll, |m: &mut M, v| m.params.omega_roll = v),
-    parameter("omega_pitch", "Natural frequency of the pitch-rate high-pass", "1/s", |m: &M| m.params.omega_pitch, |m: &mut M, v| m.params.omega_pitch = v),
-    parameter("zeta_rotation", "Damping of the rotation high-passes", "", |m: &M| m.params.zeta_rotation, |m: &mut M, v| m.params.zeta_rotation = v),
+    within(CueingParams::FREQUENCY, parameter("omega_roll", "Natural frequency of the roll-rate high-pass s^2/(s^2 + 2 zeta w s + w^2)", "1/s", |m: &M| m.params.omega_roll, |m: &mut M, v| m.params.omega_roll = v)),
+    within(CueingParams::FREQUENCY, parameter("omega_pitch", "Natural frequency of the pitch-rate high-pass", "1/s", |m: &M| m.params.omega_pitch, |m: &mut M, v| m.params.omega_pitch = v)),
+    within(CueingParams::DAMPING, parameter("zeta_rotation", "Damping of the rotation high-passes", "", |m: &M| m.params.zeta_rotation, |m: &mut M, v| m.params.zeta_rotation = v)),
     // Heave.
-    parameter("omega_heave", "Natural frequency of the heave high-pass s^2/(s^2 + 2 zeta w s + w^2) * s/(s + w_b)", "1/s", |m: &M| m.params.omega_heave, |m: &mut M, v| m.params.omega_heave = v),
-    parameter("zeta_heave", "Damping of the heave high-pass", "", |m: &M| m.params.zeta_heave, |m: &mut M, v| m.params.zeta_heave = v),
-    parameter("omega_heave_break", "Break frequency w_b of the heave high-pass's first-order part (returns the heave home)", "1/s", |m: &M| m.params.omega_heave_break, |m: &mut M, v| m.params.omega_heave_break = v),
-    parameter("T_cueing", "Sample period of the washout's own clock (Tustin with pre-warping)", "s", |m: &M| m.params.period, |m: &mut M, v| m.params.period = v),
+    within(CueingParams::FREQUENCY, parameter("omega_heave", "Natural frequency of the heave high-pass s^2/(s^2 + 2 zeta w s + w^2) * s/(s + w_b)", "1/s", |m: &M| m.params.omega_heave, |m: &mut M, v| m.params.omega_heave = v)),
+    within(CueingParams::DAMPING, parameter("zeta_heave", "Damping of the heave high-pass", "", |m: &M| m.params.zeta_heave, |m: &mut M, v| m.params.zeta_heave = v)),
+    within(CueingParams::FREQUENCY, parameter("omega_heave_break", "Break frequency w_b of the heave high-pass's first-order part (returns the heave home)", "1/s", |m: &M| m.params.omega_heave_break, |m: &mut M, v| m.params.omega_heave_break = v)),
+    within(CueingParams::PERIOD, parameter("T_cueing", "Sample period of the washout's own clock (Tustin with pre-warping)", "s", |m: &M| m.params.period, |m: &mut M, v| m.params.period = v)),
     // Workspace guard.
-    parameter("stroke_margin", "The references keep every nominal stroke within [stroke_margin, stroke - stroke_margin]", "m", |m: &M| m.params.stroke_margin, |m: &mut M, v| m.params.stroke_margin = v),
-    parameter("v_max", "Piston speed limit of the platform", "m/s", |m: &M| m.params.v_max, |m: &mut M, v| m.params.v_max = v),
-    parameter("rate_fraction", "The references keep every stroke rate within rate_fraction * v_max", "", |m: &M| m.params.rate_fraction, |m: &mut M, v| m.params.rate_fraction = v),
-    parameter("guard_knee", "Fraction of the way to the workspace boundary that passes unchanged; beyond it the reference is scaled back smoothly", "", |m: &M| m.params.guard_knee, |m: &mut M, v| m.params.guard_knee = v),
-    parameter("gravity", "Gravity in the vehicle model's specific force: a vehicle at rest reads f_z = gravity (set it to the vehicle model's value)", "m/s2", |m: &M| m.params.gravity, |m: &mut M, v| m.params.gravity = v),
-    parameter("head_height", "Height of the driver's head above the platform centre, where the simulator cues are computed", "m", |m: &M| m.params.head_height, |m: &mut M, v| m.params.head_height = v),
+    within(CueingParams::STROKE_MARGIN, parameter("stroke_margin", "The references keep every nominal stroke within [stroke_margin, stroke - stroke_margin]", "m", |m: &M| m.params.stroke_margin, |m: &mut M, v| m.params.stroke_margin = v)),
+    within(CueingParams::SPEED, parameter("v_max", "Piston speed limit of the platform", "m/s", |m: &M| m.params.v_max, |m: &mut M, v| m.params.v_max = v)),
+    within(CueingParams::RATE_FRACTION, parameter("rate_fraction", "The references keep every stroke rate within rate_fraction * v_max", "", |m: &M| m.params.rate_fraction, |m: &mut M, v| m.params.rate_fraction = v)),
+    within(CueingParams::GUARD_KNEE, parameter("guard_knee", "Fraction of the way to the workspace boundary that passes unchanged; beyond it the reference is scaled back smoothly", "", |m: &M| m.params.guard_knee, |m: &mut M, v| m.params.guard_knee = v)),
+    within(CueingParams::GRAVITY, parameter("gravity", "Gravity in the vehicle model's specific force: a vehicle at rest reads f_z = gravity (set it to the vehicle model's value)", "m/s2", |m: &M| m.params.gravity, |m: &mut M, v| m.params.gravity = v)),
+    within(CueingParams::HEAD_HEIGHT, parameter("head_height", "Height of the driver's head above the platform centre, where the simulator cues are computed", "m", |m: &M| m.params.head_height, |m: &mut M, v| m.params.head_height = v)),
     // Nominal geometry (as the controller's).
-    parameter("base_radius", "Nominal radius of the circle of base joints", "m", |m: &M| m.params.geometry.base_radius, |m: &mut M, v| m.params.geometry.base_radius = v),
-    parameter("platform_radius", "Nominal radius of the circle of platform joints", "m", |m: &M| m.params.geometry.platform_radius, |m: &mut M, v| m.params.geometry.platform_radius = v),
+    within(Range::POSITIVE, parameter("base_radius", "Nominal radius of the circle of base joints", "m", |m: &M| m.params.geometry.base_radius, |m: &mut M, v| m.params.geometry.base_radius = v)),
+    within(Range::POSITIVE, parameter("platform_radius", "Nominal radius of the circle of platform joints", "m", |m: &M| m.params.geometry.platform_radius, |m: &mut M, v| m.params.geometry.platform_radius = v)),
     parameter("azimuth[1]", "Azimuth of leg 1 about z", "rad", |m: &M| m.params.geometry.azimuth[0], |m: &mut M, v| m.params.geometry.azimuth[0] = v),
     parameter("azimuth[2]", "Azimuth of leg 2 about z", "rad", |m: &M| m.params.geometry.azimuth[1], |m: &mut M, v| m.params.geometry.azimuth[1] = v),
     parameter("azimuth[3]", "Azimuth of leg 3 about z", "rad", |m: &M| m.params.geometry.azimuth[2], |m: &mut M, v| m.params.geometry.azimuth[2] = v),
-    parameter("l_min", "Nominal pin-to-pin length at zero stroke", "m", |m: &M| m.params.geometry.l_min, |m: &mut M, v| m.params.geometry.l_min = v),
-    parameter("stroke", "Piston stroke", "m", |m: &M| m.params.geometry.stroke, |m: &mut M, v| m.params.geometry.stroke = v),
-    parameter("home_stroke", "Stroke of every leg at the home pose (heave = 0)", "m", |m: &M| m.params.geometry.home_stroke, |m: &mut M, v| m.params.geometry.home_stroke = v),
+    within(Range::POSITIVE, parameter("l_min", "Nominal pin-to-pin length at zero stroke", "m", |m: &M| m.params.geometry.l_min, |m: &mut M, v| m.params.geometry.l_min = v)),
+    within(Range::POSITIVE, parameter("stroke", "Piston stroke", "m", |m: &M| m.params.geometry.stroke, |m: &mut M, v| m.params.geometry.stroke = v)),
+    within(Range::NON_NEGATIVE, parameter("home_stroke", "Stroke of every leg at the home pose (heave = 0)", "m", |m: &M| m.params.geometry.home_stroke, |m: &mut M, v| m.params.geometry.home_stroke = v)),
 ];

@@ -4,6 +4,7 @@
 use crate::fmi2::{
     Causality, FmuModel, Getter, Initial, Setter, Variability, Variable, VariableKind,
 };
+use crate::params::Range;
 
 /// A Real with a getter and an optional setter; `unit` "" means dimensionless (no unit).
 /// Angles and angular rates (`rad`, `rad/s`, `rad/s2`) are displayed in degrees.
@@ -35,6 +36,7 @@ const fn real<M>(
             display_unit,
             min: None,
             max: None,
+            min_exclusive: false,
             get: Getter::Fn(get),
             set: match set {
                 Some(set) => Some(Setter::Fn(set)),
@@ -210,6 +212,27 @@ pub const fn bounded_integer_parameter<M>(
     if let VariableKind::Integer { min, max, .. } = &mut variable.kind {
         *min = Some(range.0);
         *max = Some(range.1);
+    }
+    variable
+}
+
+/// `variable` (a Real) declared with the bounds of `range` as `min`/`max`: the range the
+/// model's validation checks (the same constant), so the FMI layer refuses values outside
+/// it before the setter runs and importers show it. A strict lower bound (`> 0`) is
+/// declared as its inclusive limit (`min="0"`): FMI 2.0 has no exclusive bounds; the
+/// declaration keeps the strictness (`min_exclusive`) for the documentation page and the
+/// FMI layer's messages.
+pub const fn within<M>(range: Range, mut variable: Variable<M>) -> Variable<M> {
+    if let VariableKind::Real {
+        min,
+        max,
+        min_exclusive,
+        ..
+    } = &mut variable.kind
+    {
+        *min = range.min;
+        *max = range.max;
+        *min_exclusive = range.min_exclusive;
     }
     variable
 }

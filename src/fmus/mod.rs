@@ -5,10 +5,12 @@ mod controller_fmu;
 mod cueing_fmu;
 mod declare;
 mod motion_system_fmu;
+mod pages;
 mod plant_fmu;
 mod workspace_log;
 
 pub use controller_fmu::{ControllerFmu, LARGEST_STABLE_STEP};
 pub use cueing_fmu::CueingFmu;
 pub use motion_system_fmu::MotionSystemFmu;
+pub use pages::{ParameterRules, Rule};
 pub use plant_fmu::PlantFmu;

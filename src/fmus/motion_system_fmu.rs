@@ -165,16 +165,29 @@ impl FmuModel for MotionSystemFmu {
     const MODEL_IDENTIFIER: &'static str = "MotionSystem";
     const DESCRIPTION: &'static str = "SIMPRO 3-DOF pneumatic motion platform with its \
         kinematic task-space cascade controller, closed inside one FMU: the joint loops run at \
-        T_inner whatever the master's communication step (SPEC §8)";
+        T_inner whatever the master's communication step (docs/specification.md §8)";
     const STATE_VERSION: u32 = 2;
     const NO_DIRECT_FEEDTHROUGH: bool = true;
-    const USAGE: &'static str = "Set roll_ref, pitch_ref and heave_ref at every communication \
-        point (they are held over the step) and step at any size: inside, the controller samples \
-        the plant every T_inner (1 ms) and the plant steps with the new command, so the outputs \
-        at every multiple of T_inner equal the two-FMU loop at 1 ms bit for bit when the steps \
-        are whole multiples of T_inner, and to rounding otherwise. Set mode (1 joint, 2 cascade, \
-        3 cascade_ff) and the other parameters before fmi2ExitInitializationMode; the nominal \
-        geometry and u_max are one parameter for both parts.";
+
+    /// Its own model, wiring and step, then the equations of its two parts.
+    fn documentation() -> Vec<super::pages::Section> {
+        use super::pages;
+        vec![
+            (pages::MODEL, pages::motion_system_model()),
+            ("The plant (PneumaticPlatform)", pages::plant_model()),
+            (
+                "The controller (CascadeController)",
+                pages::controller_model(),
+            ),
+            (pages::WIRING, pages::motion_system_wiring()),
+            (pages::STEP, pages::motion_system_step()),
+        ]
+    }
+
+    /// Both parts' rules, each parameter once (the nominal geometry is shared).
+    fn parameter_rules() -> Vec<(&'static str, &'static str)> {
+        super::pages::texts(&<Self as super::pages::ParameterRules>::rules())
+    }
 
     fn new_default() -> Self {
         Self {

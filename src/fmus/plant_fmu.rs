@@ -3,10 +3,12 @@
 use serde::{Deserialize, Serialize};
 
 use super::declare::{
-    calculated_parameter, integer_parameter, output, parameter, slot_input, tunable,
+    calculated_parameter, integer_parameter, output, parameter, slot_input, tunable, within,
 };
+use super::pages;
 use crate::fmi2::{DefaultExperiment, FmuModel, StepLog, StepOutcome, Variable};
-use crate::plant::{Plant, PlantMotion, PlantOutputs, PlantParams};
+use crate::params::Range;
+use crate::plant::{Plant, PlantMotion, PlantOutputs, PlantParams, PAYLOAD, STROKE_POSITION};
 
 /// The plant's FMU state: parameters as set, the held valve commands, and the plant once
 /// initialized.
@@ -75,7 +77,18 @@ impl FmuModel for PlantFmu {
         limit and end stops, the as-built mechanism, and its stroke, IMU and encoder sensors";
     const STATE_VERSION: u32 = 3;
     const NO_DIRECT_FEEDTHROUGH: bool = true;
-    const USAGE: &'static str = "Connect plant outputs to the controller inputs of the same name and controller u[i] to plant u[i]. The joint loops then close through the master, which holds the measurements for a whole communication step: step this loop at 1 ms (measured stable and meeting every SPEC §6 minimum result up to 3 ms; 5 ms oscillates, 10 ms hits the end stops; the controller logs a warning once when its step exceeds T_inner). For a longer step, as vehicle-dynamics co-simulations use, take MotionSystem.fmu instead: plant and controller in one FMU, exact at any communication step. Use this FMU apart only to put your own controller in the loop.";
+
+    fn documentation() -> Vec<pages::Section> {
+        vec![
+            (pages::MODEL, pages::plant_model()),
+            (pages::WIRING, pages::two_fmu_wiring()),
+            (pages::STEP, pages::two_fmu_step()),
+        ]
+    }
+
+    fn parameter_rules() -> Vec<(&'static str, &'static str)> {
+        super::pages::texts(&<Self as super::pages::ParameterRules>::rules())
+    }
 
     fn new_default() -> Self {
         Self {
@@ -168,23 +181,23 @@ static PLANT_VARIABLES: &[Variable<M>] = &[
     output("heave_true", "True heave of the platform centre from home", "m",
         |m: &M| m.output(|o| o.true_pose.heave)),
     // Geometry (as built).
-    parameter("base_radius", "Radius of the circle of base joints a_i", "m",
-        |m: &M| m.params.geometry.base_radius, |m: &mut M, v| m.params.geometry.base_radius = v),
-    parameter("platform_radius", "Radius of the circle of platform joints b_i", "m",
+    within(Range::POSITIVE, parameter("base_radius", "Radius of the circle of base joints a_i", "m",
+        |m: &M| m.params.geometry.base_radius, |m: &mut M, v| m.params.geometry.base_radius = v)),
+    within(Range::POSITIVE, parameter("platform_radius", "Radius of the circle of platform joints b_i", "m",
         |m: &M| m.params.geometry.platform_radius,
-        |m: &mut M, v| m.params.geometry.platform_radius = v),
+        |m: &mut M, v| m.params.geometry.platform_radius = v)),
     parameter("azimuth[1]", "Azimuth of leg 1 about z (180 deg: front, on the longitudinal axis)",
         "rad", |m: &M| m.params.geometry.azimuth[0], |m: &mut M, v| m.params.geometry.azimuth[0] = v),
     parameter("azimuth[2]", "Azimuth of leg 2 about z", "rad",
         |m: &M| m.params.geometry.azimuth[1], |m: &mut M, v| m.params.geometry.azimuth[1] = v),
     parameter("azimuth[3]", "Azimuth of leg 3 about z", "rad",
         |m: &M| m.params.geometry.azimuth[2], |m: &mut M, v| m.params.geometry.azimuth[2] = v),
-    parameter("l_min", "Pin-to-pin length of a leg at zero stroke", "m",
-        |m: &M| m.params.geometry.l_min, |m: &mut M, v| m.params.geometry.l_min = v),
-    parameter("stroke", "Piston stroke; the end stops are at 0 and stroke", "m",
-        |m: &M| m.params.geometry.stroke, |m: &mut M, v| m.params.geometry.stroke = v),
-    parameter("home_stroke", "Stroke of every leg at the home pose, which defines heave = 0", "m",
-        |m: &M| m.params.geometry.home_stroke, |m: &mut M, v| m.params.geometry.home_stroke = v),
+    within(Range::POSITIVE, parameter("l_min", "Pin-to-pin length of a leg at zero stroke", "m",
+        |m: &M| m.params.geometry.l_min, |m: &mut M, v| m.params.geometry.l_min = v)),
+    within(Range::POSITIVE, parameter("stroke", "Piston stroke; the end stops are at 0 and stroke", "m",
+        |m: &M| m.params.geometry.stroke, |m: &mut M, v| m.params.geometry.stroke = v)),
+    within(Range::NON_NEGATIVE, parameter("home_stroke", "Stroke of every leg at the home pose, which defines heave = 0", "m",
+        |m: &M| m.params.geometry.home_stroke, |m: &mut M, v| m.params.geometry.home_stroke = v)),
     calculated_parameter("z0", "Height of the platform centre at the home pose", "m", |m: &M| m.z0()),
     parameter("leg_length_offset[1]",
         "As-built leg-length offset of leg 1: true length = l_min + stroke + offset", "m",
@@ -214,43 +227,43 @@ static PLANT_VARIABLES: &[Variable<M>] = &[
     parameter("platform_joint_offset_y[3]", "As-built displacement of platform joint b_3 along y'",
         "m", |m: &M| m.params.geometry.platform_joint_offset[2][1],
         |m: &mut M, v| m.params.geometry.platform_joint_offset[2][1] = v),
-    parameter("initial_stroke[1]", "Stroke of actuator 1 at the start, at rest (set it with home_stroke to start elsewhere than 0.25 m)", "m",
-        |m: &M| m.params.initial_strokes[0], |m: &mut M, v| m.params.initial_strokes[0] = v),
-    parameter("initial_stroke[2]", "Stroke of actuator 2 at the start, at rest (set it with home_stroke to start elsewhere than 0.25 m)", "m",
-        |m: &M| m.params.initial_strokes[1], |m: &mut M, v| m.params.initial_strokes[1] = v),
-    parameter("initial_stroke[3]", "Stroke of actuator 3 at the start, at rest (set it with home_stroke to start elsewhere than 0.25 m)", "m",
-        |m: &M| m.params.initial_strokes[2], |m: &mut M, v| m.params.initial_strokes[2] = v),
+    within(STROKE_POSITION, parameter("initial_stroke[1]", "Stroke of actuator 1 at the start, at rest (set it with home_stroke to start elsewhere than 0.25 m)", "m",
+        |m: &M| m.params.initial_strokes[0], |m: &mut M, v| m.params.initial_strokes[0] = v)),
+    within(STROKE_POSITION, parameter("initial_stroke[2]", "Stroke of actuator 2 at the start, at rest (set it with home_stroke to start elsewhere than 0.25 m)", "m",
+        |m: &M| m.params.initial_strokes[1], |m: &mut M, v| m.params.initial_strokes[1] = v)),
+    within(STROKE_POSITION, parameter("initial_stroke[3]", "Stroke of actuator 3 at the start, at rest (set it with home_stroke to start elsewhere than 0.25 m)", "m",
+        |m: &M| m.params.initial_strokes[2], |m: &mut M, v| m.params.initial_strokes[2] = v)),
     // Actuators: Y/U = b0 / (s (s^2 + c1 s + c0)).
-    parameter("b0[1]", "Gain b0 of actuator 1, eq. (4)", "m/(V.s3)",
-        |m: &M| m.params.actuators[0].b0, |m: &mut M, v| m.params.actuators[0].b0 = v),
-    parameter("b0[2]", "Gain b0 of actuator 2, eq. (5)", "m/(V.s3)",
-        |m: &M| m.params.actuators[1].b0, |m: &mut M, v| m.params.actuators[1].b0 = v),
-    parameter("b0[3]", "Gain b0 of actuator 3, eq. (5)", "m/(V.s3)",
-        |m: &M| m.params.actuators[2].b0, |m: &mut M, v| m.params.actuators[2].b0 = v),
-    parameter("c1[1]", "Damping coefficient c1 = 2 xi wn of actuator 1, eq. (4)", "1/s",
-        |m: &M| m.params.actuators[0].c1, |m: &mut M, v| m.params.actuators[0].c1 = v),
-    parameter("c1[2]", "Damping coefficient c1 of actuator 2, eq. (5)", "1/s",
-        |m: &M| m.params.actuators[1].c1, |m: &mut M, v| m.params.actuators[1].c1 = v),
-    parameter("c1[3]", "Damping coefficient c1 of actuator 3, eq. (5)", "1/s",
-        |m: &M| m.params.actuators[2].c1, |m: &mut M, v| m.params.actuators[2].c1 = v),
-    parameter("c0[1]", "Stiffness coefficient c0 = wn^2 of actuator 1, eq. (4)", "1/s2",
-        |m: &M| m.params.actuators[0].c0, |m: &mut M, v| m.params.actuators[0].c0 = v),
-    parameter("c0[2]", "Stiffness coefficient c0 of actuator 2, eq. (5)", "1/s2",
-        |m: &M| m.params.actuators[1].c0, |m: &mut M, v| m.params.actuators[1].c0 = v),
-    parameter("c0[3]", "Stiffness coefficient c0 of actuator 3, eq. (5)", "1/s2",
-        |m: &M| m.params.actuators[2].c0, |m: &mut M, v| m.params.actuators[2].c0 = v),
-    parameter("u_max", "Valve command saturation |u| <= u_max (MPYE-5: 0-10 V around 5 V)", "V",
+    within(Range::POSITIVE, parameter("b0[1]", "Gain b0 of actuator 1, eq. (4)", "m/(V.s3)",
+        |m: &M| m.params.actuators[0].b0, |m: &mut M, v| m.params.actuators[0].b0 = v)),
+    within(Range::POSITIVE, parameter("b0[2]", "Gain b0 of actuator 2, eq. (5)", "m/(V.s3)",
+        |m: &M| m.params.actuators[1].b0, |m: &mut M, v| m.params.actuators[1].b0 = v)),
+    within(Range::POSITIVE, parameter("b0[3]", "Gain b0 of actuator 3, eq. (5)", "m/(V.s3)",
+        |m: &M| m.params.actuators[2].b0, |m: &mut M, v| m.params.actuators[2].b0 = v)),
+    within(Range::POSITIVE, parameter("c1[1]", "Damping coefficient c1 = 2 xi wn of actuator 1, eq. (4)", "1/s",
+        |m: &M| m.params.actuators[0].c1, |m: &mut M, v| m.params.actuators[0].c1 = v)),
+    within(Range::POSITIVE, parameter("c1[2]", "Damping coefficient c1 of actuator 2, eq. (5)", "1/s",
+        |m: &M| m.params.actuators[1].c1, |m: &mut M, v| m.params.actuators[1].c1 = v)),
+    within(Range::POSITIVE, parameter("c1[3]", "Damping coefficient c1 of actuator 3, eq. (5)", "1/s",
+        |m: &M| m.params.actuators[2].c1, |m: &mut M, v| m.params.actuators[2].c1 = v)),
+    within(Range::POSITIVE, parameter("c0[1]", "Stiffness coefficient c0 = wn^2 of actuator 1, eq. (4)", "1/s2",
+        |m: &M| m.params.actuators[0].c0, |m: &mut M, v| m.params.actuators[0].c0 = v)),
+    within(Range::POSITIVE, parameter("c0[2]", "Stiffness coefficient c0 of actuator 2, eq. (5)", "1/s2",
+        |m: &M| m.params.actuators[1].c0, |m: &mut M, v| m.params.actuators[1].c0 = v)),
+    within(Range::POSITIVE, parameter("c0[3]", "Stiffness coefficient c0 of actuator 3, eq. (5)", "1/s2",
+        |m: &M| m.params.actuators[2].c0, |m: &mut M, v| m.params.actuators[2].c0 = v)),
+    within(Range::POSITIVE, parameter("u_max", "Valve command saturation |u| <= u_max (MPYE-5: 0-10 V around 5 V)", "V",
         |m: &M| m.params.actuators[0].u_max,
-        |m: &mut M, v| m.params.actuators.iter_mut().for_each(|a| a.u_max = v)),
-    parameter("v_max", "Piston speed limit |dy/dt| <= v_max", "m/s",
+        |m: &mut M, v| m.params.actuators.iter_mut().for_each(|a| a.u_max = v))),
+    within(Range::POSITIVE, parameter("v_max", "Piston speed limit |dy/dt| <= v_max", "m/s",
         |m: &M| m.params.actuators[0].v_max,
-        |m: &mut M, v| m.params.actuators.iter_mut().for_each(|a| a.v_max = v)),
+        |m: &mut M, v| m.params.actuators.iter_mut().for_each(|a| a.v_max = v))),
     // Payload (SPEC §11): every actuator runs with b0/payload, c1/payload, c0/payload.
-    // Checked at fmi2ExitInitializationMode (0.5 to 2; the error names it), like every other
-    // parameter, rather than declared with min/max.
-    parameter("payload",
-        "Moving-mass ratio m, 0.5 to 2 (1 = the rig the models (4), (5) were identified on; a driver and a cabin mock-up up to 2): every actuator runs with b0/m, c1/m, c0/m (SPEC §11)",
-        "", |m: &M| m.params.payload, |m: &mut M, v| m.params.payload = v),
+    // Declared with min/max (PAYLOAD, the range the plant validates), so fmi2SetReal
+    // refuses a value outside it; the plant checks it again when built.
+    within(PAYLOAD, parameter("payload",
+        "Moving-mass ratio m, within min and max (1 = the rig the models (4), (5) were identified on; max = a driver and a cabin mock-up): every actuator runs with b0/m, c1/m, c0/m (docs/specification.md §11)",
+        "", |m: &M| m.params.payload, |m: &mut M, v| m.params.payload = v)),
     // Sensors.
     tunable("K_M_roll", "Measuring gain of the IMU roll", "",
         |m: &M| m.params.sensors.k_m[0], |m: &mut M, v| m.params.sensors.k_m[0] = v),
@@ -258,16 +271,16 @@ static PLANT_VARIABLES: &[Variable<M>] = &[
         |m: &M| m.params.sensors.k_m[1], |m: &mut M, v| m.params.sensors.k_m[1] = v),
     tunable("K_M_heave", "Measuring gain of the heave encoder", "",
         |m: &M| m.params.sensors.k_m[2], |m: &mut M, v| m.params.sensors.k_m[2] = v),
-    tunable("sigma_roll", "Standard deviation of the roll noise", "rad",
-        |m: &M| m.params.sensors.sigma_pose[0], |m: &mut M, v| m.params.sensors.sigma_pose[0] = v),
-    tunable("sigma_pitch", "Standard deviation of the pitch noise", "rad",
-        |m: &M| m.params.sensors.sigma_pose[1], |m: &mut M, v| m.params.sensors.sigma_pose[1] = v),
-    tunable("sigma_heave", "Standard deviation of the heave noise", "m",
-        |m: &M| m.params.sensors.sigma_pose[2], |m: &mut M, v| m.params.sensors.sigma_pose[2] = v),
-    tunable("sigma_q", "Standard deviation of the stroke-sensor noise", "m",
-        |m: &M| m.params.sensors.sigma_q, |m: &mut M, v| m.params.sensors.sigma_q = v),
-    parameter("sensor_period", "Period at which the sensor noise is redrawn and held; the true values are read at every communication point", "s",
-        |m: &M| m.params.sensors.sample_period, |m: &mut M, v| m.params.sensors.sample_period = v),
+    within(Range::NON_NEGATIVE, tunable("sigma_roll", "Standard deviation of the roll noise", "rad",
+        |m: &M| m.params.sensors.sigma_pose[0], |m: &mut M, v| m.params.sensors.sigma_pose[0] = v)),
+    within(Range::NON_NEGATIVE, tunable("sigma_pitch", "Standard deviation of the pitch noise", "rad",
+        |m: &M| m.params.sensors.sigma_pose[1], |m: &mut M, v| m.params.sensors.sigma_pose[1] = v)),
+    within(Range::NON_NEGATIVE, tunable("sigma_heave", "Standard deviation of the heave noise", "m",
+        |m: &M| m.params.sensors.sigma_pose[2], |m: &mut M, v| m.params.sensors.sigma_pose[2] = v)),
+    within(Range::NON_NEGATIVE, tunable("sigma_q", "Standard deviation of the stroke-sensor noise", "m",
+        |m: &M| m.params.sensors.sigma_q, |m: &mut M, v| m.params.sensors.sigma_q = v)),
+    within(Range::POSITIVE, parameter("sensor_period", "Period at which the sensor noise is redrawn and held; the true values are read at every communication point", "s",
+        |m: &M| m.params.sensors.sample_period, |m: &mut M, v| m.params.sensors.sample_period = v)),
     integer_parameter("noise_seed", "Seed of the sensor noise: the same seed, the same run",
         |m: &M| m.params.sensors.seed as i32, |m: &mut M, v| m.params.sensors.seed = v as u32),
 ];

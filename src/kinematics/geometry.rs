@@ -2,7 +2,7 @@ use nalgebra::Matrix3;
 use serde::{Deserialize, Serialize};
 
 use super::Pose;
-use crate::params::{element_name, require_finite, require_positive, ParamError};
+use crate::params::{element_name, require_finite, require_positive, ParamError, Range};
 
 /// Geometry as a user states it (SPEC §3 and the as-built deviations of SPEC §4).
 ///
@@ -28,6 +28,22 @@ pub struct GeometryParams {
 }
 
 impl GeometryParams {
+    // The requirements of the rules between parameters, which the documentation's rules
+    // match (`crate::fmus` pages): a refusal is that rule's when its message contains one.
+    /// `home_stroke` (and the plant's `initial_stroke[i]`) above `stroke`.
+    pub const AT_MOST_STROKE: &'static str = "must be at most stroke";
+    /// A home pose the legs cannot reach.
+    pub const HOME_POSE_REACH: &'static str =
+        "l_min + home_stroke must exceed |base_radius - platform_radius|";
+    /// A `leg_length_offset[i]` as long as a leg.
+    pub const SMALLER_THAN_L_MIN: &'static str =
+        "must be finite and smaller in magnitude than l_min";
+    /// A `platform_joint_offset_*[i]` as long as the platform's radius.
+    pub const SMALLER_THAN_PLATFORM_RADIUS: &'static str =
+        "must be finite and smaller in magnitude than platform_radius";
+    /// The declared range of `home_stroke`, which `validate` checks before the rules.
+    pub const HOME_STROKE: Range = Range::NON_NEGATIVE;
+
     /// The nominal geometry of SPEC §3: the one the controller knows.
     pub fn nominal() -> Self {
         Self {
@@ -63,14 +79,12 @@ impl GeometryParams {
         for (i, &a) in self.azimuth.iter().enumerate() {
             require_finite(element_name("azimuth", i), a)?;
         }
-        if !(self.home_stroke.is_finite()
-            && self.home_stroke >= 0.0
-            && self.home_stroke <= self.stroke)
-        {
+        Self::HOME_STROKE.check("home_stroke", self.home_stroke)?;
+        if self.home_stroke > self.stroke {
             return Err(ParamError::new(
                 "home_stroke",
                 self.home_stroke,
-                format!("must lie in [0, stroke] = [0, {}] m", self.stroke),
+                format!("{} = {} m", Self::AT_MOST_STROKE, self.stroke),
             ));
         }
         let reach = self.l_min + self.home_stroke;
@@ -80,8 +94,8 @@ impl GeometryParams {
                 "home_stroke",
                 self.home_stroke,
                 format!(
-                    "l_min + home_stroke must exceed |base_radius - platform_radius| = {span} m, \
-                     or the home pose does not exist"
+                    "{} = {span} m, or the home pose does not exist",
+                    Self::HOME_POSE_REACH
                 ),
             ));
         }
@@ -91,7 +105,7 @@ impl GeometryParams {
                 return Err(ParamError::new(
                     element_name("leg_length_offset", i),
                     d,
-                    "must be finite and smaller in magnitude than l_min",
+                    Self::SMALLER_THAN_L_MIN,
                 ));
             }
             for (axis, &o) in ["x", "y"].iter().zip(self.platform_joint_offset[i].iter()) {
@@ -99,7 +113,7 @@ impl GeometryParams {
                     return Err(ParamError::new(
                         format!("platform_joint_offset_{axis}[{}]", i + 1),
                         o,
-                        "must be finite and smaller in magnitude than platform_radius",
+                        Self::SMALLER_THAN_PLATFORM_RADIUS,
                     ));
                 }
             }

@@ -77,6 +77,7 @@ const fn bounded_real<M>(
             display_unit: None,
             min,
             max,
+            min_exclusive: false,
             get: Getter::Fn(get),
             set: match set {
                 Some(set) => Some(Setter::Fn(set)),
