@@ -6,25 +6,41 @@ import json
 import subprocess
 from pathlib import Path
 
+from .errors import PlatformError
 from .master import Trajectory
 
 
-class CliError(RuntimeError):
-    pass
+class CliError(PlatformError):
+    """``platform`` exited with an error, or printed no JSON object that parses."""
+
+
+class CliNotFoundError(CliError, FileNotFoundError):
+    """The ``platform`` executable is not where it was said to be (build it with
+    ``cargo build --release -p pneumatic-platform --bin platform``)."""
 
 
 def run_cli(cli: str | Path, run: str, mode: str, csv_path: str | Path, timeout: float = 600.0) -> tuple[Trajectory, dict]:
-    """``platform simulate --run RUN --mode MODE --csv FILE --json``: its trajectory and metrics."""
+    """``platform simulate --run RUN --mode MODE --csv FILE --json``: its trajectory and metrics.
+
+    The metrics are the CLI's JSON object without its ``"units"`` (the same for every run:
+    rad for roll and pitch, m for heave and the joints, s for times), so the dict has the
+    layout of :func:`platform_cosim.metrics.compute_metrics`' result."""
     cli = Path(cli)
     if not cli.is_file():
-        raise FileNotFoundError(f"Rust CLI not found: {cli}")
+        raise CliNotFoundError(
+            f"Rust CLI not found: {cli} (build it: cargo build --release -p pneumatic-platform --bin platform)"
+        )
     csv_path = Path(csv_path)
     csv_path.parent.mkdir(parents=True, exist_ok=True)
     cmd = [str(cli), "simulate", "--run", run, "--mode", mode, "--csv", str(csv_path), "--json"]
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    try:
+        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    except (OSError, subprocess.TimeoutExpired) as e:
+        raise CliError(f"{' '.join(cmd)} could not run: {e}") from None
     if proc.returncode != 0:
         raise CliError(f"{' '.join(cmd)} exited with {proc.returncode}\nstdout:\n{proc.stdout}\nstderr:\n{proc.stderr}")
     metrics = parse_json_output(proc.stdout)
+    metrics.pop("units", None)
     return Trajectory.read_csv(csv_path), metrics
 
 

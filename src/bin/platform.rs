@@ -1,199 +1,128 @@
-//! `platform`: the in-process closed loop and the paper's figures, without any FMU.
+//! `platform`: the in-process closed loop, the linear analysis and the motion-cueing chain,
+//! without any FMU (the same models, the same master order as the FMU co-simulation).
 //!
 //! ```text
-//! platform simulate --run pulse|sine --mode joint|cascade|cascade_ff [--csv FILE] [--json]
+//! platform simulate (--run pulse|sine | --reference FILE.csv) [--mode joint|cascade|cascade_ff]
+//!                   [--set NAME=VALUE ...] [--step H] [--stop-time T] [--metrics-from T]
+//!                   [--csv FILE|-] [--json]
 //! platform analyze [--json]
+//! platform cueing --vehicle FILE.csv [--vehicle FILE.csv ...] [--set NAME=VALUE ...]
+//!                 [--tune [--evaluations N]] [--json]
 //! ```
+//!
+//! The command line is clap's: `--help` and `--version` everywhere; a bad command line
+//! (an unknown command or option, a repeated option, a missing or invalid value) exits with
+//! status 2 and a message that names the argument. `--set` takes the FMUs' own parameter
+//! names, typed and range-checked by their declarations and validated by the models, whose
+//! messages a refused value shows (status 2 as well). A run or a write that fails exits with
+//! status 1 and one line `platform: ...`; no output goes through `println!`, which panics on
+//! a full disk or a closed pipe. A closed stdout pipe ends a command quietly with status 0.
+//! JSON output carries a `"units"` object: for each key, the unit of the numbers under it.
+//!
+//! One module per command (`simulate`, `analyze`, `cueing`), and the helpers they share:
+//! value parsers (`args`), `--set` through the FMU declarations (`parameters`), checked
+//! output (`output`) and the failures with their exit codes (`failure`).
 
+#[path = "platform/analyze.rs"]
+mod analyze;
+#[path = "platform/args.rs"]
+mod args;
 #[path = "platform/cueing.rs"]
 mod cueing;
+#[path = "platform/failure.rs"]
+mod failure;
+#[path = "platform/output.rs"]
+mod output;
+#[path = "platform/parameters.rs"]
+mod parameters;
+#[path = "platform/simulate.rs"]
+mod simulate;
 
-use std::fs::File;
-use std::io::BufWriter;
+use std::io::{self, Write};
 use std::process::ExitCode;
 
-use pneumatic_platform::analysis::{
-    analyze, payload_robustness, robustness_table, REQUIRED_GAIN_MARGIN_DB,
-    REQUIRED_PHASE_MARGIN_DEG, ROBUSTNESS_PAYLOADS,
-};
-use pneumatic_platform::closed_loop::{simulate, write_csv, Run, RunMetrics};
-use pneumatic_platform::control::{CascadeParams, ControlMode, JointDesign};
-use pneumatic_platform::plant::PlantParams;
+use clap::{error::ErrorKind, CommandFactory, Parser, Subcommand};
 
-const USAGE: &str = "usage:
-  platform simulate --run pulse|sine --mode joint|cascade|cascade_ff [--csv FILE] [--json]
-  platform analyze [--json]";
+use failure::Failure;
 
-/// The communication step of the paper's experiments, s.
-const STEP_SIZE: f64 = 0.001;
+/// The status of a bad command line or input, as clap exits on its own usage errors.
+const USAGE_STATUS: u8 = 2;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "platform",
+    version,
+    propagate_version = true,
+    about = "The SIMPRO pneumatic motion platform in process: closed-loop runs, linear analysis, \
+             motion cueing",
+    after_help = "Exit status: 0 done; 2 a bad command line or input; 1 a failed run or write. \
+                  `platform <COMMAND> --help` describes each command, its CSV and JSON."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    Simulate(simulate::SimulateArgs),
+    Analyze(analyze::AnalyzeArgs),
+    Cueing(cueing::CueingArgs),
+}
+
+impl Command {
+    fn name(&self) -> &'static str {
+        match self {
+            Command::Simulate(_) => "simulate",
+            Command::Analyze(_) => "analyze",
+            Command::Cueing(_) => "cueing",
+        }
+    }
+}
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let result = match args.first().map(String::as_str) {
-        Some("simulate") => run_simulate(&args[1..]),
-        Some("analyze") => run_analyze(&args[1..]),
-        Some("cueing") => cueing::run(&args[1..]),
-        Some("-h") | Some("--help") => {
-            println!("{USAGE}\n{}", cueing::USAGE);
-            Ok(())
-        }
-        _ => Err(format!("expected a command\n{USAGE}")),
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(error) => return clap_exit(&error),
     };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(message) => {
-            eprintln!("platform: {message}");
+    let name = cli.command.name();
+    let outcome = match cli.command {
+        Command::Simulate(args) => simulate::run(args),
+        Command::Analyze(args) => analyze::run(args),
+        Command::Cueing(args) => cueing::run(args),
+    };
+    match outcome {
+        Ok(()) | Err(Failure::ClosedPipe) => ExitCode::SUCCESS,
+        Err(Failure::Usage(message)) => {
+            // Shown as clap shows its own usage errors, with the command's usage line.
+            let mut command = Cli::command();
+            command.build();
+            let error = match command.find_subcommand_mut(name) {
+                Some(sub) => sub.error(ErrorKind::ValueValidation, message),
+                None => command.error(ErrorKind::ValueValidation, message),
+            };
+            clap_exit(&error)
+        }
+        Err(Failure::Runtime(message)) => {
+            let _ = writeln!(io::stderr(), "platform: {message}");
             ExitCode::FAILURE
         }
     }
 }
 
-struct SimulateArgs {
-    run: Run,
-    mode: ControlMode,
-    csv: Option<String>,
-    json: bool,
-}
-
-fn parse_simulate(args: &[String]) -> Result<SimulateArgs, String> {
-    let mut run = None;
-    let mut mode = None;
-    let mut csv = None;
-    let mut json = false;
-    let mut it = args.iter();
-    while let Some(arg) = it.next() {
-        let mut value = |name: &str| {
-            it.next()
-                .cloned()
-                .ok_or_else(|| format!("{name} needs a value\n{USAGE}"))
-        };
-        match arg.as_str() {
-            "--run" => run = Some(value("--run")?.parse::<Run>()?),
-            "--mode" => {
-                mode = Some(
-                    value("--mode")?
-                        .parse::<ControlMode>()
-                        .map_err(|e| e.to_string())?,
-                )
-            }
-            "--csv" => csv = Some(value("--csv")?),
-            "--json" => json = true,
-            other => return Err(format!("unknown argument '{other}'\n{USAGE}")),
+/// What clap has to say: help and version on stdout (status 0, or 1 if stdout cannot take
+/// them), errors on stderr with status 2.
+fn clap_exit(error: &clap::Error) -> ExitCode {
+    let text = error.render().to_string();
+    if error.use_stderr() {
+        let _ = io::stderr().write_all(text.as_bytes());
+        return ExitCode::from(USAGE_STATUS);
+    }
+    match output::Output::stdout().write_text(&text) {
+        Ok(()) | Err(Failure::ClosedPipe) => ExitCode::SUCCESS,
+        Err(Failure::Runtime(message) | Failure::Usage(message)) => {
+            let _ = writeln!(io::stderr(), "platform: {message}");
+            ExitCode::FAILURE
         }
     }
-    Ok(SimulateArgs {
-        run: run.ok_or_else(|| format!("--run is required\n{USAGE}"))?,
-        mode: mode.ok_or_else(|| format!("--mode is required\n{USAGE}"))?,
-        csv,
-        json,
-    })
-}
-
-fn run_simulate(args: &[String]) -> Result<(), String> {
-    let args = parse_simulate(args)?;
-    let controller = CascadeParams {
-        mode: args.mode,
-        ..CascadeParams::default()
-    };
-    let records = simulate(args.run, PlantParams::default(), controller, STEP_SIZE)
-        .map_err(|e| e.to_string())?;
-    if let Some(path) = &args.csv {
-        let file = File::create(path).map_err(|e| format!("cannot create {path}: {e}"))?;
-        write_csv(BufWriter::new(file), &records).map_err(|e| format!("writing {path}: {e}"))?;
-    }
-    let metrics = RunMetrics::compute(args.run, args.mode.name(), &records);
-    if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&metrics).map_err(|e| e.to_string())?
-        );
-    } else {
-        print_metrics(&metrics);
-    }
-    Ok(())
-}
-
-fn print_metrics(m: &RunMetrics) {
-    println!("run {} mode {}", m.run, m.mode);
-    if let Some(e) = m.plateau_error {
-        println!(
-            "  plateau error: roll {:.4}°  pitch {:.4}°  heave {:.4} mm",
-            e.roll.to_degrees(),
-            e.pitch.to_degrees(),
-            e.heave * 1e3
-        );
-    }
-    if let Some(j) = m.joint_plateau_error {
-        println!(
-            "  joint plateau error: {:.5} {:.5} {:.5} mm",
-            j[0] * 1e3,
-            j[1] * 1e3,
-            j[2] * 1e3
-        );
-    }
-    if let (Some(rms), Some(max)) = (m.rms_error, m.max_error) {
-        println!(
-            "  RMS error: roll {:.4}°  pitch {:.4}°  heave {:.4} mm",
-            rms.roll.to_degrees(),
-            rms.pitch.to_degrees(),
-            rms.heave * 1e3
-        );
-        println!(
-            "  max error: roll {:.4}°  pitch {:.4}°  heave {:.4} mm",
-            max.roll.to_degrees(),
-            max.pitch.to_degrees(),
-            max.heave * 1e3
-        );
-    }
-}
-
-fn run_analyze(args: &[String]) -> Result<(), String> {
-    let mut json = false;
-    for arg in args {
-        match arg.as_str() {
-            "--json" => json = true,
-            other => return Err(format!("unknown argument '{other}'\n{USAGE}")),
-        }
-    }
-    let plant = PlantParams::default();
-    let controller = CascadeParams::default();
-    let report = analyze(
-        &plant.actuators,
-        &controller.joint,
-        &controller.geometry,
-        controller.t_inner,
-        controller.t_outer,
-    )
-    .map_err(|e| e.to_string())?;
-    // Both joint-controller designs against the payload (SPEC §11).
-    let designs = [
-        (JointDesign::Paper.name(), controller.joint),
-        (JointDesign::Robust.name(), controller.robust_joint),
-    ];
-    let robustness = payload_robustness(
-        &plant.actuators,
-        &designs,
-        &ROBUSTNESS_PAYLOADS,
-        controller.t_inner,
-    )
-    .map_err(|e| e.to_string())?;
-    if json {
-        let both = serde_json::json!({ "paper_figures": report, "payload_robustness": robustness });
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&both).map_err(|e| e.to_string())?
-        );
-    } else {
-        print!("{}", report.to_table());
-        println!();
-        print!(
-            "{}",
-            robustness_table(
-                &robustness,
-                REQUIRED_PHASE_MARGIN_DEG,
-                REQUIRED_GAIN_MARGIN_DB
-            )
-        );
-    }
-    Ok(())
 }

@@ -16,8 +16,11 @@ pub const SINE_HEAVE_AMPLITUDE: f64 = 0.04;
 pub const SINE_FREQUENCY: f64 = 0.82;
 /// Ends of the six pulse plateaus (high, low, high, low, high, low), s.
 pub const PULSE_PLATEAU_ENDS: [f64; 6] = [6.0, 10.0, 14.0, 18.0, 22.0, 26.0];
-/// The sine run's metrics skip its first 10 s (the start-up transient).
+/// The sine run's RMS and largest errors skip its first 10 s (the start-up transient).
 pub const SINE_METRICS_FROM: f64 = 10.0;
+/// The pulse run's RMS and largest errors cover every record: its steps are what it tests,
+/// and a transient is all a step response is.
+pub const PULSE_METRICS_FROM: f64 = 0.0;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Run {

@@ -1,8 +1,10 @@
-//! The SPEC §6 metrics, computed on the true pose (what the platform really did).
+//! The SPEC §6 metrics, computed on the true pose (what the platform really did), and the
+//! tracking metrics (RMS and largest error per axis) of every run: the pulse run over all its
+//! records, the sine run from 10 s, a reference of one's own from where its caller says.
 
 use serde::Serialize;
 
-use super::experiment::{Run, PULSE_PLATEAU_ENDS, SINE_METRICS_FROM};
+use super::experiment::{Run, PULSE_METRICS_FROM, PULSE_PLATEAU_ENDS, SINE_METRICS_FROM};
 use super::Record;
 
 /// Plateau windows are the last 0.5 s of each plateau.
@@ -41,10 +43,15 @@ pub struct RunMetrics {
     /// The same for the joint errors |q_ref − q|, m.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub joint_plateau_error: Option<[f64; 3]>,
-    /// RMS task error over t ≥ 10 s.
+    /// The start of the window of `rms_error` and `max_error`, s: 0 for the pulse run, 10 for
+    /// the sine run, what [`RunMetrics::tracking`] was given for any other reference; the
+    /// window ends with the run.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub metrics_from: Option<f64>,
+    /// RMS task error over t ≥ `metrics_from`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rms_error: Option<AxisErrors>,
-    /// Largest |task error| over t ≥ 10 s.
+    /// Largest |task error| over t ≥ `metrics_from`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_error: Option<AxisErrors>,
 }
@@ -100,29 +107,45 @@ impl RunMetrics {
                 metrics.plateau_error =
                     Some(AxisErrors::from_array(plateau_maximum(records, task_error)));
                 metrics.joint_plateau_error = Some(plateau_maximum(records, joint_error));
+                metrics.set_tracking(records, PULSE_METRICS_FROM);
             }
-            Run::Sine => {
-                let mut sum_sq = [0.0; 3];
-                let mut max = [0.0f64; 3];
-                let mut count = 0usize;
-                for r in records.iter().filter(|r| r.time >= SINE_METRICS_FROM) {
-                    let e = task_error(r);
-                    for i in 0..3 {
-                        sum_sq[i] += e[i] * e[i];
-                        max[i] = max[i].max(e[i].abs());
-                    }
-                    count += 1;
-                }
-                // No record after 10 s (a truncated run) gives NaN, never a passing 0.
-                let n = if count == 0 { f64::NAN } else { count as f64 };
-                metrics.rms_error = Some(AxisErrors::from_array(sum_sq.map(|s| (s / n).sqrt())));
-                if count == 0 {
-                    max = [f64::NAN; 3];
-                }
-                metrics.max_error = Some(AxisErrors::from_array(max));
-            }
+            Run::Sine => metrics.set_tracking(records, SINE_METRICS_FROM),
         }
         metrics
+    }
+
+    /// The metrics of a run of any reference, named `run`: RMS and largest task error per
+    /// axis over the records at t ≥ `from`.
+    pub fn tracking(run: &str, mode: &str, records: &[Record], from: f64) -> Self {
+        let mut metrics = RunMetrics {
+            run: run.to_string(),
+            mode: mode.to_string(),
+            ..Default::default()
+        };
+        metrics.set_tracking(records, from);
+        metrics
+    }
+
+    fn set_tracking(&mut self, records: &[Record], from: f64) {
+        let mut sum_sq = [0.0; 3];
+        let mut max = [0.0f64; 3];
+        let mut count = 0usize;
+        for r in records.iter().filter(|r| r.time >= from) {
+            let e = task_error(r);
+            for i in 0..3 {
+                sum_sq[i] += e[i] * e[i];
+                max[i] = max[i].max(e[i].abs());
+            }
+            count += 1;
+        }
+        // No record in the window (a truncated run) gives NaN, never a passing 0.
+        let n = if count == 0 { f64::NAN } else { count as f64 };
+        if count == 0 {
+            max = [f64::NAN; 3];
+        }
+        self.metrics_from = Some(from);
+        self.rms_error = Some(AxisErrors::from_array(sum_sq.map(|s| (s / n).sqrt())));
+        self.max_error = Some(AxisErrors::from_array(max));
     }
 }
 
@@ -210,11 +233,64 @@ mod tests {
     }
 
     #[test]
+    fn tracking_metrics_start_where_asked() {
+        let records = vec![
+            record(
+                0.0,
+                Pose::new(0.0, 0.0, 5.0),
+                Pose::HOME,
+                [0.0; 3],
+                [0.0; 3],
+            ),
+            record(
+                1.0,
+                Pose::new(0.0, 0.0, 3.0),
+                Pose::HOME,
+                [0.0; 3],
+                [0.0; 3],
+            ),
+            record(
+                2.0,
+                Pose::new(0.0, 0.0, -4.0),
+                Pose::HOME,
+                [0.0; 3],
+                [0.0; 3],
+            ),
+        ];
+        let all = RunMetrics::tracking("own", "cascade", &records, 0.0);
+        assert_eq!(all.max_error.unwrap().heave, 5.0);
+        assert!((all.rms_error.unwrap().heave - (50.0f64 / 3.0).sqrt()).abs() < 1e-15);
+        let late = RunMetrics::tracking("own", "cascade", &records, 1.0);
+        assert_eq!(late.max_error.unwrap().heave, 4.0);
+        assert_eq!(late.metrics_from, Some(1.0));
+        assert_eq!(late.run, "own");
+    }
+
+    #[test]
     fn a_truncated_run_gives_nan_not_a_passing_zero() {
         let records = vec![record(1.0, Pose::HOME, Pose::HOME, [0.25; 3], [0.25; 3])];
         let pulse = RunMetrics::compute(Run::Pulse, "test", &records);
         assert!(pulse.plateau_error.unwrap().heave.is_nan());
         let sine = RunMetrics::compute(Run::Sine, "test", &records);
         assert!(sine.rms_error.unwrap().heave.is_nan());
+    }
+
+    #[test]
+    fn pulse_metrics_include_rms_and_max_over_every_record() {
+        // Heave errors 0.001 (at 0 s, before the first edge), -0.003, 0.002: the pulse window
+        // starts at 0, so the first record counts as well.
+        let records: Vec<Record> = [(0.0, 0.001), (3.0, -0.003), (5.9, 0.002)]
+            .iter()
+            .map(|&(t, e)| record(t, Pose::new(0.0, 0.0, e), Pose::HOME, [0.25; 3], [0.25; 3]))
+            .collect();
+        let m = RunMetrics::compute(Run::Pulse, "test", &records);
+        assert_eq!(m.metrics_from, Some(0.0));
+        let rms = m.rms_error.unwrap();
+        assert!(
+            (rms.heave - (14e-6f64 / 3.0).sqrt()).abs() < 1e-18,
+            "{rms:?}"
+        );
+        assert_eq!(rms.roll, 0.0);
+        assert_eq!(m.max_error.unwrap().heave, 0.003);
     }
 }

@@ -1,4 +1,5 @@
-//! The in-process closed loop and the paper's experiments (SPEC §6).
+//! The in-process closed loop, the paper's experiments (SPEC §6) and runs of a reference of
+//! one's own.
 //!
 //! The loop runs exactly the master order SPEC §6 prescribes for the FMU co-simulation
 //! (Gauss-Seidel, controller first), so an fmpy co-simulation of the two FMUs and this loop
@@ -7,10 +8,12 @@
 mod csv;
 mod experiment;
 mod metrics;
+mod reference;
 
-pub use csv::{write_csv, CSV_HEADER};
+pub use csv::{write_csv, write_csv_row, CSV_HEADER};
 pub use experiment::{Run, PULSE_PLATEAU_ENDS};
 pub use metrics::{AxisErrors, RunMetrics};
+pub use reference::{ReferenceCsvError, ReferenceTable, REFERENCE_CSV_HEADER};
 
 use std::fmt;
 
@@ -124,12 +127,68 @@ pub fn simulate(
     controller: CascadeParams,
     step_size: f64,
 ) -> Result<Vec<Record>, ClosedLoopError> {
+    simulate_reference(
+        |t| run.reference(t),
+        run.steps(step_size),
+        plant,
+        controller,
+        step_size,
+    )
+}
+
+/// Runs `steps` communication steps of size `step_size` with the reference `reference(t_k)`
+/// and returns one record per communication point `t_0 … t_{steps−1}`.
+pub fn simulate_reference(
+    reference: impl Fn(f64) -> Pose,
+    steps: usize,
+    plant: PlantParams,
+    controller: CascadeParams,
+    step_size: f64,
+) -> Result<Vec<Record>, ClosedLoopError> {
     let mut loop_ = ClosedLoop::new(plant, controller, step_size)?;
-    let steps = run.steps(step_size);
     let mut records = Vec::with_capacity(steps);
     for _ in 0..steps {
-        let reference = run.reference(loop_.time());
+        let reference = reference(loop_.time());
         records.push(loop_.step(reference)?);
     }
     Ok(records)
+}
+
+/// The number of communication steps of size `h` that reach `stop_time`: `stop_time / h`
+/// where that is a whole number up to rounding (26 s at 1 ms: 26000, as [`Run::steps`]),
+/// otherwise rounded up, so the run covers `stop_time`; at least 1.
+pub fn steps_to(stop_time: f64, h: f64) -> usize {
+    let n = stop_time / h;
+    let whole = n.round();
+    let steps = if (n - whole).abs() <= 1e-9 * whole.max(1.0) {
+        whole
+    } else {
+        n.ceil()
+    };
+    (steps as usize).max(1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn steps_to_counts_whole_steps_and_rounds_partial_ones_up() {
+        assert_eq!(steps_to(26.0, 0.001), Run::Pulse.steps(0.001));
+        assert_eq!(steps_to(40.0, 0.001), 40000);
+        assert_eq!(steps_to(1.0005, 0.001), 1001);
+        assert_eq!(steps_to(0.0001, 0.001), 1);
+    }
+
+    #[test]
+    fn a_reference_run_of_a_paper_run_gives_its_records() {
+        let h = 0.001;
+        let plant = PlantParams::default();
+        let controller = CascadeParams::default();
+        let run = simulate(Run::Sine, plant, controller, h).unwrap();
+        let own =
+            simulate_reference(|t| Run::Sine.reference(t), 500, plant, controller, h).unwrap();
+        assert_eq!(own.len(), 500);
+        assert_eq!(own[..], run[..500]);
+    }
 }

@@ -2,7 +2,10 @@
 //! plant and controller at 1 ms), the perceived-cue metrics of SPEC §9, and the tuning of
 //! the washout's gains on those manoeuvres.
 
+use std::fmt::Write as _;
 use std::path::Path;
+
+use clap::Args;
 
 use pneumatic_platform::control::{CascadeParams, ControlMode};
 use pneumatic_platform::cueing::evaluation::{
@@ -11,97 +14,104 @@ use pneumatic_platform::cueing::evaluation::{
 use pneumatic_platform::cueing::metrics::AXES;
 use pneumatic_platform::cueing::tuning::{dominant_axis, dominant_ratio, tune, KNOBS};
 use pneumatic_platform::cueing::CueingParams;
-use pneumatic_platform::fmi2::{Causality, FmuModel, VariableKind};
+use pneumatic_platform::fmi2::FmuModel;
 use pneumatic_platform::fmus::CueingFmu;
 use pneumatic_platform::plant::PlantParams;
+
+use crate::failure::{Failure, Outcome};
+use crate::output::Output;
+use crate::parameters::{self, Assignment, Setting};
 
 /// The manoeuvres (by file stem) whose cue is sustained, judged on their dominant axis.
 const SUSTAINED: [&str; 2] = ["braking", "step_steer"];
 
-pub const USAGE: &str = "  platform cueing --vehicle FILE.csv [--vehicle FILE.csv ...] [--set NAME=VALUE ...] [--tune [--evaluations N]] [--json]
-      --set: any parameter of MotionCueing.fmu by its FMI name (gravity=9.81 for a vehicle
-      model with g = 9.81)
-      FILE.csv: columns time,f_x,f_y,f_z,omega_x,omega_y,omega_z (s, m/s2, rad/s; ISO 8855
-      vehicle axes at the driver's head), e.g. from `python -m platform_cosim.vehicle_cues`";
+const AFTER_HELP: &str = "\
+FILE.csv (--vehicle): columns time,f_x,f_y,f_z,omega_x,omega_y,omega_z (s, m/s2, rad/s; ISO
+8855 vehicle axes at the driver's head), e.g. from `python -m platform_cosim.vehicle_cues`.
+--set: any parameter of MotionCueing.fmu by its FMI name (gravity=9.81 for a vehicle model
+with g = 9.81).
 
-struct CueingArgs {
+With --json: one object with \"axes\", \"manoeuvres\" and \"units\" (the unit of each
+metric by its name). Exit status: 0 done; 2 a bad command line or input (an option, a vehicle
+CSV, a parameter the model refuses); 1 a failed evaluation or write. A closed stdout pipe ends
+the command quietly with 0.";
+
+#[derive(Args, Debug)]
+#[command(
+    about = "A vehicle's recorded cues through washout, plant and controller in process: the \
+             perceived-cue metrics, and tuning of the washout's gains",
+    after_long_help = AFTER_HELP
+)]
+pub struct CueingArgs {
+    /// A manoeuvre's vehicle cues as CSV (see below); repeatable
+    #[arg(long = "vehicle", value_name = "FILE.csv", required = true)]
     vehicles: Vec<String>,
-    sets: Vec<(String, f64)>,
+
+    /// A parameter of MotionCueing.fmu by its FMI name, e.g. gravity=9.81; repeatable
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_setting)]
+    sets: Vec<Setting<CueingFmu>>,
+
+    /// Tune the washout's gains on the manoeuvres, then evaluate the tuned gains
+    #[arg(long)]
     tune: bool,
+
+    /// How many evaluations of the chain the tuning may spend
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 300,
+        requires = "tune",
+        value_parser = clap::value_parser!(u32).range(1..)
+    )]
     evaluations: u32,
+
+    /// The metrics as JSON with units
+    #[arg(long)]
     json: bool,
 }
 
-fn parse(args: &[String]) -> Result<CueingArgs, String> {
-    let mut parsed = CueingArgs {
-        vehicles: Vec::new(),
-        sets: Vec::new(),
-        tune: false,
-        evaluations: 300,
-        json: false,
-    };
-    let mut it = args.iter();
-    while let Some(arg) = it.next() {
-        let mut value = |name: &str| {
-            it.next()
-                .cloned()
-                .ok_or_else(|| format!("{name} needs a value"))
-        };
-        match arg.as_str() {
-            "--vehicle" => parsed.vehicles.push(value("--vehicle")?),
-            "--set" => {
-                let text = value("--set")?;
-                let (name, number) = text
-                    .split_once('=')
-                    .ok_or_else(|| format!("--set: '{text}' is not NAME=VALUE"))?;
-                let number: f64 = number
-                    .parse()
-                    .map_err(|_| format!("--set {name}: '{number}' is not a number"))?;
-                parsed.sets.push((name.to_owned(), number));
-            }
-            "--tune" => parsed.tune = true,
-            "--evaluations" => {
-                let text = value("--evaluations")?;
-                parsed.evaluations = text
-                    .parse()
-                    .map_err(|_| format!("--evaluations: '{text}' is not a count"))?;
-            }
-            "--json" => parsed.json = true,
-            other => return Err(format!("unknown argument '{other}'")),
-        }
-    }
-    if parsed.vehicles.is_empty() {
-        return Err("--vehicle is required".into());
-    }
-    Ok(parsed)
+fn parse_setting(text: &str) -> Result<Setting<CueingFmu>, String> {
+    let assignment = Assignment::parse(text)?;
+    Setting::<CueingFmu>::parse(&assignment).unwrap_or_else(|| {
+        let names: Vec<&'static str> = parameters::names::<CueingFmu>().collect();
+        Err(parameters::unknown(
+            &assignment.name,
+            "MotionCueing has no parameter",
+            &names,
+        ))
+    })
 }
 
 /// The washout's parameters with `sets` applied by their FMI names, through the FMU's own
 /// declarations (so the names, and nothing else, are MotionCueing.fmu's).
-fn with_parameters(sets: &[(String, f64)]) -> Result<CueingParams, String> {
+fn with_parameters(sets: &[Setting<CueingFmu>]) -> Result<CueingParams, Failure> {
     let mut fmu = CueingFmu::new_default();
-    for (name, value) in sets {
-        let variable = CueingFmu::variables()
-            .iter()
-            .find(|v| v.name == name && v.causality == Causality::Parameter)
-            .ok_or_else(|| format!("--set: MotionCueing has no parameter '{name}'"))?;
-        match &variable.kind {
-            VariableKind::Real { set: Some(set), .. } => set.write(&mut fmu, *value),
-            _ => return Err(format!("--set: '{name}' is not a Real parameter")),
-        }
+    for setting in sets {
+        setting.apply(&mut fmu);
     }
-    fmu.params().validate().map_err(|e| format!("--set: {e}"))?;
+    fmu.params()
+        .validate()
+        .map_err(|e| Failure::usage(format!("--set: MotionCueing refuses it: {e}")))?;
+    for setting in sets {
+        setting
+            .check_range()
+            .map_err(|e| Failure::usage(format!("--set: {e}")))?;
+    }
     Ok(*fmu.params())
 }
 
-fn read(path: &str) -> Result<Manoeuvre, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
+fn read(path: &str) -> Result<Manoeuvre, Failure> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Failure::usage(format!("--vehicle {path}: {e}")))?;
     let name = Path::new(path)
         .file_stem()
         .and_then(|s| s.to_str())
         .unwrap_or(path);
-    Manoeuvre::from_csv(name, &text)
-        .map_err(|e| format!("{path}: {e} (expected {VEHICLE_CSV_HEADER})"))
+    Manoeuvre::from_csv(name, &text).map_err(|e| {
+        Failure::usage(format!(
+            "--vehicle {path}: {e} (expected {VEHICLE_CSV_HEADER})"
+        ))
+    })
 }
 
 /// A manoeuvre's metrics with the figures its targets are judged on.
@@ -117,14 +127,14 @@ fn with_summary(r: &ManoeuvreMetrics) -> serde_json::Value {
     value
 }
 
-pub fn run(args: &[String]) -> Result<(), String> {
-    let args = parse(args)?;
+pub fn run(args: CueingArgs) -> Outcome {
     let manoeuvres: Vec<Manoeuvre> = args
         .vehicles
         .iter()
         .map(|p| read(p))
         .collect::<Result<_, _>>()?;
     let cueing = with_parameters(&args.sets)?;
+    let mut out = Output::stdout();
     let mut chain = Chain {
         cueing,
         plant: PlantParams::default(),
@@ -136,22 +146,25 @@ pub fn run(args: &[String]) -> Result<(), String> {
             .iter()
             .map(|m| SUSTAINED.contains(&m.name.as_str()))
             .collect();
-        let tuned = tune(&manoeuvres, &sustained, &chain, args.evaluations)?;
-        println!(
-            "tuned in {} evaluations of the chain: objective {:.4}",
+        let tuned = tune(&manoeuvres, &sustained, &chain, args.evaluations)
+            .map_err(|e| Failure::runtime(format!("the tuning failed: {e}")))?;
+        let mut text = format!(
+            "tuned in {} evaluations of the chain: objective {:.4}\n",
             tuned.evaluations, tuned.objective
         );
         for knob in KNOBS {
-            println!("  {} = {}", knob.name, (knob.get)(&tuned.params));
+            let _ = writeln!(text, "  {} = {}", knob.name, (knob.get)(&tuned.params));
         }
+        out.write_text(&text)?;
         chain.cueing = tuned.params;
     }
     let results: Vec<ManoeuvreMetrics> = manoeuvres
         .iter()
         .map(|m| evaluate(m, &chain))
-        .collect::<Result<_, _>>()?;
+        .collect::<Result<_, _>>()
+        .map_err(|e| Failure::runtime(format!("the evaluation failed: {e}")))?;
     if args.json {
-        let text = serde_json::to_string_pretty(&serde_json::json!({
+        return out.write_json(&serde_json::json!({
             "units": {
                 "rms_perceived_error": "m/s2 for f_*, rad/s for omega_*",
                 "false_cue_time": "s",
@@ -160,21 +173,21 @@ pub fn run(args: &[String]) -> Result<(), String> {
             },
             "axes": AXES,
             "manoeuvres": results.iter().map(with_summary).collect::<Vec<_>>(),
-        }))
-        .map_err(|e| e.to_string())?;
-        println!("{text}");
-        return Ok(());
+        }));
     }
+    let mut text = String::new();
     for r in &results {
         let (moving, still) = r.summed_error();
         let axis = dominant_axis(r);
-        println!(
+        let _ = writeln!(
+            text,
             "{}: dominant axis {}: perceived error {:.0} % of no motion's",
             r.name,
             AXES[axis],
             100.0 * dominant_ratio(r)
         );
-        println!(
+        let _ = writeln!(
+            text,
             "{}: summed perceived error {:.3} (no motion {:.3}, ratio {:.2}); peak stroke used {:.1} mm ({:.0} %), guard active {:.2} s ({:.1} %), end-stop contacts {}",
             r.name,
             moving,
@@ -187,11 +200,12 @@ pub fn run(args: &[String]) -> Result<(), String> {
             r.end_stop_contacts
         );
         for (axis, (c, n)) in AXES.iter().zip(r.cueing.iter().zip(&r.no_motion)) {
-            println!(
+            let _ = writeln!(
+                text,
                 "    {axis:8} RMS perceived error {:.4} (no motion {:.4}), correlation {:+.2}, false cues {:.2} s",
                 c.rms_perceived_error, n.rms_perceived_error, c.correlation, c.false_cue_time
             );
         }
     }
-    Ok(())
+    out.write_text(&text)
 }
