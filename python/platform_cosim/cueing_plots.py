@@ -1,6 +1,7 @@
 """One figure per manoeuvre of the cueing evaluation (matplotlib, Agg): perceived specific force
 and angular velocity (vehicle vs simulator), the platform's pose, the strokes against their
-limits. Legends sit outside the axes, right of the data; a one-line caption below."""
+limits. Legends sit outside the axes, right of the data; the references (``*_ref``, dotted)
+are drawn above the platform's curves; a one-line caption below."""
 
 from __future__ import annotations
 
@@ -20,7 +21,8 @@ def _legend(ax) -> None:
     ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize=8, frameon=False)
 
 
-def manoeuvre_figure(run, result: dict, path: str | Path, title: str, stroke: float = 0.5, margin: float = 0.01) -> Path:
+def build_manoeuvre_figure(run, result: dict, title: str, stroke: float = 0.5, margin: float = 0.01):
+    """The figure of one manoeuvre (not saved; :func:`manoeuvre_figure` writes it)."""
     t = run.time
     felt = result["platform_felt"]
     mot = run.component("motion")
@@ -44,18 +46,18 @@ def manoeuvre_figure(run, result: dict, path: str | Path, title: str, stroke: fl
     _legend(ax)
     ax = axes[2]
     ax.plot(t, DEG * mot["roll_true"], color="tab:purple", lw=1.6, label="roll (platform)")
-    ax.plot(t, DEG * cue["roll_ref"], color="tab:purple", lw=1.0, ls=":", label="roll_ref")
+    ax.plot(t, DEG * cue["roll_ref"], color="tab:purple", lw=1.0, ls=":", zorder=3, label="roll_ref")
     ax.plot(t, DEG * mot["pitch_true"], color="tab:brown", lw=1.6, label="pitch (platform)")
-    ax.plot(t, DEG * cue["pitch_ref"], color="tab:brown", lw=1.0, ls=":", label="pitch_ref")
-    ax.set_ylabel("platform roll,\npitch [°] (SPEC §2)")
+    ax.plot(t, DEG * cue["pitch_ref"], color="tab:brown", lw=1.0, ls=":", zorder=3, label="pitch_ref")
+    ax.set_ylabel("platform roll,\npitch [°]")
     ax.grid(True, alpha=0.3)
     twin = ax.twinx()
     twin.plot(t, 1e3 * mot["heave_true"], color="tab:green", lw=1.4, label="heave (platform)")
-    twin.plot(t, 1e3 * cue["heave_ref"], color="tab:green", lw=1.0, ls=":", label="heave_ref")
+    twin.plot(t, 1e3 * cue["heave_ref"], color="tab:green", lw=1.0, ls=":", zorder=3, label="heave_ref")
     twin.set_ylabel("heave [mm]")
     handles = ax.get_legend_handles_labels()
     handles2 = twin.get_legend_handles_labels()
-    ax.legend(handles[0] + handles2[0], handles[1] + handles2[1], loc="center left", bbox_to_anchor=(1.08, 0.5),
+    ax.legend(handles[0] + handles2[0], handles[1] + handles2[1], loc="center left", bbox_to_anchor=(1.13, 0.5),
               fontsize=8, frameon=False)
     ax = axes[3]
     sides = {1: " (front)", 2: " (rear right)", 3: " (rear left)"}
@@ -68,6 +70,7 @@ def manoeuvre_figure(run, result: dict, path: str | Path, title: str, stroke: fl
     ax.set_ylim(-20, 1e3 * stroke + 20)
     ax.set_ylabel("stroke [mm]")
     ax.set_xlabel("time [s]")
+    ax.set_xlim(float(t[0]), float(t[-1]))
     ax.grid(True, alpha=0.3)
     _legend(ax)
     w = result["workspace"]
@@ -75,8 +78,14 @@ def manoeuvre_figure(run, result: dict, path: str | Path, title: str, stroke: fl
     caption = (f"Solid: vehicle (commonroad mb at the driver's head); dashed: simulator (platform's true motion). "
                f"Peak stroke {w['peak_stroke_used'] * 1e3:.0f} mm from home, guard active {w['guard_active_time']:.2f} s, "
                f"{w['end_stop_contacts']} end-stop contacts.")
-    fig.text(0.01, 0.005, caption, fontsize=8.5)
+    fig.text(0.01, 0.005, caption, fontsize=8.5, gid="caption")
     fig.tight_layout(rect=(0, 0.02, 1, 0.97))
+    return fig
+
+
+def manoeuvre_figure(run, result: dict, path: str | Path, title: str, stroke: float = 0.5, margin: float = 0.01) -> Path:
+    """Writes :func:`build_manoeuvre_figure` to ``path``."""
+    fig = build_manoeuvre_figure(run, result, title, stroke, margin)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=100)

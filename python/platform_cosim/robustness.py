@@ -186,7 +186,7 @@ def plot(rows: list[dict], path: Path) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(2, 3, figsize=(15, 8), sharex=True)
+    fig, axes = plt.subplots(2, 3, figsize=(16.5, 8.5), sharex=True, layout="constrained")
     colors = {"joint": "tab:red", "cascade": "tab:blue", "cascade_ff": "tab:green"}
     for row_i, design in enumerate(DESIGNS):
         ax_os, ax_pe, ax_rms = axes[row_i]
@@ -205,7 +205,8 @@ def plot(rows: list[dict], path: Path) -> Path:
             for m, (_, r), st in zip(ms, ok, stable):
                 if not st:
                     for ax, v in ((ax_os, r["pulse"]["heave_overshoot_pct"]),):
-                        ax.annotate(r["verdict"], (m, v), fontsize=7, color=colors[mode])
+                        ax.annotate(r["verdict"], (m, v), xytext=(6, 0), textcoords="offset points", va="center",
+                                    fontsize=7, color=colors[mode])
                     ax_pe.plot([m], [max(r["pulse"]["heave_plateau_mm"], 1e-6)], "x", color="black", ms=10)
         ax_os.axhline(ROBUST_OVERSHOOT_PCT, color="black", lw=0.8, ls="--")
         ax_pe.axhline(ROBUST_CASCADE_PLATEAU_MM, color="black", lw=0.8, ls="--")
@@ -215,12 +216,18 @@ def plot(rows: list[dict], path: Path) -> Path:
         ax_rms.set_ylabel(f"{design}: sine worst-axis RMS / amplitude [%]")
         for ax in (ax_os, ax_pe, ax_rms):
             ax.grid(True, alpha=0.3, which="both")
-            ax.legend(fontsize=8)
     for ax in axes[-1]:
         ax.set_xlabel("payload (moving-mass ratio m)")
         ax.set_xticks(PAYLOADS)
+        ax.set_xlim(PAYLOADS[0] - 0.15, PAYLOADS[-1] + 0.3)  # room for the verdict annotations
+    # one legend for the six axes (the same modes everywhere), outside the data, right of the plots
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside right upper", fontsize=9)
     fig.suptitle("Robustness sweep through the FMUs: payload × mode × design (x: not stable; dashed: the robust design's bounds)")
-    fig.tight_layout()
+    fig.get_layout_engine().set(rect=(0.0, 0.045, 1.0, 0.955))
+    fig.text(0.5, 0.005, "Worst pulse heave overshoot, pulse heave plateau error and worst-axis sine RMS error per payload, "
+             "mode and joint-controller design (two-FMU loop, 1 ms); dashed: the robust design's bounds.",
+             ha="center", va="bottom", fontsize=9, gid="caption")
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -245,7 +252,7 @@ def main(argv=None) -> int:
     (out / "robustness.json").write_text(json.dumps(
         {"rows": rows, "requirements": [{"what": w, "passed": p, "measured": m} for w, p, m in checks]}, indent=2) + "\n")
     md = ["# Robustness sweep: payload × mode × design, through the FMUs (two-FMU loop, 1 ms)", "",
-          "Error = reference − true pose; plateau error and sine RMS as in SPEC §6; overshoot: "
+          "Error = reference − true pose; plateau error and sine RMS as in docs/specification.md §6; overshoot: "
           "`metrics.pulse_overshoot` (heave, worst of the six edges, % of the step).", "",
           markdown(rows), "", "## Requirements (issue 14)", ""]
     md += [f"- {'PASS' if p else 'FAIL'}  {w}: {m}" for w, p, m in checks]
