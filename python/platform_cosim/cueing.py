@@ -1,4 +1,4 @@
-"""The motion-cueing evaluation of SPEC §9 / issue 11: the manoeuvres through the chain
+"""The motion-cueing evaluation of docs/specification.md §9: the manoeuvres through the chain
 vehicle dynamics → MotionCueing → MotionSystem (fmpy, Gauss-Seidel, 10 ms), and per manoeuvre
 and axis the driver's perceived cues against the vehicle's, beside "no motion" (the platform
 held at home).
@@ -6,7 +6,7 @@ held at home).
     PYTHONPATH=python .venv/bin/python -m platform_cosim.cueing --dist dist --out out
 
 writes ``out/cueing_metrics.json``, ``out/cueing_metrics.md`` and one plot per manoeuvre
-``out/cueing_<manoeuvre>.png``. Exit status 1 if a run touched an end stop (SPEC §9: must be
+``out/cueing_<manoeuvre>.png``. Exit status 1 if a run touched an end stop (docs/specification.md §9: must be
 0), 2 on a missing FMU.
 
 The simulator's cues are those of the platform's *measured motion*: MotionSystem's
@@ -97,12 +97,12 @@ def _num(x: float, digits: int = 3) -> str:
 
 def markdown(results: dict, meta: dict) -> str:
     lines = [
-        "# Motion cueing: perceived cues, SPEC §9",
+        "# Motion cueing: perceived cues, docs/specification.md §9",
         "",
         f"Chain vehicle dynamics (commonroad mb, BMW 320i) → MotionCueing → MotionSystem (mode 3, cascade_ff), "
         f"fmpy Gauss-Seidel at {meta['step'] * 1e3:g} ms, after a {meta['warmup']:g} s warm-up at home. "
         "Simulator cues from the platform's true pose at the head "
-        f"({meta['head_height']:g} m above the platform centre). Perceived = vestibular models of SPEC §9 "
+        f"({meta['head_height']:g} m above the platform centre). Perceived = vestibular models of docs/specification.md §9 "
         "(otolith for f, canals for ω); RMS of perceived simulator − vehicle; r: Pearson correlation of the "
         "perceived cues; false cue: time the perceived simulator cue exceeds 0.1 m/s² or 3°/s with the vehicle's "
         "opposite sign. \"no motion\": the platform held at home. f_z is taken minus g. ratio: RMS / no-motion RMS "
@@ -188,7 +188,7 @@ def main(argv=None) -> int:
     print(f"wrote {out / 'cueing_metrics.md'}, {out / 'cueing_metrics.json'} ({meta['wall_time']:.1f} s)")
     contacts = {n: r["workspace"]["end_stop_contacts"] for n, r in results.items() if r["workspace"]["end_stop_contacts"]}
     if contacts:
-        print(f"FAIL: end-stop contacts (SPEC §9: must be 0): {contacts}", file=sys.stderr)
+        print(f"FAIL: end-stop contacts (docs/specification.md §9: must be 0): {contacts}", file=sys.stderr)
         return 1
     return 0
 

@@ -1,4 +1,4 @@
-"""The cueing chain of SPEC §1 through fmpy: vehicle dynamics → ``MotionCueing`` → ``MotionSystem``.
+"""The cueing chain of docs/specification.md §1 through fmpy: vehicle dynamics → ``MotionCueing`` → ``MotionSystem``.
 
 Three FMUs, Gauss-Seidel at a fixed communication step h (10 ms by default), upstream first:
 

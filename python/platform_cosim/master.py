@@ -21,8 +21,10 @@ from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
+from .errors import ArgumentError, CsvFormatError
 from .fmu import FmuArchive, FmuInstance, open_pair
-from .references import MODES, RUNS, Reference, Run
+from .references import MODES, RUNS, CheckedReference, Reference, ReferenceLike, Run, TableReference, as_run, mode_value
+from .timing import positive_seconds, record_count
 
 #: The CSV columns, in the order of the Rust CLI's header.
 COLUMNS: tuple[str, ...] = (
@@ -103,9 +105,12 @@ class Trajectory:
         with path.open(newline="") as f:
             header = f.readline().rstrip("\r\n")
             if expected_header is not None and header != expected_header:
-                raise ValueError(f"{path}: header\n  {header!r}\nis not\n  {expected_header!r}")
+                raise CsvFormatError(f"{path}: header\n  {header!r}\nis not\n  {expected_header!r}")
             columns = next(csv.reader([header]))
-            data = np.loadtxt(f, delimiter=",", dtype=np.float64, ndmin=2)
+            try:
+                data = np.loadtxt(f, delimiter=",", dtype=np.float64, ndmin=2)
+            except ValueError as e:
+                raise CsvFormatError(f"{path}: {e}") from None
         if data.size == 0:
             data = np.empty((0, len(columns)))
         return cls(data, columns, {"source": str(path)})
@@ -129,8 +134,7 @@ class ClosedLoop:
         k0: int = 0,
         allow_rollback: bool = False,
     ):
-        if not (h > 0.0):
-            raise ValueError(f"step size must be > 0, got {h}")
+        h = positive_seconds(h, "step size h")
         self.plant = plant
         self.controller = controller
         self.reference = reference
@@ -188,34 +192,108 @@ class ClosedLoop:
         return Trajectory(data, COLUMNS, {"h": self.h})
 
 
-def controller_parameters_for(mode: str | int, overrides: Mapping[str, object] | None = None) -> dict:
-    """Controller parameters: ``mode`` (name or enumeration value) plus ``overrides``."""
-    value = MODES[mode] if isinstance(mode, str) else int(mode)
-    params: dict[str, object] = {"mode": value}
+def controller_parameters_for(mode: str | int | None, overrides: Mapping[str, object] | None = None) -> dict:
+    """Controller parameters: ``mode`` (name or enumeration value; ``None``: the FMU's default)
+    plus ``overrides``."""
+    params: dict[str, object] = {} if mode is None else {"mode": mode_value(mode)}
     if overrides:
         params.update(overrides)
     return params
 
 
+def mode_name(parameters: Mapping[str, object], archive: FmuArchive) -> str:
+    """The name of the mode a run uses: ``parameters["mode"]`` if set (name or value), else
+    the FMU's default (the start value of its ``mode`` parameter: ``"cascade"``)."""
+    value = parameters.get("mode")
+    if value is None:
+        value = int(archive.variable("mode").start)
+    if isinstance(value, str):
+        return value
+    names = {v: k for k, v in MODES.items()}
+    return names.get(int(value), str(value))
+
+
+def resolve_run(run: ReferenceLike | None, reference: ReferenceLike | None) -> Run:
+    """The :class:`Run` of ``simulate``'s ``run`` (positional, as before) or ``reference``
+    (keyword) argument: exactly one of them. A reference that is not one of the paper's runs
+    or a validated table is checked at every call (finite, three numbers); one that is not a
+    paper run but is named like one is renamed ``"custom:<name>"``."""
+    if run is not None and reference is not None:
+        raise ArgumentError("give the reference once: run=... or reference=..., not both")
+    if run is None and reference is None:
+        raise ArgumentError("no reference: give run='pulse' | 'sine', or reference=<callable | CSV path | Run>")
+    resolved = as_run(run if run is not None else reference)
+    if resolved.reference not in (r.reference for r in RUNS.values()) and not isinstance(
+        resolved.reference, (TableReference, CheckedReference)
+    ):
+        resolved = Run(resolved.name, CheckedReference(resolved.reference, resolved.name), resolved.duration)
+    if resolved.name in RUNS and not resolved.is_paper_run:
+        # a callable or a hand-built Run called "pulse" or "sine" is not the paper's run: its
+        # recorded name must not say so (plots and tables look runs up by name)
+        resolved = Run(f"custom:{resolved.name}", resolved.reference, resolved.duration)
+    return resolved
+
+
+def resolve_stop_time(run: Run, duration: float | None, stop_time: float | None) -> float:
+    """The stop time (s) of a run from t = 0: ``stop_time`` or its older name ``duration``,
+    else the run's own duration; :class:`ArgumentError` if none, or not finite and > 0."""
+    if duration is not None and stop_time is not None and float(duration) != float(stop_time):
+        raise ArgumentError(f"stop_time={stop_time!r} and duration={duration!r} disagree; give one")
+    value = stop_time if stop_time is not None else duration
+    if value is None:
+        value = run.duration
+    if value is None:
+        raise ArgumentError(f"reference {run.name!r} has no end of its own: give stop_time (s)")
+    return positive_seconds(value, "stop_time")
+
+
 def simulate(
     plant: FmuArchive,
     controller: FmuArchive,
-    run: str | Run,
-    mode: str | int,
+    run: ReferenceLike | None = None,
+    mode: str | int | None = None,
     h: float = 1e-3,
     duration: float | None = None,
     plant_parameters: Mapping[str, object] | None = None,
     controller_parameters: Mapping[str, object] | None = None,
     on_step: Callable[[int, ClosedLoop, np.ndarray], None] | None = None,
     tag: str = "",
+    *,
+    reference: ReferenceLike | None = None,
+    stop_time: float | None = None,
 ) -> Trajectory:
     """One closed-loop co-simulation from t = 0 with fresh instances (freed afterwards).
 
-    ``duration`` defaults to the run's (26 s pulse, 40 s sine); N = round(duration / h) rows.
+    The reference, as ``run`` (positional) or ``reference`` (keyword), one of:
+
+    - a run name, ``"pulse"`` or ``"sine"`` (the paper's runs), or a :class:`Run`;
+    - a callable ``t -> (roll, pitch, heave)`` in rad, rad, m (needs ``stop_time``);
+    - the path of a CSV file with the header ``time,roll,pitch,heave`` (s, rad, rad, m),
+      interpolated linearly between rows and held after the last one
+      (:func:`~platform_cosim.references.read_reference_csv`).
+
+    ``mode``: ``"joint"``, ``"cascade"``, ``"cascade_ff"`` (or 1, 2, 3; ``None``: the FMU's
+    default, ``"cascade"``); ``meta["mode"]`` is the name of the mode used. ``meta["run"]``
+    names the reference (``"pulse"``, ``"sine"``, ``"reference:<file name>"``, a callable's
+    name) and ``meta["paper_run"]`` says whether it is one of the paper's runs, which
+    :func:`~platform_cosim.metrics.compute_metrics` measures by the paper's definitions.
+    ``h``: the communication step (s). ``stop_time`` (or its older name
+    ``duration``) defaults to the run's (26 s pulse, 40 s sine) or the CSV's last time;
+    N rows at t_k = k·h, k = 0 … N−1, with N = stop_time / h when that is whole (to 1e-9),
+    else rounded up, at least 1, at most 2 000 000 (the Rust CLI's rule and limit:
+    :func:`~platform_cosim.timing.steps_to`). ``plant_parameters`` and
+    ``controller_parameters``: FMU parameters by their FMI names.
+
+    Every failure raises :class:`~platform_cosim.errors.PlatformError`: an FMU that refuses a
+    value (with the FMU's own messages), an unknown parameter or a value of the wrong type,
+    a reference that is not finite (naming the time) or a CSV that does not parse.
     """
-    run = RUNS[run] if isinstance(run, str) else run
-    n = int(round((run.duration if duration is None else duration) / h))
+    run = resolve_run(run, reference)
+    h = positive_seconds(h, "step size h")
+    stop = resolve_stop_time(run, duration, stop_time)
+    n = record_count(stop, h, "simulate")
     cparams = controller_parameters_for(mode, controller_parameters)
+    mode = mode_name(cparams, controller)
     p, c = open_pair(plant, controller, plant_parameters, cparams, tag=tag or f"_{run.name}_{mode}")
     with p, c:
         loop = ClosedLoop(p, c, run.reference, h=h)
@@ -223,7 +301,9 @@ def simulate(
         traj = loop.run(n, on_step)
         traj.meta.update(
             run=run.name,
+            paper_run=run.is_paper_run,
             mode=mode,
+            stop_time=stop,
             wall_time=_time.perf_counter() - started,
             plant_warnings=p.warnings,
             controller_warnings=c.warnings,

@@ -33,8 +33,10 @@ import time as _time
 from typing import Mapping, Sequence
 
 import numpy as np
+from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2ValueReference
 
+from .errors import ArgumentError
 from .fmu import FmuArchive, open_pair
 from .master import (
     COLUMNS,
@@ -43,8 +45,12 @@ from .master import (
     PLANT_OUTPUTS,
     Trajectory,
     controller_parameters_for,
+    mode_name,
+    resolve_run,
+    resolve_stop_time,
 )
-from .references import RUNS, Reference, Run
+from .references import Reference, ReferenceLike
+from .timing import MAX_RECORDS, positive_seconds, record_count
 
 MOTION_SYSTEM_FILE = "MotionSystem.fmu"
 REFERENCE_INPUTS = ("roll_ref", "pitch_ref", "heave_ref")
@@ -70,27 +76,40 @@ def communication_points(
 ) -> np.ndarray:
     """The communication points t_0 = 0 < t_1 < … < t_n of a run.
 
-    Exactly one of: ``h`` (a fixed step, t_j = j·h, never accumulated, n = round(duration / h)),
-    ``steps`` (explicit step sizes, accumulated with ``math.fsum``), or ``points`` (given as
-    they are; pass ``m_j * 1e-3`` with integers m_j for points bit-identical to the 1 ms grid).
+    Exactly one of: ``h`` (a fixed step, t_j = j·h, never accumulated; n steps with the Rust
+    CLI's rule :func:`~platform_cosim.timing.steps_to`: duration / h when whole, else rounded
+    up, so t_n ≥ duration), ``steps`` (explicit step sizes, accumulated with ``math.fsum``),
+    or ``points`` (given as they are; pass ``m_j * 1e-3`` with integers m_j for points
+    bit-identical to the 1 ms grid). At most :data:`~platform_cosim.timing.MAX_RECORDS`
+    steps (:class:`ArgumentError` beyond, before anything is allocated).
     """
     given = [x is not None for x in (h, steps, points)]
     if sum(given) != 1:
-        raise ValueError("give exactly one of h, steps, points")
+        raise ArgumentError("give exactly one of h, steps, points")
     if h is not None:
-        if not (h > 0.0) or duration is None:
-            raise ValueError("a fixed step needs h > 0 and a duration")
-        n = int(round(duration / h))
+        h = positive_seconds(h, "step size h")
+        if duration is None:
+            raise ArgumentError("a fixed step needs a duration")
+        duration = positive_seconds(duration, "duration")
+        n = record_count(duration, h, "MotionSystem communication points")
         pts = np.array([j * h for j in range(n + 1)])
     elif steps is not None:
-        steps = [float(s) for s in steps]
-        if any(not (s > 0.0) for s in steps):
-            raise ValueError("every step must be > 0")
+        if len(steps) > MAX_RECORDS:
+            raise ArgumentError(f"{len(steps)} communication steps; a run records at most {MAX_RECORDS}")
+        steps = [positive_seconds(s, f"communication step {j + 1}") for j, s in enumerate(steps)]
         pts = np.array([0.0] + [math.fsum(steps[: j + 1]) for j in range(len(steps))])
     else:
         pts = np.asarray(points, dtype=np.float64)
-    if pts.ndim != 1 or len(pts) < 2 or pts[0] != 0.0 or not np.all(np.diff(pts) > 0.0):
-        raise ValueError("communication points must start at 0 and increase")
+        if pts.ndim == 1 and len(pts) - 1 > MAX_RECORDS:
+            raise ArgumentError(f"{len(pts) - 1} communication steps; a run records at most {MAX_RECORDS}")
+    if (
+        pts.ndim != 1
+        or len(pts) < 2
+        or pts[0] != 0.0
+        or not np.all(np.isfinite(pts))
+        or not np.all(np.diff(pts) > 0.0)
+    ):
+        raise ArgumentError("communication points must be finite, start at 0 and increase (at least one step)")
     return pts
 
 
@@ -110,10 +129,6 @@ def held_reference(reference: Reference, points: Sequence[float]) -> Reference:
     return held
 
 
-def _run_of(run: str | Run) -> Run:
-    return RUNS[run] if isinstance(run, str) else run
-
-
 def motion_system_parameters(mode: str | int, overrides: Mapping[str, object] | None = None) -> dict:
     """MotionSystem's parameters: ``mode`` (name or Integer value 1, 2, 3) plus ``overrides``
     (any plant or controller parameter, by name; the geometry and ``u_max`` are set once)."""
@@ -122,8 +137,8 @@ def motion_system_parameters(mode: str | int, overrides: Mapping[str, object] | 
 
 def simulate_motion_system(
     motion_system: FmuArchive,
-    run: str | Run,
-    mode: str | int,
+    run: ReferenceLike | None = None,
+    mode: str | int | None = None,
     h: float | None = 10e-3,
     duration: float | None = None,
     steps: Sequence[float] | None = None,
@@ -131,22 +146,31 @@ def simulate_motion_system(
     parameters: Mapping[str, object] | None = None,
     tag: str = "",
     logging_on: bool = False,
+    *,
+    reference: ReferenceLike | None = None,
+    stop_time: float | None = None,
 ) -> Trajectory:
     """One MotionSystem run from t = 0 with a fresh instance (freed afterwards).
 
-    The communication points: a fixed step ``h`` (default 10 ms) over ``duration`` (default:
-    the run's), or explicit ``steps`` or ``points`` (then ``h`` is ignored). Rows j = 0 … n-1
-    at the points t_0 … t_{n-1} (see the module doc for what a row holds); the outputs at the
-    last point t_n are ``meta["end"]`` (a dict by name). ``meta["extra"]`` has the task
-    command columns, ``meta["log"]`` the FMU's messages.
+    The reference, as ``run`` or ``reference``: a run name or :class:`Run`, a callable
+    ``t -> (roll, pitch, heave)`` (rad, rad, m) or a CSV path, exactly as
+    :func:`platform_cosim.master.simulate` takes it. The communication points: a fixed step
+    ``h`` (default 10 ms) up to ``stop_time`` (or ``duration``; default: the run's or the
+    CSV's last time), or explicit ``steps`` or ``points`` (then ``h`` is ignored). Rows
+    j = 0 … n-1 at the points t_0 … t_{n-1} (see the module doc for what a row holds); the
+    outputs at the last point t_n are ``meta["end"]`` (a dict by name). ``meta["extra"]`` has
+    the task command columns, ``meta["log"]`` the FMU's messages. Failures raise
+    :class:`~platform_cosim.errors.PlatformError` (with the FMU's messages when it refuses).
     """
-    run = _run_of(run)
+    run = resolve_run(run, reference)
     if steps is not None or points is not None:
         pts = communication_points(steps=steps, points=points)
     else:
-        pts = communication_points(run.duration if duration is None else duration, h=h)
+        pts = communication_points(resolve_stop_time(run, duration, stop_time), h=h)
     n = len(pts) - 1
     reference = run.reference
+    params = motion_system_parameters(mode, parameters)
+    mode = mode_name(params, motion_system)
     inst = motion_system.instantiate(f"motion_system{tag or f'_{run.name}_{mode}'}", logging_on=logging_on)
     ncol = len(COLUMNS) + len(TASK_COMMANDS)
     # The rows live in one ctypes buffer, so that fmi2GetReal writes the outputs straight into
@@ -155,7 +179,7 @@ def simulate_motion_system(
     buffer = (ctypes.c_double * (n * ncol))()
     data = np.frombuffer(buffer, dtype=np.float64).reshape(n, ncol)
     with inst:
-        inst.initialize(motion_system_parameters(mode, parameters))
+        inst.initialize(params)
         slave = inst.slave
         component = slave.component
         get_real, set_real, do_step = slave.fmi2GetReal, slave.fmi2SetReal, slave.fmi2DoStep
@@ -166,16 +190,20 @@ def simulate_motion_system(
         ref_row = ctypes.c_double * 3
         times = pts.tolist()
         warnings = 0
+        log_before = inst.log.count()
         started = _time.perf_counter()
-        for j in range(n):
-            t = times[j]
-            base = j * ncol
-            buffer[base] = t
-            buffer[base + 1], buffer[base + 2], buffer[base + 3] = reference(t)
-            get_real(component, out_vrs, n_out, out_row.from_buffer(buffer, 8 * (base + 4)))
-            set_real(component, ref_vrs, 3, ref_row.from_buffer(buffer, 8 * (base + 1)))
-            if do_step(component, t, times[j + 1] - t, 1) == 1:  # fmi2Warning
-                warnings += 1
+        try:
+            for j in range(n):
+                t = times[j]
+                base = j * ncol
+                buffer[base] = t
+                buffer[base + 1], buffer[base + 2], buffer[base + 3] = reference(t)
+                get_real(component, out_vrs, n_out, out_row.from_buffer(buffer, 8 * (base + 4)))
+                set_real(component, ref_vrs, 3, ref_row.from_buffer(buffer, 8 * (base + 1)))
+                if do_step(component, t, times[j + 1] - t, 1) == 1:  # fmi2Warning
+                    warnings += 1
+        except FMICallException as e:
+            raise inst.call_error(e, log_before) from None
         wall = _time.perf_counter() - started
         end_values = (ctypes.c_double * n_out)()
         get_real(component, out_vrs, n_out, end_values)
@@ -185,6 +213,7 @@ def simulate_motion_system(
     traj = Trajectory(data[:, : len(COLUMNS)], COLUMNS)
     traj.meta.update(
         run=run.name,
+        paper_run=run.is_paper_run,
         mode=mode,
         system="MotionSystem",
         h=h if steps is None and points is None else None,
@@ -201,7 +230,7 @@ def simulate_motion_system(
 def simulate_two_fmu_held(
     plant: FmuArchive,
     controller: FmuArchive,
-    run: str | Run,
+    run: ReferenceLike,
     mode: str | int,
     points: Sequence[float],
     plant_parameters: Mapping[str, object] | None = None,
@@ -213,17 +242,18 @@ def simulate_two_fmu_held(
     held over MotionSystem's communication ``points`` (``held_reference``), recorded in
     MotionSystem's view.
 
-    Row k (t_k = k·h, k = 0 … N-1, N = round(points[-1] / h)): the held reference, the
+    Row k (t_k = k·h, k = 0 … N-1, N = ``steps_to(points[-1], h)``): the held reference, the
     plant's outputs at t_k and the controller's outputs as they stand at t_k *before* its
     step there (those of its sample at t_{k-1}; its initial outputs at k = 0), exactly what
     :func:`simulate_motion_system` records at a point t_j = t_k. Row N is ``meta["end"]``.
     ``meta["master_view"]`` is the same run in ``master.ClosedLoop``'s layout (controller
     outputs computed at t_k), ``meta["extra"]`` the task command (MotionSystem's view).
     """
-    run = _run_of(run)
-    n = int(round(float(points[-1]) / h))
+    run = resolve_run(run, None)
+    n = record_count(float(points[-1]), h, "two-FMU run")
     reference = held_reference(run.reference, points)
     cparams = controller_parameters_for(mode, controller_parameters)
+    mode = mode_name(cparams, controller)
     p, c = open_pair(plant, controller, plant_parameters, cparams, tag=tag or f"_held_{run.name}_{mode}")
     ncol = len(COLUMNS) + len(TASK_COMMANDS)
     view = np.empty((n + 1, ncol))
@@ -259,6 +289,7 @@ def simulate_two_fmu_held(
     master[:, 13:19] = view[1 : n + 1, 13:19]  # the controller's outputs computed at t_k
     traj.meta.update(
         run=run.name,
+        paper_run=run.is_paper_run,
         mode=mode,
         system="two FMUs (held reference)",
         h=h,
@@ -287,7 +318,7 @@ def compare_with_two_fmu(ms: Trajectory, two: Trajectory, h: float = T_INNER) ->
     pts = ms.meta["points"][:-1]
     idx, mask = rows_at_points(two, pts, h)
     if len(idx) and idx.max() >= len(two):
-        raise ValueError(f"the two-FMU run is too short: needs row {idx.max()}, has {len(two)}")
+        raise ArgumentError(f"the two-FMU run is too short: needs row {idx.max()}, has {len(two)}")
     cols = COLUMNS[1:] + TASK_COMMANDS
     a = np.column_stack([ms.data[mask, 1:]] + [ms.meta["extra"][c][mask] for c in TASK_COMMANDS])
     b = np.column_stack([two.data[idx, 1:]] + [two.meta["extra"][c][idx] for c in TASK_COMMANDS])

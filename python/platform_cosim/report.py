@@ -1,16 +1,23 @@
-"""The metrics table (modes side by side) in plain text and Markdown."""
+"""The metrics table (modes side by side) in plain text and Markdown.
+
+A cell is a number in the row's display unit, "—" where the run does not define the metric,
+or "not settled" for a settling time that the response never reaches within the ±2 % band
+before the next edge.
+"""
 
 from __future__ import annotations
 
 import math
 from typing import Callable, Mapping, Sequence
 
-from .metrics import AXES, Criterion
+from .metrics import AXES, PULSE_EDGES, SETTLING_BAND, Criterion
 from .references import SINE_AMPLITUDES
 
 MODE_ORDER = ("joint", "cascade", "cascade_ff")
 
-Row = tuple[str, str, Callable[[dict], float | None]]  # label, unit, value in display units
+#: label, unit, value in display units (None: not defined; a str: shown as it is)
+Row = tuple[str, str, Callable[[dict], float | str | None]]
+NOT_SETTLED = "not settled"
 
 
 def _get(path: Sequence, scale: float = 1.0) -> Callable[[dict], float | None]:
@@ -19,7 +26,7 @@ def _get(path: Sequence, scale: float = 1.0) -> Callable[[dict], float | None]:
         for key in path:
             if v is None:
                 return None
-            v = v[key]
+            v = v.get(key) if isinstance(v, Mapping) else v[key]
         return None if v is None else v * scale
 
     return value
@@ -29,13 +36,48 @@ def _deg(path: Sequence) -> Callable[[dict], float | None]:
     return _get(path, math.degrees(1.0))
 
 
+def _step(axis: str, edge: float, key: str) -> Callable[[dict], float | str | None]:
+    """The ``key`` of the step of ``axis`` at ``edge`` s (within half a millisecond)."""
+
+    def value(m: dict) -> float | str | None:
+        for step in (m.get("steps") or {}).get(axis, []):
+            if abs(step["time"] - edge) < 5e-4:
+                v = step[key]
+                return NOT_SETTLED if v is None else v
+        return None
+
+    return value
+
+
+def _pulse_edge_rows() -> list[Row]:
+    """Overshoot and settling time of each heave edge of the pulse run (pulse n rises at
+    2 + 8(n − 1) s and falls 4 s later)."""
+    rows: list[Row] = []
+    band = f"±{SETTLING_BAND * 100:g} %"
+    for i, edge in enumerate(PULSE_EDGES):
+        what = f"pulse {i // 2 + 1} {'rise' if i % 2 == 0 else 'fall'} at {edge:g} s"
+        rows.append((f"heave overshoot, {what}", "%", _step("heave", edge, "overshoot_pct")))
+        rows.append((f"heave settling time ({band}), {what}", "s", _step("heave", edge, "settling_time")))
+    return rows
+
+
 ROWS: dict[str, list[Row]] = {
     "pulse": [
         ("heave plateau error", "mm", _get(("plateau_error", "heave"), 1e3)),
         ("roll plateau error", "deg", _deg(("plateau_error", "roll"))),
         ("pitch plateau error", "deg", _deg(("plateau_error", "pitch"))),
     ]
-    + [(f"joint {i + 1} plateau error", "mm", _get(("joint_plateau_error", i), 1e3)) for i in range(3)],
+    + [(f"joint {i + 1} plateau error", "mm", _get(("joint_plateau_error", i), 1e3)) for i in range(3)]
+    + [("heave overshoot, worst edge (vs settled values)", "%", _get(("heave_overshoot_pct",)))]
+    + _pulse_edge_rows()
+    + [
+        ("roll RMS error (all rows)", "deg", _deg(("rms_error", "roll"))),
+        ("pitch RMS error (all rows)", "deg", _deg(("rms_error", "pitch"))),
+        ("heave RMS error (all rows)", "mm", _get(("rms_error", "heave"), 1e3)),
+        ("roll max error (all rows)", "deg", _deg(("max_error", "roll"))),
+        ("pitch max error (all rows)", "deg", _deg(("max_error", "pitch"))),
+        ("heave max error (all rows)", "mm", _get(("max_error", "heave"), 1e3)),
+    ],
     "sine": [
         ("roll RMS error (t ≥ 10 s)", "deg", _deg(("rms_error", "roll"))),
         ("pitch RMS error (t ≥ 10 s)", "deg", _deg(("rms_error", "pitch"))),
@@ -53,9 +95,11 @@ ROWS: dict[str, list[Row]] = {
 }
 
 
-def _fmt(v: float | None) -> str:
+def _fmt(v: float | str | None) -> str:
     if v is None:
         return "—"
+    if isinstance(v, str):
+        return v
     if not math.isfinite(v):
         return str(v)
     return f"{v:.4g}"

@@ -162,7 +162,7 @@ def markdown(rows: list[dict]) -> str:
             if r is None:
                 cells += ["—"] * 4
                 continue
-            status = r["verdict"] + ("" if r["spec6_all_pass"] else "; SPEC §6 fails")
+            status = r["verdict"] + ("" if r["spec6_all_pass"] else "; docs/specification.md §6 fails")
             cells += [
                 f"{_g(r['pulse_cascade_heave_plateau_error_mm'])} mm",
                 f"{_g(r['sine_cascade_ff_heave_rms_mm'])} mm ({_g(r['sine_cascade_ff_worst_rms_percent'])} %)",
@@ -202,8 +202,8 @@ def main(argv=None) -> int:
     accurate = largest_stable(rows, require_spec6=True)
     summary = (
         f"Two-FMU loop: largest tested step up to which it is stable: {stable:g} ms; "
-        f"stable and meeting every SPEC §6 minimum result: {accurate:g} ms. "
-        f"MotionSystem: stable and meeting SPEC §6 up to {largest_stable(rows, 'MotionSystem', True):g} ms."
+        f"stable and meeting every docs/specification.md §6 minimum result: {accurate:g} ms. "
+        f"MotionSystem: stable and meeting docs/specification.md §6 up to {largest_stable(rows, 'MotionSystem', True):g} ms."
     )
     failures = [f"- {r['system']} at {r['step_ms']:g} ms: {f}" for r in rows for f in r["spec6_failed"]]
     print()
@@ -219,14 +219,14 @@ def main(argv=None) -> int:
         "the last 0.5 s); worst joint plateau error in `joint`. Sine: heave RMS error over t ≥ 10 s in "
         "`cascade_ff`, in brackets the worst axis's RMS / amplitude. Verdict: `end stop` (a stroke "
         "reached 0 or 0.5 m), `oscillates` (the joint error does not decay on a pulse plateau), "
-        "`stable`; and whether every SPEC §6 minimum result holds.",
+        "`stable`; and whether every docs/specification.md §6 minimum result holds.",
         "",
         table,
         "",
         summary,
     ]
     if failures:
-        md += ["", "SPEC §6 minimum results that fail:", ""] + failures
+        md += ["", "docs/specification.md §6 minimum results that fail:", ""] + failures
     (args.out / "step_sizes.md").write_text("\n".join(md) + "\n")
     (args.out / "step_sizes.json").write_text(
         json.dumps({"rows": rows, "largest_stable_ms": stable, "largest_stable_and_spec6_ms": accurate}, indent=2) + "\n"

@@ -28,7 +28,7 @@ except ImportError:  # pragma: no cover - built from another layout
 
 #: Parameters: name -> (attribute of model.Parameters, unit, description).
 REAL_PARAMETERS = {
-    "speed": ("m/s", "Initial and cruise speed (SPEC §9: 80 km/h)"),
+    "speed": ("m/s", "Initial and cruise speed (80 km/h, docs/specification.md §9)"),
     "head_x": ("m", "Driver's head relative to the sprung mass's CG, x forward (ISO body axes)"),
     "head_y": ("m", "Driver's head relative to the CG, y left (ISO body axes)"),
     "head_z": ("m", "Driver's head relative to the CG, z up (ISO body axes)"),

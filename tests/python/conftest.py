@@ -28,11 +28,13 @@ from platform_cosim.rust_cli import run_cli  # noqa: E402
 REPO_ROOT = Path(os.environ.get("PLATFORM_REPO_ROOT", CHECKOUT_ROOT)).resolve()
 PLANT_FMU = REPO_ROOT / "dist" / "PneumaticPlatform.fmu"
 CONTROLLER_FMU = REPO_ROOT / "dist" / "CascadeController.fmu"
+MOTION_SYSTEM_FMU = REPO_ROOT / "dist" / "MotionSystem.fmu"
 PLATFORM_CLI = REPO_ROOT / "target" / "release" / "platform"
 
 HOW_TO_BUILD = {
     PLANT_FMU: "the plant FMU (built by the fmu-build packaging tool into dist/)",
     CONTROLLER_FMU: "the controller FMU (built by the fmu-build packaging tool into dist/)",
+    MOTION_SYSTEM_FMU: "MotionSystem.fmu (built by the fmu-build packaging tool into dist/)",
     PLATFORM_CLI: "the Rust CLI (cargo build --release --bin platform)",
 }
 
@@ -70,6 +72,11 @@ def plant_fmu(plant_path):
 @pytest.fixture(scope="session")
 def controller_fmu(controller_path):
     return load_fmu(controller_path)
+
+
+@pytest.fixture(scope="session")
+def motion_system_fmu():
+    return load_fmu(_require(MOTION_SYSTEM_FMU))
 
 
 class RunCache:

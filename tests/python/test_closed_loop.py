@@ -101,7 +101,8 @@ def test_cli_json_metrics_match_ours(fmu_metrics, cli_run, run, mode):
     _, js = cli_run(run, mode)
     assert js.get("run") == run and js.get("mode") == mode, js
     ours = fmu_metrics(run, mode)
-    keys = ("plateau_error", "joint_plateau_error") if run == "pulse" else ("rms_error", "max_error")
+    # RMS and max always (issue 13, item 2): the pulse run's over every row
+    keys = ("plateau_error", "joint_plateau_error", "rms_error", "max_error") if run == "pulse" else ("rms_error", "max_error")
     mismatches = []
     for key in keys:
         assert js.get(key) is not None, f"CLI JSON has no {key} for {run}"

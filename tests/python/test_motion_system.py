@@ -25,10 +25,8 @@ import re
 import numpy as np
 import pytest
 
-from platform_cosim.fmu import load_fmu
 from platform_cosim.master import simulate
 from platform_cosim.motion_system import (
-    MOTION_SYSTEM_FILE,
     compare_with_two_fmu,
     simulate_motion_system,
     simulate_two_fmu_held,
@@ -42,14 +40,6 @@ DURATION = 3.0  # s
 LIVE_FROM = {"pulse": 2.0, "sine": 0.06}
 SEED = 20261218
 TOLERANCE = 1e-12  # the non-multiple slicings (measured: < 2e-13, in u)
-
-
-@pytest.fixture(scope="module")
-def motion_system_fmu(plant_path):
-    path = plant_path.parent / MOTION_SYSTEM_FILE
-    if not path.is_file():
-        pytest.fail(f"missing artifact {path}: MotionSystem.fmu (built by fmu-build into dist/)", pytrace=False)
-    return load_fmu(path)
 
 
 def _ms_points(spec: str) -> np.ndarray:

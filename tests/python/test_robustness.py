@@ -10,11 +10,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from platform_cosim.fmu import load_fmu
 from platform_cosim.master import ClosedLoop, controller_parameters_for
 from platform_cosim.metrics import compute_metrics, pulse_overshoot
 from platform_cosim.motion_system import (
-    MOTION_SYSTEM_FILE,
     compare_with_two_fmu,
     simulate_motion_system,
     simulate_two_fmu_held,
@@ -22,14 +20,6 @@ from platform_cosim.motion_system import (
 from platform_cosim import robustness
 
 TASK_LOOP_MODES = ("cascade", "cascade_ff")
-
-
-@pytest.fixture(scope="module")
-def motion_system_fmu(plant_path):
-    path = plant_path.parent / MOTION_SYSTEM_FILE
-    if not path.is_file():
-        pytest.fail(f"missing artifact {path}: MotionSystem.fmu (built by fmu-build into dist/)", pytrace=False)
-    return load_fmu(path)
 
 
 @pytest.fixture(scope="module")
@@ -59,7 +49,10 @@ def test_a_payload_outside_its_range_is_refused_naming_it(plant_fmu, motion_syst
             with pytest.raises(Exception):
                 inst.initialize({"payload": value})
             messages = " ".join(str(r) for r in inst.log.records)
-            assert "payload" in messages and "[0.5, 2]" in messages, messages
+            # Outside the declared [min, max] = [0.5, 2] fmi2SetReal refuses it ("below min =
+            # 0.5", "above max = 2"); the plant's own check says "[0.5, 2]".
+            assert "payload" in messages, messages
+            assert any(s in messages for s in ("[0.5, 2]", "min = 0.5", "max = 2")), messages
 
 
 def test_motion_system_runs_the_payload_and_the_design_like_the_two_fmus(motion_system_fmu, plant_fmu, controller_fmu):

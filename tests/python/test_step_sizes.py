@@ -22,23 +22,15 @@ import re
 
 import pytest
 
-from platform_cosim.fmu import load_fmu, open_pair
+from platform_cosim.fmu import open_pair
 from platform_cosim.master import ClosedLoop, controller_parameters_for, simulate
 from platform_cosim.metrics import compute_metrics, minimum_results
-from platform_cosim.motion_system import MOTION_SYSTEM_FILE, simulate_motion_system
+from platform_cosim.motion_system import simulate_motion_system
 from platform_cosim.references import pulse_reference
 from platform_cosim.step_sizes import hit_end_stop, oscillates
 
 TESTED_STEPS_MS = (1, 2, 4, 5, 10, 60)
 HEAVE_BOUND_MM = 0.2  # SPEC §6, pulse/cascade
-
-
-@pytest.fixture(scope="module")
-def motion_system_fmu(plant_path):
-    path = plant_path.parent / MOTION_SYSTEM_FILE
-    if not path.is_file():
-        pytest.fail(f"missing artifact {path}: MotionSystem.fmu (built by fmu-build into dist/)", pytrace=False)
-    return load_fmu(path)
 
 
 @pytest.fixture(scope="module")

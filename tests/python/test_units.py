@@ -147,7 +147,11 @@ def test_compute_metrics_pulse_uses_true_pose_not_measured():
     assert m["plateau_error"]["roll"] == pytest.approx(math.radians(0.07), rel=1e-12)
     assert m["plateau_error"]["pitch"] == pytest.approx(math.radians(0.16), rel=1e-12)
     assert m["joint_plateau_error"] == pytest.approx([2e-5, 3e-5, 0.0], rel=1e-6, abs=1e-15)
-    assert m["rms_error"] is None and m["max_error"] is None
+    # RMS and max always (issue 13, item 2): over every row, reference − true pose
+    assert m["rms_error"]["heave"] == pytest.approx(0.004, rel=1e-12)
+    assert m["max_error"]["heave"] == pytest.approx(0.004, rel=1e-12)
+    assert m["rms_error"]["roll"] == pytest.approx(math.radians(0.07), rel=1e-12)
+    assert m["max_error"]["pitch"] == pytest.approx(math.radians(0.16), rel=1e-12)
 
 
 def test_compute_metrics_sine():
@@ -171,9 +175,16 @@ def test_compute_metrics_sine():
     assert m["plateau_error"] is None
 
 
-def test_compute_metrics_rejects_unknown_run():
-    with pytest.raises(ValueError):
-        compute_metrics(synthetic(10), "step")
+def test_compute_metrics_of_a_run_it_does_not_know_is_the_custom_layout():
+    """Issue 13: any other run name is a custom run (RMS and max from t = 0, plateaus found in
+    the reference), no longer an error; the detailed checks are in test_api.py."""
+    n = 3000
+    err = np.where(grid(n) < 1.0, 0.002, -0.001)
+    m = compute_metrics(synthetic(n, heave_ref=np.zeros(n), heave_true=-err), "step")
+    assert m["run"] == "step" and m["settle"] == 0.0
+    assert m["rms_error"]["heave"] == pytest.approx(math.sqrt((1000 * 0.002**2 + 2000 * 0.001**2) / n), rel=1e-12)
+    assert m["max_error"]["heave"] == 0.002
+    assert m["plateau_error"]["heave"] == pytest.approx(0.001, rel=1e-12)  # one plateau 0–3 s: last 0.5 s
 
 
 def _pulse_metrics(heave, roll, pitch, joints):
