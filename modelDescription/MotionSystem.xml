@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MotionSystem" guid="{29e6c67a-fe51-e0e5-1172-f35d763d7f71}" description="SIMPRO 3-DOF pneumatic motion platform with its kinematic task-space cascade controller, closed inside one FMU: the joint loops run at T_inner whatever the master's communication step (docs/specification.md §8)" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MotionSystem" guid="{3a72adba-aa6e-7494-4a0f-92133632178f}" description="SIMPRO 3-DOF pneumatic motion platform with its kinematic task-space cascade controller, closed inside one FMU: the joint loops run at T_inner whatever the master's communication step (docs/specification.md §8)" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MotionSystem" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -311,13 +311,13 @@
     <ScalarVariable name="platform_joint_offset_y[3]" valueReference="87" description="As-built displacement of platform joint b_3 along y'" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="initial_stroke[1]" valueReference="88" description="Stroke of actuator 1 at the start, at rest (set it with home_stroke to start elsewhere than 0.25 m)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="initial_stroke[1]" valueReference="88" description="Stroke of actuator 1 at the start, at rest (set it together with home_stroke to start away from the home pose)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.25"/>
     </ScalarVariable>
-    <ScalarVariable name="initial_stroke[2]" valueReference="89" description="Stroke of actuator 2 at the start, at rest (set it with home_stroke to start elsewhere than 0.25 m)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="initial_stroke[2]" valueReference="89" description="Stroke of actuator 2 at the start, at rest (set it together with home_stroke to start away from the home pose)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.25"/>
     </ScalarVariable>
-    <ScalarVariable name="initial_stroke[3]" valueReference="90" description="Stroke of actuator 3 at the start, at rest (set it with home_stroke to start elsewhere than 0.25 m)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="initial_stroke[3]" valueReference="90" description="Stroke of actuator 3 at the start, at rest (set it together with home_stroke to start away from the home pose)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.25"/>
     </ScalarVariable>
     <ScalarVariable name="b0[1]" valueReference="91" description="Gain b0 of actuator 1, eq. (4)" causality="parameter" variability="fixed" initial="exact">

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PneumaticPlatform" guid="{307c6f00-84c9-5440-9e99-75134aa97d67}" description="SIMPRO 3-DOF pneumatic motion platform (RPSU-2SPS: roll, pitch, heave): three electro-pneumatic actuators (4)/(5) with valve saturation, speed limit and end stops, the as-built mechanism, and its stroke, IMU and encoder sensors" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PneumaticPlatform" guid="{5ea55f8c-345b-2987-a8a1-c86c8c0120bf}" description="SIMPRO 3-DOF pneumatic motion platform (RPSU-2SPS: roll, pitch, heave): three electro-pneumatic actuators (4)/(5) with valve saturation, speed limit and end stops, the as-built mechanism, and its stroke, IMU and encoder sensors" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="PneumaticPlatform" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -128,13 +128,13 @@
     <ScalarVariable name="platform_joint_offset_y[3]" valueReference="29" description="As-built displacement of platform joint b_3 along y'" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="initial_stroke[1]" valueReference="30" description="Stroke of actuator 1 at the start, at rest (set it with home_stroke to start elsewhere than 0.25 m)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="initial_stroke[1]" valueReference="30" description="Stroke of actuator 1 at the start, at rest (set it together with home_stroke to start away from the home pose)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.25"/>
     </ScalarVariable>
-    <ScalarVariable name="initial_stroke[2]" valueReference="31" description="Stroke of actuator 2 at the start, at rest (set it with home_stroke to start elsewhere than 0.25 m)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="initial_stroke[2]" valueReference="31" description="Stroke of actuator 2 at the start, at rest (set it together with home_stroke to start away from the home pose)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.25"/>
     </ScalarVariable>
-    <ScalarVariable name="initial_stroke[3]" valueReference="32" description="Stroke of actuator 3 at the start, at rest (set it with home_stroke to start elsewhere than 0.25 m)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="initial_stroke[3]" valueReference="32" description="Stroke of actuator 3 at the start, at rest (set it together with home_stroke to start away from the home pose)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.25"/>
     </ScalarVariable>
     <ScalarVariable name="b0[1]" valueReference="33" description="Gain b0 of actuator 1, eq. (4)" causality="parameter" variability="fixed" initial="exact">
