@@ -30,3 +30,15 @@ def max_abs_diff_by_column(a, b) -> dict[str, float]:
     a = np.asarray(getattr(a, "data", a))
     b = np.asarray(getattr(b, "data", b))
     return {c: float(np.max(np.abs(a[:, i] - b[:, i]), initial=0.0)) for i, c in enumerate(COLUMNS)}
+
+
+def synthetic(n: int, h: float = 1e-3, **columns):
+    """A trajectory of ``n`` rows at t_k = k·h, every column 0 but those given (name → values)."""
+    from platform_cosim.master import Trajectory
+
+    data = np.zeros((n, len(COLUMNS)))
+    data[:, 0] = np.arange(n) * h
+    traj = Trajectory(data)
+    for name, values in columns.items():
+        traj[name][:] = values
+    return traj

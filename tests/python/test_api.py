@@ -18,10 +18,12 @@ import sys
 import numpy as np
 import pytest
 
+from _helpers import synthetic
+
 import platform_cosim
 from platform_cosim import PlatformError, Run, compute_metrics, metric_windows, simulate, simulate_motion_system
 from platform_cosim.errors import FmuCallError, ParameterError, ReferenceInputError
-from platform_cosim.master import COLUMNS, Trajectory
+from platform_cosim.master import Trajectory
 from platform_cosim.metrics import PLATEAU_WINDOW, SETTLING_BAND, find_plateaus, step_responses
 from platform_cosim.references import read_reference_csv
 from platform_cosim.errors import ArgumentError
@@ -230,13 +232,6 @@ def test_the_positional_run_argument_still_works(plant_fmu, controller_fmu):
 # ---- metrics of any run: synthetic trajectories with known answers --------------------------
 
 
-def synthetic(n: int, h: float = H, **columns) -> Trajectory:
-    data = np.zeros((n, len(COLUMNS)))
-    data[:, 0] = np.arange(n) * h
-    traj = Trajectory(data)
-    for name, values in columns.items():
-        traj[name][:] = values
-    return traj
 
 
 def _step_and_back(n=8000, up=2000, down=5000, size=0.03):

@@ -13,20 +13,15 @@ import numpy as np
 import pytest
 from matplotlib.transforms import Bbox
 
+from _helpers import synthetic
+
 from platform_cosim import metrics, plots
-from platform_cosim.master import COLUMNS, Trajectory
+from platform_cosim.master import Trajectory
 from platform_cosim.references import pulse_reference, sine_reference
 
 H = 0.01  # s: a coarse grid keeps the test fast; the figures do not depend on the step
 
 
-def _trajectory(n: int, **columns) -> Trajectory:
-    data = np.zeros((n, len(COLUMNS)))
-    data[:, 0] = np.arange(n) * H
-    traj = Trajectory(data)
-    for name, values in columns.items():
-        traj[name][:] = values
-    return traj
 
 
 def _pulse_runs() -> dict[str, Trajectory]:
@@ -42,7 +37,7 @@ def _pulse_runs() -> dict[str, Trajectory]:
         for i in (1, 2, 3):
             cols[f"q_ref[{i}]"] = 0.25 + href * (1 + 0.1 * i)
             cols[f"q[{i}]"] = 0.25 + lagged * (1 + 0.1 * i)
-        runs[mode] = _trajectory(n, **cols)
+        runs[mode] = synthetic(n, H, **cols)
     return runs
 
 
@@ -57,7 +52,7 @@ def _sine_runs() -> dict[str, Trajectory]:
         for i, a in enumerate(("roll", "pitch", "heave")):
             cols[f"{a}_ref"] = refs[:, i]
             cols[f"{a}_true"] = lag[:, i] * gain
-        runs[mode] = _trajectory(n, **cols)
+        runs[mode] = synthetic(n, H, **cols)
     return runs
 
 
@@ -195,7 +190,7 @@ def test_a_custom_run_shades_the_windows_its_metrics_use():
     t = np.arange(n) * H
     href = np.where(t >= 4.0, 0.01, np.where(t >= 1.0, 0.02, 0.0))
     roll_ref = np.radians(1.0) * (t >= 1.0)
-    traj = _trajectory(n, heave_ref=href, heave_true=0.98 * href, roll_ref=roll_ref, roll_true=roll_ref)
+    traj = synthetic(n, H, heave_ref=href, heave_true=0.98 * href, roll_ref=roll_ref, roll_true=roll_ref)
     traj.meta["run"] = "my_steps"
     windows = metrics.metric_windows(traj)
     assert windows.plateaus, "the reference has plateaus"

@@ -11,6 +11,8 @@ import math
 import numpy as np
 import pytest
 
+from _helpers import synthetic
+
 from platform_cosim import __main__ as cli_main
 from platform_cosim import plots
 from platform_cosim.master import COLUMNS, CSV_HEADER, Trajectory
@@ -86,13 +88,6 @@ def test_time_grid_is_multiplied_not_accumulated():
 # ---- synthetic trajectories ------------------------------------------------------------------
 
 
-def synthetic(n: int, h: float = H, **columns) -> Trajectory:
-    data = np.zeros((n, len(COLUMNS)))
-    data[:, 0] = grid(n, h)
-    traj = Trajectory(data)
-    for name, values in columns.items():
-        traj[name][:] = values
-    return traj
 
 
 def test_plateau_error_uses_the_last_half_second_of_each_plateau():
