@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CascadeController" guid="{8e3cf5d7-9ed2-a794-172d-8631a23e0e15}" description="Kinematic task-space cascade controller of the SIMPRO platform (Izaguirre, Hernandez, Urquijo): decoupled joint controllers (7)/(8) every T_inner inside a task-space integral loop (16) every T_outer, with the nominal inverse kinematics" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CascadeController" guid="{469e72bc-4e93-cf98-5532-66d5463ddfd1}" description="Kinematic task-space cascade controller of the SIMPRO platform (Izaguirre, Hernandez, Urquijo): decoupled joint controllers (7)/(8) every T_inner inside a task-space integral loop (16) every T_outer, with the nominal inverse kinematics" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="CascadeController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -21,6 +21,14 @@
     <Unit name="m/s2">
       <BaseUnit m="1" s="-2"/>
     </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+      <DisplayUnit name="deg/s" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+      <DisplayUnit name="deg/s2" factor="57.29577951308232"/>
+    </Unit>
     <Unit name="1/s">
       <BaseUnit s="-1"/>
     </Unit>
@@ -32,6 +40,12 @@
     </Unit>
     <Unit name="V.s/m">
       <BaseUnit kg="1" m="1" s="-2" A="-1"/>
+    </Unit>
+    <Unit name="V.s2/m">
+      <BaseUnit kg="1" m="1" s="-1" A="-1"/>
+    </Unit>
+    <Unit name="V.s3/m">
+      <BaseUnit kg="1" m="1" A="-1"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -230,43 +244,85 @@
     <ScalarVariable name="rjc_den_a0[3]" valueReference="61" description="Denominator constant of robust joint controller 3" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s2" min="0" start="67600"/>
     </ScalarVariable>
-    <ScalarVariable name="ff_velocity_gain[1]" valueReference="62" description="Set-point speed fed forward to valve 1 (cascade_ff, and the robust design in every mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="ff_velocity_gain[1]" valueReference="62" description="Set-point speed fed forward to valve 1 (cascade_ff, and the robust design in joint and cascade mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V.s/m" min="0" start="1.0284552845528456"/>
     </ScalarVariable>
-    <ScalarVariable name="ff_velocity_gain[2]" valueReference="63" description="Set-point speed fed forward to valve 2 (cascade_ff, and the robust design in every mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="ff_velocity_gain[2]" valueReference="63" description="Set-point speed fed forward to valve 2 (cascade_ff, and the robust design in joint and cascade mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V.s/m" min="0" start="0.671812749003984"/>
     </ScalarVariable>
-    <ScalarVariable name="ff_velocity_gain[3]" valueReference="64" description="Set-point speed fed forward to valve 3 (cascade_ff, and the robust design in every mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="ff_velocity_gain[3]" valueReference="64" description="Set-point speed fed forward to valve 3 (cascade_ff, and the robust design in joint and cascade mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V.s/m" min="0" start="0.671812749003984"/>
     </ScalarVariable>
-    <ScalarVariable name="set_point_speed_limit" valueReference="65" description="Fastest set-point speed: the robust design's set-point moves no faster, cascade_ff feeds no faster speed forward (the piston's v_max is 0.6 m/s)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="ff_acceleration_gain[1]" valueReference="65" description="Set-point acceleration fed forward to valve 1 (cascade_ff): c1/b0 of the actuator model, which the payload does not change" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V.s2/m" min="0" start="0.03142276422764228"/>
+    </ScalarVariable>
+    <ScalarVariable name="ff_acceleration_gain[2]" valueReference="66" description="Set-point acceleration fed forward to valve 2 (cascade_ff): c1/b0 of the actuator model, which the payload does not change" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V.s2/m" min="0" start="0.0036254980079681275"/>
+    </ScalarVariable>
+    <ScalarVariable name="ff_acceleration_gain[3]" valueReference="67" description="Set-point acceleration fed forward to valve 3 (cascade_ff): c1/b0 of the actuator model, which the payload does not change" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V.s2/m" min="0" start="0.0036254980079681275"/>
+    </ScalarVariable>
+    <ScalarVariable name="ff_jerk_gain[1]" valueReference="68" description="Set-point jerk fed forward to valve 1 (cascade_ff): 1/b0 of the actuator model at payload 1, multiplied by payload" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V.s3/m" min="0" start="0.0040650406504065045"/>
+    </ScalarVariable>
+    <ScalarVariable name="ff_jerk_gain[2]" valueReference="69" description="Set-point jerk fed forward to valve 2 (cascade_ff): 1/b0 of the actuator model at payload 1, multiplied by payload" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V.s3/m" min="0" start="0.00049800796812749"/>
+    </ScalarVariable>
+    <ScalarVariable name="ff_jerk_gain[3]" valueReference="70" description="Set-point jerk fed forward to valve 3 (cascade_ff): 1/b0 of the actuator model at payload 1, multiplied by payload" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V.s3/m" min="0" start="0.00049800796812749"/>
+    </ScalarVariable>
+    <ScalarVariable name="payload" valueReference="71" description="Moving-mass ratio m, within min and max (1 = the rig the models (4), (5) were identified on; max = a driver and a cabin mock-up): the plant's actuators run with b0/m, c1/m, c0/m; the controller's cascade_ff feeds the jerk forward with m/b0 (docs/specification.md §11)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.5" max="2" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="reference_bandwidth" valueReference="72" description="Bandwidth w of the reference model w^3/(s + w)^3 every leg follows in cascade_ff (delay 3/w)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" displayUnit="deg/s" min="1" max="10000" start="400"/>
+    </ScalarVariable>
+    <ScalarVariable name="reference_speed_limit[1]" valueReference="73" description="Fastest roll rate of the reference cascade_ff follows (a step becomes a move no faster)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" displayUnit="deg/s" min="0" start="0.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="reference_speed_limit[2]" valueReference="74" description="Fastest pitch rate of the reference cascade_ff follows (a step becomes a move no faster)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" displayUnit="deg/s" min="0" start="0.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="reference_speed_limit[3]" valueReference="75" description="Fastest heave speed of the reference cascade_ff follows (a step becomes a move no faster)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" start="0.4"/>
+    </ScalarVariable>
+    <ScalarVariable name="reference_acceleration_limit[1]" valueReference="76" description="Largest roll acceleration of the reference cascade_ff follows" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s2" displayUnit="deg/s2" min="0" start="12"/>
+    </ScalarVariable>
+    <ScalarVariable name="reference_acceleration_limit[2]" valueReference="77" description="Largest pitch acceleration of the reference cascade_ff follows" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s2" displayUnit="deg/s2" min="0" start="12"/>
+    </ScalarVariable>
+    <ScalarVariable name="reference_acceleration_limit[3]" valueReference="78" description="Largest heave acceleration of the reference cascade_ff follows" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0" start="6"/>
+    </ScalarVariable>
+    <ScalarVariable name="set_point_speed_limit" valueReference="79" description="Fastest set-point speed of the robust design in joint and cascade mode: its shaped set-point moves no faster (the piston's v_max is 0.6 m/s)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" min="0" start="0.6"/>
     </ScalarVariable>
-    <ScalarVariable name="set_point_acceleration_limit" valueReference="66" description="Largest acceleration of the robust design's shaped set-point" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="set_point_acceleration_limit" valueReference="80" description="Largest acceleration of the robust design's shaped set-point in joint and cascade mode" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" min="0" start="1.5"/>
     </ScalarVariable>
-    <ScalarVariable name="base_radius" valueReference="67" description="Nominal radius of the circle of base joints" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="base_radius" valueReference="81" description="Nominal radius of the circle of base joints" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.55"/>
     </ScalarVariable>
-    <ScalarVariable name="platform_radius" valueReference="68" description="Nominal radius of the circle of platform joints" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="platform_radius" valueReference="82" description="Nominal radius of the circle of platform joints" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="azimuth[1]" valueReference="69" description="Azimuth of leg 1 about z" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="azimuth[1]" valueReference="83" description="Azimuth of leg 1 about z" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="3.141592653589793"/>
     </ScalarVariable>
-    <ScalarVariable name="azimuth[2]" valueReference="70" description="Azimuth of leg 2 about z" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="azimuth[2]" valueReference="84" description="Azimuth of leg 2 about z" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="1.0471975511965976"/>
     </ScalarVariable>
-    <ScalarVariable name="azimuth[3]" valueReference="71" description="Azimuth of leg 3 about z" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="azimuth[3]" valueReference="85" description="Azimuth of leg 3 about z" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="-1.0471975511965976"/>
     </ScalarVariable>
-    <ScalarVariable name="l_min" valueReference="72" description="Nominal pin-to-pin length at zero stroke" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="l_min" valueReference="86" description="Nominal pin-to-pin length at zero stroke" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.65"/>
     </ScalarVariable>
-    <ScalarVariable name="stroke" valueReference="73" description="Piston stroke; set-points are clamped to [0, stroke]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="stroke" valueReference="87" description="Piston stroke; set-points are clamped to [0, stroke]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="home_stroke" valueReference="74" description="Stroke of every leg at the home pose (heave = 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="home_stroke" valueReference="88" description="Stroke of every leg at the home pose (heave = 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.25"/>
     </ScalarVariable>
   </ModelVariables>

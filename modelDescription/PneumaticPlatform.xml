@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PneumaticPlatform" guid="{5ea55f8c-345b-2987-a8a1-c86c8c0120bf}" description="SIMPRO 3-DOF pneumatic motion platform (RPSU-2SPS: roll, pitch, heave): three electro-pneumatic actuators (4)/(5) with valve saturation, speed limit and end stops, the as-built mechanism, and its stroke, IMU and encoder sensors" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PneumaticPlatform" guid="{7200f4f6-24d8-de12-6fcd-c28184950872}" description="SIMPRO 3-DOF pneumatic motion platform (RPSU-2SPS: roll, pitch, heave): three electro-pneumatic actuators (4)/(5) with valve saturation, speed limit and end stops, the as-built mechanism, and its stroke, IMU and encoder sensors" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="PneumaticPlatform" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -170,7 +170,7 @@
     <ScalarVariable name="v_max" valueReference="43" description="Piston speed limit |dy/dt| &lt;= v_max" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" min="0" start="0.6"/>
     </ScalarVariable>
-    <ScalarVariable name="payload" valueReference="44" description="Moving-mass ratio m, within min and max (1 = the rig the models (4), (5) were identified on; max = a driver and a cabin mock-up): every actuator runs with b0/m, c1/m, c0/m (docs/specification.md §11)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="payload" valueReference="44" description="Moving-mass ratio m, within min and max (1 = the rig the models (4), (5) were identified on; max = a driver and a cabin mock-up): the plant's actuators run with b0/m, c1/m, c0/m; the controller's cascade_ff feeds the jerk forward with m/b0 (docs/specification.md §11)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.5" max="2" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="K_M_roll" valueReference="45" description="Measuring gain of the IMU roll" causality="parameter" variability="tunable" initial="exact">

@@ -53,6 +53,10 @@ pub const PAYLOAD_RANGE: (f64, f64) = (0.5, 2.0);
 /// [`PAYLOAD_RANGE`] as the validation checks it and the FMU declares it (`min`/`max`).
 pub const PAYLOAD: Range = Range::closed(PAYLOAD_RANGE.0, PAYLOAD_RANGE.1);
 
+/// The `payload` parameter's description, one text for the plant and the controller, which
+/// both declare it (so MotionSystem shares it: the controller knows the mass it moves).
+pub const PAYLOAD_DESCRIPTION: &str = "Moving-mass ratio m, within min and max (1 = the rig the models (4), (5) were identified on; max = a driver and a cabin mock-up): the plant's actuators run with b0/m, c1/m, c0/m; the controller's cascade_ff feeds the jerk forward with m/b0 (docs/specification.md §11)";
+
 /// Where a stroke may start, whatever the stroke is: from the lower end stop up; the upper
 /// end stop `stroke` is a rule between two parameters, checked when the plant is built.
 pub const STROKE_POSITION: Range = Range::NON_NEGATIVE;

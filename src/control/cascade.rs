@@ -3,6 +3,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::cascade_params::validate_k_i;
+use super::fine_interpolator::FineInterpolator;
+use super::reference_model::{InverseGains, ReferenceModel, ReferenceModelCoefficients};
 use super::sample_clock::{SampleClock, SampleInstants};
 use super::workspace::{clamp_strokes, inside, violation};
 use super::{CascadeParams, ControlMode, JointController, JointDesign, SetPointShaper};
@@ -122,15 +124,24 @@ pub struct CascadeController {
     task: TaskIntegrator,
     clamped: [bool; 3],
     outputs: ControllerOutputs,
-    /// `cascade_ff`: the set-points of the previous inner sample, whose difference to the
-    /// current ones is the set-point speed fed forward.
-    previous_q_ref: [f64; 3],
-    /// `cascade_ff`: `ff_velocity_gain / T_inner` per leg, V/m: the feedforward command per
-    /// metre of set-point change in one inner sample (derived from the parameters).
-    feedforward_per_step: [f64; 3],
+    /// `cascade_ff`: the correction `state` as applied, moved to each new value across the
+    /// task period that follows it (a step of the correction would ask the reference
+    /// models for a jerk spike).
+    applied_correction: FineInterpolator,
     /// The robust design's set-point shapers, one per leg; `None` before the first sample
     /// (they start at rest at the measured strokes).
     shapers: Option<[SetPointShaper; 3]>,
+    /// `cascade_ff`: the task-space reference fed to the shapers, interpolated over each
+    /// communication step from the reference held over the one before.
+    hold: FineInterpolator,
+    /// `cascade_ff`: the followed task-space command, one shaper per axis (roll, pitch,
+    /// heave); `None` before the first sample (they start at rest at the measured pose).
+    task_shapers: Option<[SetPointShaper; 3]>,
+    /// `cascade_ff`: every leg's reference model; `None` before the first sample (they start
+    /// at rest at the first set-points).
+    reference_models: Option<[ReferenceModel; 3]>,
+    /// The reference model sampled at `T_inner` (derived from the parameters).
+    model_coefficients: ReferenceModelCoefficients,
 }
 
 /// Everything [`CascadeController::do_step`] changes, so that a model running the
@@ -142,8 +153,11 @@ pub struct ControllerMotion {
     task: TaskIntegrator,
     clamped: [bool; 3],
     outputs: ControllerOutputs,
-    previous_q_ref: [f64; 3],
     shapers: Option<[SetPointShaper; 3]>,
+    hold: FineInterpolator,
+    applied_correction: FineInterpolator,
+    task_shapers: Option<[SetPointShaper; 3]>,
+    reference_models: Option<[ReferenceModel; 3]>,
 }
 
 impl CascadeController {
@@ -156,8 +170,11 @@ impl CascadeController {
             task: self.task,
             clamped: self.clamped,
             outputs: self.outputs,
-            previous_q_ref: self.previous_q_ref,
             shapers: self.shapers,
+            hold: self.hold,
+            applied_correction: self.applied_correction,
+            task_shapers: self.task_shapers,
+            reference_models: self.reference_models,
         }
     }
 
@@ -169,8 +186,11 @@ impl CascadeController {
         self.task = motion.task;
         self.clamped = motion.clamped;
         self.outputs = motion.outputs;
-        self.previous_q_ref = motion.previous_q_ref;
         self.shapers = motion.shapers;
+        self.hold = motion.hold;
+        self.applied_correction = motion.applied_correction;
+        self.task_shapers = motion.task_shapers;
+        self.reference_models = motion.reference_models;
     }
 
     /// Validates `params` and builds the controller, whose first sample is at `start_time`.
@@ -209,9 +229,15 @@ impl CascadeController {
                 q_ref: home.q_ref,
                 x_c: Pose::HOME,
             },
-            previous_q_ref: home.q_ref,
-            feedforward_per_step: params.ff_velocity_gain.map(|g| g / params.t_inner),
             shapers: None,
+            hold: FineInterpolator::default(),
+            applied_correction: FineInterpolator::default(),
+            task_shapers: None,
+            reference_models: None,
+            model_coefficients: ReferenceModelCoefficients::new(
+                params.reference_bandwidth,
+                params.t_inner,
+            ),
         })
     }
 
@@ -234,12 +260,18 @@ impl CascadeController {
     pub fn do_step(&mut self, t: f64, h: f64, inputs: &ControllerInputs) -> StepEvents {
         // `abs() <= MAX` is `is_finite` as a plain compare (see `SampleClock::due`).
         let times_finite = t.abs() <= f64::MAX && h.abs() <= f64::MAX;
-        self.run_samples(self.clock.due(t, h), inputs, times_finite)
+        let due = self.clock.due(t, h);
+        self.hold.begin(due.end - due.start);
+        self.run_samples(due, inputs, times_finite)
     }
 
     /// Runs inner sample `n` alone, as `do_step` over a step holding just that instant
     /// does, for a model that steps something else between samples (the closed loop in
     /// one FMU) and knows which sample is due. A sample already run is not run again.
+    ///
+    /// Such a model announces each communication step first with
+    /// [`CascadeController::begin_step`], so that `cascade_ff` interpolates the reference
+    /// over the step's samples as `do_step` does.
     #[inline]
     pub fn do_sample(&mut self, n: u64, inputs: &ControllerInputs) -> StepEvents {
         let next = self.clock.next();
@@ -267,6 +299,15 @@ impl CascadeController {
         self.clock.advance_to(due.end);
         events.clamped = self.clamped;
         events
+    }
+
+    /// Starts a communication step of `samples` inner samples run one by one with
+    /// [`CascadeController::do_sample`], over which the reference is held: `cascade_ff`
+    /// moves its followed reference from the last step's to this one's across them
+    /// ([`FineInterpolator`]).
+    #[inline]
+    pub fn begin_step(&mut self, samples: u64) {
+        self.hold.begin(samples);
     }
 
     pub fn outputs(&self) -> &ControllerOutputs {
@@ -315,7 +356,7 @@ impl CascadeController {
             .map_err(|e| format!("its parameters are invalid: {e}"))?;
         if self.geometry != built.geometry
             || self.outer_ratio != built.outer_ratio
-            || self.feedforward_per_step != built.feedforward_per_step
+            || self.model_coefficients != built.model_coefficients
             || !self.clock.has_instants_of(&built.clock)
         {
             return Err("its derived constants do not match its parameters".into());
@@ -336,10 +377,14 @@ impl CascadeController {
                 .iter()
                 .all(|q| (0.0..=self.geometry.stroke).contains(q))
             && outputs.x_c.is_finite()
+            && self.hold.is_finite()
+            && self.applied_correction.is_finite()
             && self
-                .previous_q_ref
-                .iter()
-                .all(|q| (0.0..=self.geometry.stroke).contains(q))
+                .task_shapers
+                .is_none_or(|s| s.iter().all(SetPointShaper::is_finite))
+            && self
+                .reference_models
+                .is_none_or(|m| m.iter().all(ReferenceModel::is_finite))
             && (0..3).all(|i| {
                 (self.task.start_strokes[i] - self.task.start_nominal[i]).abs()
                     <= START_OFFSET_LIMIT
@@ -384,12 +429,7 @@ impl CascadeController {
             }
             ControlMode::CascadeFeedforward => {
                 let task = task_due();
-                let first = !self.task.started;
-                self.update_set_points(n, inputs, task, events);
-                if first {
-                    // No set-point speed before the first set-point.
-                    self.previous_q_ref = self.outputs.q_ref;
-                }
+                self.followed_set_points(n, inputs, task, events);
             }
         }
         match (self.params.design, self.params.mode) {
@@ -399,25 +439,32 @@ impl CascadeController {
                     self.outputs.u[leg] = self.joints[leg].update(error);
                 }
             }
-            (JointDesign::Paper, ControlMode::CascadeFeedforward) => {
-                self.paper_feedforward_joints(inputs)
-            }
+            (_, ControlMode::CascadeFeedforward) => self.model_following_joints(inputs),
             (JointDesign::Robust, _) => self.robust_joints(inputs),
         }
     }
 
-    /// The paper's joint controllers with the set-point speed fed forward (`cascade_ff`):
-    /// the speed of the last sample's change, limited to `set_point_speed_limit`.
+    /// `cascade_ff`, either design: every leg follows the common reference model driven by
+    /// its set-point, with the model's inverse-actuator command fed forward, and the joint
+    /// controller closes on the model's output ([`ReferenceModel`]).
     #[inline]
-    fn paper_feedforward_joints(&mut self, inputs: &ControllerInputs) {
-        let limit = self.params.set_point_speed_limit * self.params.t_inner;
-        for leg in 0..3 {
-            let error = self.outputs.q_ref[leg] - inputs.measured_strokes[leg];
-            let change = self.outputs.q_ref[leg] - self.previous_q_ref[leg];
-            let feedforward = self.feedforward_per_step[leg] * change.clamp(-limit, limit);
-            self.outputs.u[leg] = self.joints[leg].update_with_feedforward(error, feedforward);
+    fn model_following_joints(&mut self, inputs: &ControllerInputs) {
+        let q_ref = self.outputs.q_ref;
+        let models = self
+            .reference_models
+            .get_or_insert_with(|| q_ref.map(ReferenceModel::at_rest));
+        let p = &self.params;
+        for (leg, model) in models.iter_mut().enumerate() {
+            let gains = InverseGains {
+                jerk: p.payload * p.ff_jerk_gain[leg],
+                acceleration: p.ff_acceleration_gain[leg],
+                velocity: p.ff_velocity_gain[leg],
+            };
+            let sample = model.advance(q_ref[leg], &self.model_coefficients, &gains);
+            let error = sample.position - inputs.measured_strokes[leg];
+            self.outputs.u[leg] =
+                self.joints[leg].update_with_feedforward(error, sample.feedforward);
         }
-        self.previous_q_ref = self.outputs.q_ref;
     }
 
     /// The robust design, in every mode: each leg's set-point shaped (speed and acceleration
@@ -445,9 +492,8 @@ impl CascadeController {
     }
 
     /// New joint set-points at sample `n`: `q_ref = IK(y_ref)` in joint mode, the task
-    /// update's in the cascade modes at a task sample (`task`), and between task samples of
-    /// `cascade_ff` `IK(y_ref + correction) + d` with the correction held; clamped to the
-    /// stroke range, with the clamp's onsets and ends recorded in `events`.
+    /// update's in `cascade` at a task sample (`task`; `cascade_ff` has its own,
+    /// [`CascadeController::followed_set_points`]).
     #[inline(never)]
     fn update_set_points(
         &mut self,
@@ -461,24 +507,100 @@ impl CascadeController {
                 self.outputs.x_c = inputs.reference;
                 self.geometry.strokes(&inputs.reference)
             }
-            ControlMode::Cascade | ControlMode::CascadeFeedforward if task => {
+            _ => {
+                debug_assert!(task, "cascade updates its set-points at task samples only");
                 self.task_update(inputs)
             }
-            ControlMode::Cascade | ControlMode::CascadeFeedforward => {
-                let reference = inputs.reference.to_array();
-                let command =
-                    Pose::from_array(std::array::from_fn(|i| reference[i] + self.task.state[i]));
-                if command.is_finite() {
-                    self.outputs.x_c = command;
-                }
-                self.set_point_strokes(&command)
-            }
         };
-        let command = clamp_strokes(&strokes, self.geometry.stroke, &self.outputs.q_ref);
-        self.outputs.q_ref = command.q_ref;
-        if task && self.params.mode == ControlMode::CascadeFeedforward {
+        self.apply_set_points(n, &strokes, events);
+    }
+
+    /// `cascade_ff`'s set-points at sample `n`: the reference, interpolated over the
+    /// communication step, plus the task integrator's correction (updated at a task sample,
+    /// `task`) is followed by one shaper per task axis (speed and acceleration limited, so a
+    /// step of the reference asks the reference models for a bounded jerk and one axis's
+    /// step moves no other axis), and the set-points are `IK(shaped) + d`.
+    ///
+    /// The integrator's error is the shaped command less the correction, against the
+    /// measured pose, less the joints' lag behind the set-points
+    /// ([`CascadeController::mismatch_error`]); to first order the shapers' and the
+    /// reference models' lag cancel out of it, leaving the kinematic mismatch.
+    #[inline(never)]
+    fn followed_set_points(
+        &mut self,
+        n: u64,
+        inputs: &ControllerInputs,
+        task: bool,
+        events: &mut StepEvents,
+    ) {
+        let target = self.hold.next(&inputs.reference).to_array();
+        if task {
+            if self.task.started {
+                let increment: [f64; 3] = std::array::from_fn(|i| {
+                    self.params.t_outer * self.params.k_i[i] * self.task.last_error[i]
+                });
+                self.integrate(target, increment);
+            } else {
+                self.task.state = [0.0; 3];
+                let plausible;
+                (self.task.start_strokes, self.task.start_nominal, plausible) = start_offset(
+                    &inputs.measured_strokes,
+                    &self.geometry.strokes(&inputs.measured_pose),
+                );
+                self.task.started = true;
+                // Bumpless: the followed command starts where the platform is, unless the
+                // start measurement is not trusted.
+                let from = if plausible && inputs.measured_pose.is_finite() {
+                    inputs.measured_pose.to_array()
+                } else {
+                    target
+                };
+                self.task_shapers = Some(from.map(SetPointShaper::at_rest));
+            }
+        }
+        if task {
+            self.applied_correction.begin(self.outer_ratio);
+        }
+        let correction = self
+            .applied_correction
+            .next(&Pose::from_array(self.task.state))
+            .to_array();
+        let command: [f64; 3] = std::array::from_fn(|i| target[i] + correction[i]);
+        let shapers = self
+            .task_shapers
+            .get_or_insert_with(|| command.map(SetPointShaper::at_rest));
+        let p = &self.params;
+        let shaped = Pose::from_array(std::array::from_fn(|i| {
+            shapers[i]
+                .advance(
+                    command[i],
+                    p.t_inner,
+                    p.reference_speed_limit[i],
+                    p.reference_acceleration_limit[i],
+                )
+                .0
+        }));
+        if shaped.is_finite() {
+            self.outputs.x_c = shaped;
+        }
+        let strokes = self.set_point_strokes(&shaped);
+        self.apply_set_points(n, &strokes, events);
+        if task {
+            let shaped = shaped.to_array();
+            let measured = inputs.measured_pose.to_array();
+            self.task.last_error = std::array::from_fn(|i| {
+                (shaped[i] - correction[i] - measured[i]).clamp(-TASK_ERROR_LIMIT, TASK_ERROR_LIMIT)
+            });
             self.task.last_error = self.mismatch_error(inputs);
         }
+    }
+
+    /// The set-points `strokes` clamped to the stroke range, with the clamp's onsets and
+    /// ends at sample `n` recorded in `events`.
+    #[inline]
+    fn apply_set_points(&mut self, n: u64, strokes: &[f64; 3], events: &mut StepEvents) {
+        let command = clamp_strokes(strokes, self.geometry.stroke, &self.outputs.q_ref);
+        self.outputs.q_ref = command.q_ref;
         let time = self.clock.time_of(n);
         for leg in 0..3 {
             match (self.clamped[leg], command.outside[leg]) {
@@ -497,24 +619,17 @@ impl CascadeController {
     fn task_update(&mut self, inputs: &ControllerInputs) -> [f64; 3] {
         let reference = inputs.reference.to_array();
         let measured = inputs.measured_pose.to_array();
-        let base = match self.params.mode {
-            ControlMode::CascadeFeedforward => reference,
-            ControlMode::Cascade | ControlMode::Joint => [0.0; 3],
-        };
+        let base = [0.0; 3];
         let (command, strokes) = if self.task.started {
             let increment: [f64; 3] = std::array::from_fn(|i| {
                 self.params.t_outer * self.params.k_i[i] * self.task.last_error[i]
             });
             self.integrate(base, increment)
         } else {
-            // Bumpless start: the cascade begins where the platform is; the feedforward
-            // variant begins with no correction. Both start from the measured strokes: the
-            // offset makes `IK(measured pose) + d` the measured strokes.
-            self.task.state = match self.params.mode {
-                ControlMode::Cascade => measured,
-                ControlMode::CascadeFeedforward | ControlMode::Joint => [0.0; 3],
-            };
-            (self.task.start_strokes, self.task.start_nominal) = start_offset(
+            // Bumpless start: the cascade begins where the platform is, from the measured
+            // strokes: the offset makes `IK(measured pose) + d` the measured strokes.
+            self.task.state = measured;
+            (self.task.start_strokes, self.task.start_nominal, _) = start_offset(
                 &inputs.measured_strokes,
                 &self.geometry.strokes(&inputs.measured_pose),
             );
@@ -650,14 +765,18 @@ impl CascadeController {
 }
 
 /// The two terms of the start offset `q − IK(y)`, or zeros when any leg's is not finite or
-/// beyond [`START_OFFSET_LIMIT`] (the start measurement is then not trusted).
-fn start_offset(measured_strokes: &[f64; 3], nominal_strokes: &[f64; 3]) -> ([f64; 3], [f64; 3]) {
+/// beyond [`START_OFFSET_LIMIT`] (the start measurement is then not trusted); and whether it
+/// was trusted.
+fn start_offset(
+    measured_strokes: &[f64; 3],
+    nominal_strokes: &[f64; 3],
+) -> ([f64; 3], [f64; 3], bool) {
     let plausible =
         (0..3).all(|i| (measured_strokes[i] - nominal_strokes[i]).abs() <= START_OFFSET_LIMIT);
     if plausible {
-        (*measured_strokes, *nominal_strokes)
+        (*measured_strokes, *nominal_strokes, true)
     } else {
-        ([0.0; 3], [0.0; 3])
+        ([0.0; 3], [0.0; 3], false)
     }
 }
 

@@ -6,6 +6,7 @@ use super::joint_params::{PAPER_PREFIX, ROBUST_PREFIX};
 use super::{ControlMode, JointControllerParams, JointDesign};
 use crate::kinematics::GeometryParams;
 use crate::params::{element_name, require_non_negative, require_positive, ParamError};
+use crate::plant::PAYLOAD;
 
 /// Relative tolerance on `T_outer / T_inner` being an integer.
 const RATIO_TOLERANCE: f64 = 1e-9;
@@ -33,10 +34,28 @@ pub struct CascadeParams {
     /// change (both scale with `1/m`, SPEC §11), so `c0/b0` of (4), (5) is right at every
     /// payload. 0 switches a leg's feedforward off.
     pub ff_velocity_gain: [f64; 3],
-    /// The fastest set-point speed the controller commands, m/s: the robust design's
-    /// set-point shaper moves no faster, and `cascade_ff` feeds no faster speed forward (a
-    /// step of the reference is a set-point speed far beyond the piston's `v_max`, 0.6 m/s:
-    /// fed forward whole it would only kick the valve into saturation).
+    /// `cascade_ff`: the actuator model's `c1/b0` per leg, V·s²/m: the set-point
+    /// acceleration's share of the inverse the reference model's feedforward applies
+    /// ([`ReferenceModel`](super::ReferenceModel)). The payload does not change it.
+    pub ff_acceleration_gain: [f64; 3],
+    /// `cascade_ff`: the actuator model's `1/b0` per leg at the identified mass, V·s³/m:
+    /// the jerk's share of the inverse, multiplied by `payload` (the only share the mass
+    /// changes, SPEC §11).
+    pub ff_jerk_gain: [f64; 3],
+    /// The moving-mass ratio the controller's feedforward is made for (`cascade_ff`), the
+    /// plant's `payload` when the controller knows it (MotionSystem shares the parameter).
+    pub payload: f64,
+    /// `cascade_ff`: the bandwidth `ω` of the reference model `ω³/(s + ω)³` every leg
+    /// follows, rad/s. Its delay is `3/ω`.
+    pub reference_bandwidth: f64,
+    /// `cascade_ff`: the fastest the task-space reference is followed, per axis (roll,
+    /// pitch in rad/s; heave in m/s): a step of the reference becomes a move no faster.
+    pub reference_speed_limit: [f64; 3],
+    /// `cascade_ff`: the largest acceleration of the followed task-space reference, per
+    /// axis (rad/s², m/s²): it bounds the jerk the reference model asks of the valves.
+    pub reference_acceleration_limit: [f64; 3],
+    /// The fastest set-point speed of the robust design's joint and cascade modes, m/s:
+    /// their set-point shaper moves no faster (the piston's `v_max` is 0.6 m/s).
     pub set_point_speed_limit: f64,
     /// The robust design's set-point acceleration limit, m/s².
     pub set_point_acceleration_limit: f64,
@@ -60,6 +79,12 @@ impl Default for CascadeParams {
             robust_joint: JointControllerParams::robust_set(),
             design: JointDesign::Paper,
             ff_velocity_gain: FF_VELOCITY_GAIN,
+            ff_acceleration_gain: FF_ACCELERATION_GAIN,
+            ff_jerk_gain: FF_JERK_GAIN,
+            payload: 1.0,
+            reference_bandwidth: REFERENCE_BANDWIDTH,
+            reference_speed_limit: REFERENCE_SPEED_LIMIT,
+            reference_acceleration_limit: REFERENCE_ACCELERATION_LIMIT,
             set_point_speed_limit: 0.6,
             set_point_acceleration_limit: 1.5,
             u_max: 5.0,
@@ -106,9 +131,27 @@ impl CascadeParams {
         for (i, joint) in self.robust_joint.iter().enumerate() {
             joint.validate_as(ROBUST_PREFIX, i)?;
         }
-        for (i, &gain) in self.ff_velocity_gain.iter().enumerate() {
-            require_non_negative(element_name("ff_velocity_gain", i), gain)?;
+        for i in 0..3 {
+            require_non_negative(
+                element_name("ff_velocity_gain", i),
+                self.ff_velocity_gain[i],
+            )?;
+            require_non_negative(
+                element_name("ff_acceleration_gain", i),
+                self.ff_acceleration_gain[i],
+            )?;
+            require_non_negative(element_name("ff_jerk_gain", i), self.ff_jerk_gain[i])?;
+            require_positive(
+                element_name("reference_speed_limit", i),
+                self.reference_speed_limit[i],
+            )?;
+            require_positive(
+                element_name("reference_acceleration_limit", i),
+                self.reference_acceleration_limit[i],
+            )?;
         }
+        PAYLOAD.check("payload", self.payload)?;
+        REFERENCE_BANDWIDTH_RANGE.check("reference_bandwidth", self.reference_bandwidth)?;
         require_positive("set_point_speed_limit", self.set_point_speed_limit)?;
         require_positive(
             "set_point_acceleration_limit",
@@ -149,6 +192,24 @@ impl CascadeParams {
 /// `c0/b0` of (4) and (5): the valve command per set-point speed that moves the actuator at
 /// that speed in steady state, V·s/m.
 pub const FF_VELOCITY_GAIN: [f64; 3] = [253.0 / 246.0, 1349.0 / 2008.0, 1349.0 / 2008.0];
+
+/// `c1/b0` of (4) and (5), V·s²/m.
+pub const FF_ACCELERATION_GAIN: [f64; 3] = [7.73 / 246.0, 7.28 / 2008.0, 7.28 / 2008.0];
+
+/// `1/b0` of (4) and (5), V·s³/m.
+pub const FF_JERK_GAIN: [f64; 3] = [1.0 / 246.0, 1.0 / 2008.0, 1.0 / 2008.0];
+
+/// The default reference-model bandwidth, rad/s: a delay of 3/ω = 7.5 ms.
+pub const REFERENCE_BANDWIDTH: f64 = 400.0;
+
+/// The accepted reference-model bandwidths, rad/s.
+pub const REFERENCE_BANDWIDTH_RANGE: crate::params::Range = crate::params::Range::closed(1.0, 1e4);
+
+/// Default task-space speed limits (roll, pitch rad/s; heave m/s).
+pub const REFERENCE_SPEED_LIMIT: [f64; 3] = [0.8, 0.8, 0.4];
+
+/// Default task-space acceleration limits (roll, pitch rad/s²; heave m/s²).
+pub const REFERENCE_ACCELERATION_LIMIT: [f64; 3] = [12.0, 12.0, 6.0];
 
 /// `K_I` must be finite and not negative (0 switches an axis's task integrator off).
 pub(super) fn validate_k_i(k_i: &[f64; 3]) -> Result<(), ParamError> {

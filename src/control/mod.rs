@@ -11,9 +11,11 @@
 mod cascade;
 mod cascade_params;
 mod design;
+mod fine_interpolator;
 mod joint_controller;
 mod joint_params;
 mod mode;
+mod reference_model;
 mod sample_clock;
 mod shaper;
 mod workspace;
@@ -21,11 +23,17 @@ mod workspace;
 pub use cascade::{
     CascadeController, ControllerInputs, ControllerMotion, ControllerOutputs, StepEvents,
 };
-pub use cascade_params::{CascadeParams, FF_VELOCITY_GAIN};
+pub use cascade_params::{
+    CascadeParams, FF_ACCELERATION_GAIN, FF_JERK_GAIN, FF_VELOCITY_GAIN,
+    REFERENCE_ACCELERATION_LIMIT, REFERENCE_BANDWIDTH, REFERENCE_BANDWIDTH_RANGE,
+    REFERENCE_SPEED_LIMIT,
+};
 pub use design::{JointDesign, UnknownJointDesign};
+pub use fine_interpolator::FineInterpolator;
 pub use joint_controller::{JointController, ERROR_LIMIT};
 pub use joint_params::{JointControllerParams, PAPER_PREFIX, ROBUST_PREFIX};
 pub use mode::{ControlMode, UnknownControlMode};
+pub use reference_model::{InverseGains, ModelSample, ReferenceModel, ReferenceModelCoefficients};
 pub(crate) use sample_clock::SampleClock;
 pub use sample_clock::SampleInstants;
 pub use shaper::SetPointShaper;

@@ -5,11 +5,12 @@ use serde::{Deserialize, Serialize};
 use super::declare::{bounded_integer_parameter, output, parameter, slot_input, tunable, within};
 use crate::control::{
     CascadeController, CascadeParams, ControlMode, ControllerInputs, ControllerMotion,
-    ControllerOutputs, JointDesign,
+    ControllerOutputs, JointDesign, REFERENCE_BANDWIDTH_RANGE,
 };
 use crate::fmi2::{DefaultExperiment, FmuModel, StepLog, StepOutcome, Variable};
 use crate::kinematics::Pose;
 use crate::params::Range;
+use crate::plant::{PAYLOAD, PAYLOAD_DESCRIPTION};
 
 /// The controller's FMU state: parameters as set, the inputs, and the controller once
 /// initialized.
@@ -112,6 +113,15 @@ impl ControllerFmu {
         super::workspace_log::report(&events, log)
     }
 
+    /// Starts a communication step of `samples` inner samples run by
+    /// [`ControllerFmu::do_sample`] (see [`CascadeController::begin_step`]).
+    #[inline]
+    pub fn begin_step(&mut self, samples: u64) {
+        if let Some(controller) = self.controller.as_mut() {
+            controller.begin_step(samples);
+        }
+    }
+
     /// The controller, once initialized.
     pub fn controller(&self) -> Option<&CascadeController> {
         self.controller.as_ref()
@@ -150,7 +160,7 @@ impl FmuModel for ControllerFmu {
         platform (Izaguirre, Hernandez, Urquijo): decoupled joint controllers (7)/(8) every \
         T_inner inside a task-space integral loop (16) every T_outer, with the nominal inverse \
         kinematics";
-    const STATE_VERSION: u32 = 3;
+    const STATE_VERSION: u32 = 4;
     const NO_DIRECT_FEEDTHROUGH: bool = true;
 
     fn documentation() -> Vec<super::pages::Section> {
@@ -421,15 +431,43 @@ static CONTROLLER_VARIABLES: &[Variable<M>] = &[
         |m: &M| m.params.robust_joint[1].den_a0, |m: &mut M, v| m.params.robust_joint[1].den_a0 = v)),
     within(Range::POSITIVE, parameter("rjc_den_a0[3]", "Denominator constant of robust joint controller 3", "1/s2",
         |m: &M| m.params.robust_joint[2].den_a0, |m: &mut M, v| m.params.robust_joint[2].den_a0 = v)),
-    within(Range::NON_NEGATIVE, parameter("ff_velocity_gain[1]", "Set-point speed fed forward to valve 1 (cascade_ff, and the robust design in every mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off", "V.s/m",
+    within(Range::NON_NEGATIVE, parameter("ff_velocity_gain[1]", "Set-point speed fed forward to valve 1 (cascade_ff, and the robust design in joint and cascade mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off", "V.s/m",
         |m: &M| m.params.ff_velocity_gain[0], |m: &mut M, v| m.params.ff_velocity_gain[0] = v)),
-    within(Range::NON_NEGATIVE, parameter("ff_velocity_gain[2]", "Set-point speed fed forward to valve 2 (cascade_ff, and the robust design in every mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off", "V.s/m",
+    within(Range::NON_NEGATIVE, parameter("ff_velocity_gain[2]", "Set-point speed fed forward to valve 2 (cascade_ff, and the robust design in joint and cascade mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off", "V.s/m",
         |m: &M| m.params.ff_velocity_gain[1], |m: &mut M, v| m.params.ff_velocity_gain[1] = v)),
-    within(Range::NON_NEGATIVE, parameter("ff_velocity_gain[3]", "Set-point speed fed forward to valve 3 (cascade_ff, and the robust design in every mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off", "V.s/m",
+    within(Range::NON_NEGATIVE, parameter("ff_velocity_gain[3]", "Set-point speed fed forward to valve 3 (cascade_ff, and the robust design in joint and cascade mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off", "V.s/m",
         |m: &M| m.params.ff_velocity_gain[2], |m: &mut M, v| m.params.ff_velocity_gain[2] = v)),
-    within(Range::POSITIVE, parameter("set_point_speed_limit", "Fastest set-point speed: the robust design's set-point moves no faster, cascade_ff feeds no faster speed forward (the piston's v_max is 0.6 m/s)", "m/s",
+    within(Range::NON_NEGATIVE, parameter("ff_acceleration_gain[1]", "Set-point acceleration fed forward to valve 1 (cascade_ff): c1/b0 of the actuator model, which the payload does not change", "V.s2/m",
+        |m: &M| m.params.ff_acceleration_gain[0], |m: &mut M, v| m.params.ff_acceleration_gain[0] = v)),
+    within(Range::NON_NEGATIVE, parameter("ff_acceleration_gain[2]", "Set-point acceleration fed forward to valve 2 (cascade_ff): c1/b0 of the actuator model, which the payload does not change", "V.s2/m",
+        |m: &M| m.params.ff_acceleration_gain[1], |m: &mut M, v| m.params.ff_acceleration_gain[1] = v)),
+    within(Range::NON_NEGATIVE, parameter("ff_acceleration_gain[3]", "Set-point acceleration fed forward to valve 3 (cascade_ff): c1/b0 of the actuator model, which the payload does not change", "V.s2/m",
+        |m: &M| m.params.ff_acceleration_gain[2], |m: &mut M, v| m.params.ff_acceleration_gain[2] = v)),
+    within(Range::NON_NEGATIVE, parameter("ff_jerk_gain[1]", "Set-point jerk fed forward to valve 1 (cascade_ff): 1/b0 of the actuator model at payload 1, multiplied by payload", "V.s3/m",
+        |m: &M| m.params.ff_jerk_gain[0], |m: &mut M, v| m.params.ff_jerk_gain[0] = v)),
+    within(Range::NON_NEGATIVE, parameter("ff_jerk_gain[2]", "Set-point jerk fed forward to valve 2 (cascade_ff): 1/b0 of the actuator model at payload 1, multiplied by payload", "V.s3/m",
+        |m: &M| m.params.ff_jerk_gain[1], |m: &mut M, v| m.params.ff_jerk_gain[1] = v)),
+    within(Range::NON_NEGATIVE, parameter("ff_jerk_gain[3]", "Set-point jerk fed forward to valve 3 (cascade_ff): 1/b0 of the actuator model at payload 1, multiplied by payload", "V.s3/m",
+        |m: &M| m.params.ff_jerk_gain[2], |m: &mut M, v| m.params.ff_jerk_gain[2] = v)),
+    within(PAYLOAD, parameter("payload", PAYLOAD_DESCRIPTION,
+        "", |m: &M| m.params.payload, |m: &mut M, v| m.params.payload = v)),
+    within(REFERENCE_BANDWIDTH_RANGE, parameter("reference_bandwidth", "Bandwidth w of the reference model w^3/(s + w)^3 every leg follows in cascade_ff (delay 3/w)", "rad/s",
+        |m: &M| m.params.reference_bandwidth, |m: &mut M, v| m.params.reference_bandwidth = v)),
+    within(Range::POSITIVE, parameter("reference_speed_limit[1]", "Fastest roll rate of the reference cascade_ff follows (a step becomes a move no faster)", "rad/s",
+        |m: &M| m.params.reference_speed_limit[0], |m: &mut M, v| m.params.reference_speed_limit[0] = v)),
+    within(Range::POSITIVE, parameter("reference_speed_limit[2]", "Fastest pitch rate of the reference cascade_ff follows (a step becomes a move no faster)", "rad/s",
+        |m: &M| m.params.reference_speed_limit[1], |m: &mut M, v| m.params.reference_speed_limit[1] = v)),
+    within(Range::POSITIVE, parameter("reference_speed_limit[3]", "Fastest heave speed of the reference cascade_ff follows (a step becomes a move no faster)", "m/s",
+        |m: &M| m.params.reference_speed_limit[2], |m: &mut M, v| m.params.reference_speed_limit[2] = v)),
+    within(Range::POSITIVE, parameter("reference_acceleration_limit[1]", "Largest roll acceleration of the reference cascade_ff follows", "rad/s2",
+        |m: &M| m.params.reference_acceleration_limit[0], |m: &mut M, v| m.params.reference_acceleration_limit[0] = v)),
+    within(Range::POSITIVE, parameter("reference_acceleration_limit[2]", "Largest pitch acceleration of the reference cascade_ff follows", "rad/s2",
+        |m: &M| m.params.reference_acceleration_limit[1], |m: &mut M, v| m.params.reference_acceleration_limit[1] = v)),
+    within(Range::POSITIVE, parameter("reference_acceleration_limit[3]", "Largest heave acceleration of the reference cascade_ff follows", "m/s2",
+        |m: &M| m.params.reference_acceleration_limit[2], |m: &mut M, v| m.params.reference_acceleration_limit[2] = v)),
+    within(Range::POSITIVE, parameter("set_point_speed_limit", "Fastest set-point speed of the robust design in joint and cascade mode: its shaped set-point moves no faster (the piston's v_max is 0.6 m/s)", "m/s",
         |m: &M| m.params.set_point_speed_limit, |m: &mut M, v| m.params.set_point_speed_limit = v)),
-    within(Range::POSITIVE, parameter("set_point_acceleration_limit", "Largest acceleration of the robust design's shaped set-point", "m/s2",
+    within(Range::POSITIVE, parameter("set_point_acceleration_limit", "Largest acceleration of the robust design's shaped set-point in joint and cascade mode", "m/s2",
         |m: &M| m.params.set_point_acceleration_limit, |m: &mut M, v| m.params.set_point_acceleration_limit = v)),
     // Nominal geometry for the inverse kinematics (the controller knows no as-built deviation).
     within(Range::POSITIVE, parameter("base_radius", "Nominal radius of the circle of base joints", "m",

@@ -116,6 +116,7 @@ impl MotionSystemFmu {
         let t_next = instants.time_of(next);
         if (t_next - t).abs() <= drift && (instants.time_of(next + 1) - end).abs() <= drift {
             // The common step: exactly the next sample, from its instant to the one after.
+            self.controller.begin_step(1);
             return self.sample(next, t_next, t_inner, log);
         }
         let mut due = controller.inner_samples_due(t, h);
@@ -125,6 +126,7 @@ impl MotionSystemFmu {
         while due.end > due.start && instants.time_of(due.end - 1) >= end - drift {
             due.end -= 1;
         }
+        self.controller.begin_step(due.end - due.start);
         let first = (!due.is_empty()).then(|| instants.time_of(due.start));
         let mut outcome = StepOutcome::Completed;
         if first.is_none_or(|t_0| t_0 - t > drift) {
@@ -166,7 +168,7 @@ impl FmuModel for MotionSystemFmu {
     const DESCRIPTION: &'static str = "SIMPRO 3-DOF pneumatic motion platform with its \
         kinematic task-space cascade controller, closed inside one FMU: the joint loops run at \
         T_inner whatever the master's communication step (docs/specification.md §8)";
-    const STATE_VERSION: u32 = 2;
+    const STATE_VERSION: u32 = 3;
     const NO_DIRECT_FEEDTHROUGH: bool = true;
 
     /// Its own model, wiring and step, then the equations of its two parts.

@@ -8,7 +8,9 @@ use super::declare::{
 use super::pages;
 use crate::fmi2::{DefaultExperiment, FmuModel, StepLog, StepOutcome, Variable};
 use crate::params::Range;
-use crate::plant::{Plant, PlantMotion, PlantOutputs, PlantParams, PAYLOAD, STROKE_POSITION};
+use crate::plant::{
+    Plant, PlantMotion, PlantOutputs, PlantParams, PAYLOAD, PAYLOAD_DESCRIPTION, STROKE_POSITION,
+};
 
 /// The plant's FMU state: parameters as set, the held valve commands, and the plant once
 /// initialized.
@@ -261,8 +263,7 @@ static PLANT_VARIABLES: &[Variable<M>] = &[
     // Payload (SPEC §11): every actuator runs with b0/payload, c1/payload, c0/payload.
     // Declared with min/max (PAYLOAD, the range the plant validates), so fmi2SetReal
     // refuses a value outside it; the plant checks it again when built.
-    within(PAYLOAD, parameter("payload",
-        "Moving-mass ratio m, within min and max (1 = the rig the models (4), (5) were identified on; max = a driver and a cabin mock-up): every actuator runs with b0/m, c1/m, c0/m (docs/specification.md §11)",
+    within(PAYLOAD, parameter("payload", PAYLOAD_DESCRIPTION,
         "", |m: &M| m.params.payload, |m: &mut M, v| m.params.payload = v)),
     // Sensors.
     tunable("K_M_roll", "Measuring gain of the IMU roll", "",

@@ -168,6 +168,29 @@ pub const UNITS: &[UnitDefinition] = &[
         display_units: &[],
     },
     UnitDefinition {
+        // Valve command per set-point acceleration (the controller's acceleration feedforward).
+        name: "V.s2/m",
+        base: BaseUnit {
+            kg: 1,
+            m: 1,
+            s: -1,
+            a: -1,
+            ..NO_BASE
+        },
+        display_units: &[],
+    },
+    UnitDefinition {
+        // Valve command per set-point jerk (the controller's jerk feedforward).
+        name: "V.s3/m",
+        base: BaseUnit {
+            kg: 1,
+            m: 1,
+            a: -1,
+            ..NO_BASE
+        },
+        display_units: &[],
+    },
+    UnitDefinition {
         name: "m/(V.s3)",
         base: BaseUnit {
             kg: -1,
