@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CascadeController" guid="{469e72bc-4e93-cf98-5532-66d5463ddfd1}" description="Kinematic task-space cascade controller of the SIMPRO platform (Izaguirre, Hernandez, Urquijo): decoupled joint controllers (7)/(8) every T_inner inside a task-space integral loop (16) every T_outer, with the nominal inverse kinematics" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CascadeController" guid="{4bd47a22-c86b-7325-e3e5-556d98839547}" description="Kinematic task-space cascade controller of the SIMPRO platform (Izaguirre, Hernandez, Urquijo): decoupled joint controllers (7)/(8) every T_inner inside a task-space integral loop (16) every T_outer, with the nominal inverse kinematics" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="CascadeController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -287,13 +287,13 @@
       <Real unit="m/s" min="0" start="0.4"/>
     </ScalarVariable>
     <ScalarVariable name="reference_acceleration_limit[1]" valueReference="76" description="Largest roll acceleration of the reference cascade_ff follows" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s2" displayUnit="deg/s2" min="0" start="12"/>
+      <Real unit="rad/s2" displayUnit="deg/s2" min="0" start="8"/>
     </ScalarVariable>
     <ScalarVariable name="reference_acceleration_limit[2]" valueReference="77" description="Largest pitch acceleration of the reference cascade_ff follows" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s2" displayUnit="deg/s2" min="0" start="12"/>
+      <Real unit="rad/s2" displayUnit="deg/s2" min="0" start="8"/>
     </ScalarVariable>
     <ScalarVariable name="reference_acceleration_limit[3]" valueReference="78" description="Largest heave acceleration of the reference cascade_ff follows" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" min="0" start="6"/>
+      <Real unit="m/s2" min="0" start="4"/>
     </ScalarVariable>
     <ScalarVariable name="set_point_speed_limit" valueReference="79" description="Fastest set-point speed of the robust design in joint and cascade mode: its shaped set-point moves no faster (the piston's v_max is 0.6 m/s)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" min="0" start="0.6"/>

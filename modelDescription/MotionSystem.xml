@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MotionSystem" guid="{a57770be-3b4c-5904-ddb5-f56bf6d86388}" description="SIMPRO 3-DOF pneumatic motion platform with its kinematic task-space cascade controller, closed inside one FMU: the joint loops run at T_inner whatever the master's communication step (docs/specification.md §8)" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MotionSystem" guid="{9ac34ab7-69e9-bdbb-86b2-e670a01e7c52}" description="SIMPRO 3-DOF pneumatic motion platform with its kinematic task-space cascade controller, closed inside one FMU: the joint loops run at T_inner whatever the master's communication step (docs/specification.md §8)" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MotionSystem" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -272,13 +272,13 @@
       <Real unit="m/s" min="0" start="0.4"/>
     </ScalarVariable>
     <ScalarVariable name="reference_acceleration_limit[1]" valueReference="70" description="Largest roll acceleration of the reference cascade_ff follows" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s2" displayUnit="deg/s2" min="0" start="12"/>
+      <Real unit="rad/s2" displayUnit="deg/s2" min="0" start="8"/>
     </ScalarVariable>
     <ScalarVariable name="reference_acceleration_limit[2]" valueReference="71" description="Largest pitch acceleration of the reference cascade_ff follows" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s2" displayUnit="deg/s2" min="0" start="12"/>
+      <Real unit="rad/s2" displayUnit="deg/s2" min="0" start="8"/>
     </ScalarVariable>
     <ScalarVariable name="reference_acceleration_limit[3]" valueReference="72" description="Largest heave acceleration of the reference cascade_ff follows" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" min="0" start="6"/>
+      <Real unit="m/s2" min="0" start="4"/>
     </ScalarVariable>
     <ScalarVariable name="set_point_speed_limit" valueReference="73" description="Fastest set-point speed of the robust design in joint and cascade mode: its shaped set-point moves no faster (the piston's v_max is 0.6 m/s)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" min="0" start="0.6"/>

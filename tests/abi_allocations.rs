@@ -18,7 +18,7 @@ use std::cell::Cell;
 
 use fmi2_support::Session;
 use pneumatic_platform::closed_loop::{ClosedLoop, Run};
-use pneumatic_platform::control::{CascadeParams, ControlMode};
+use pneumatic_platform::control::{CascadeParams, ControlMode, FineInterpolator};
 use pneumatic_platform::fmi2::abi;
 use pneumatic_platform::fmi2::types::{Fmi2Status, FMI2_TRUE};
 use pneumatic_platform::fmi2::FmuModel;
@@ -267,10 +267,18 @@ fn motion_system_steps_allocate_nothing_in_any_mode() {
             let controller = CascadeParams::with_mode(mode);
             let mut reference = ClosedLoop::new(PlantParams::default(), controller, H).unwrap();
             let mut last = None;
+            // What the controller takes at each sample: the held reference, in cascade_ff
+            // interpolated across the step.
+            let mut hold = FineInterpolator::default();
             for k in 0..steps + COUNTED / samples {
                 let held = Run::Sine.reference(k as f64 * h);
+                hold.begin(samples as u64);
                 for _ in 0..samples {
-                    last = Some(reference.step(held).unwrap());
+                    let taken = match mode {
+                        ControlMode::CascadeFeedforward => hold.next(&held),
+                        _ => held,
+                    };
+                    last = Some(reference.step(taken).unwrap());
                 }
             }
             let last = last.unwrap();

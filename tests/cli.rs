@@ -504,11 +504,12 @@ fn a_smooth_reference_of_ones_own_is_tracked_and_k_i_reaches_the_controller() {
     assert_eq!(ff["mode"], "cascade_ff");
     assert_eq!(ff["metrics_from"], 2.0);
     assert_eq!(ff["stop_time"], 5.0);
-    // 20 mm and 30 mrad amplitudes at 1 rad/s, tracked to a small fraction of them
-    // (measured: heave 8 µm, pitch 44 µrad RMS).
-    assert!(rms(&ff, "heave") < 1e-4, "{ff}");
+    // 20 mm and 30 mrad amplitudes at 1 rad/s, tracked to under 1 % of them: what is left
+    // is the reference model's 8 ms delay, A·ω·8 ms/√2 RMS (measured: heave 129 µm, roll
+    // 175 µrad, pitch 69 µrad RMS).
+    assert!(rms(&ff, "heave") < 2e-4, "{ff}");
     assert!(rms(&ff, "roll") < 3e-4 && rms(&ff, "pitch") < 3e-4, "{ff}");
-    assert!(ff["max_error"]["heave"].as_f64().unwrap() < 2e-4, "{ff}");
+    assert!(ff["max_error"]["heave"].as_f64().unwrap() < 3e-4, "{ff}");
 
     // Without the heave integrator the cascade cannot follow heave; roll is unaffected.
     let cascade = run(&[]);

@@ -129,6 +129,45 @@ def held_reference(reference: Reference, points: Sequence[float]) -> Reference:
     return held
 
 
+def taken_reference(reference: Reference, points: Sequence[float], mode: str, h: float = T_INNER) -> Reference:
+    """What the controller takes at its sample instants k·h when ``reference`` is held over
+    each communication step of ``points``: the held reference itself, except in
+    ``cascade_ff``, which interpolates it across each step's samples (the controller's fine
+    interpolation, ``src/control/fine_interpolator.rs``, docs/specification.md §8): at the
+    i-th of a step's N samples (i = 1 … N) the last step's value moved i/N of the way to this
+    step's, this step's own at i = N. Same arithmetic as the controller, so the two-FMU loop
+    fed it at 1 ms equals MotionSystem bit for bit.
+    """
+    held = held_reference(reference, points)
+    if mode != "cascade_ff":
+        return held
+    pts = [float(p) for p in points]
+
+    def step_of(k: int) -> int:
+        return bisect.bisect_right(pts, k * h + _INSTANT) - 1
+
+    def taken(t: float) -> tuple[float, float, float]:
+        k = int(round(t / h))
+        j = step_of(k)
+        # The step's samples: the instants whose step is j (they are consecutive).
+        first = k
+        while first > 0 and step_of(first - 1) == j:
+            first -= 1
+        last = k
+        while step_of(last + 1) == j:
+            last += 1
+        n, i = last - first + 1, k - first + 1
+        value = held(k * h)
+        if i >= n:
+            return value
+        # From: the value of the step that ran the previous sample (the first step's own).
+        start = held(first * h - h) if first > 0 else value
+        fraction = i / n
+        return tuple(a + (b - a) * fraction for a, b in zip(start, value))
+
+    return taken
+
+
 def motion_system_parameters(mode: str | int, overrides: Mapping[str, object] | None = None) -> dict:
     """MotionSystem's parameters: ``mode`` (name or Integer value 1, 2, 3) plus ``overrides``
     (any plant or controller parameter, by name; the geometry and ``u_max`` are set once)."""
@@ -239,8 +278,9 @@ def simulate_two_fmu_held(
     tag: str = "",
 ) -> Trajectory:
     """The two-FMU Gauss-Seidel loop (the SPEC §6 master) at ``h`` (1 ms), fed the reference
-    held over MotionSystem's communication ``points`` (``held_reference``), recorded in
-    MotionSystem's view.
+    held over MotionSystem's communication ``points`` as the controller takes it
+    (``taken_reference``: in ``cascade_ff`` interpolated across each step), recorded in
+    MotionSystem's view (the held reference in the reference columns).
 
     Row k (t_k = k·h, k = 0 … N-1, N = ``steps_to(points[-1], h)``): the held reference, the
     plant's outputs at t_k and the controller's outputs as they stand at t_k *before* its
@@ -254,6 +294,7 @@ def simulate_two_fmu_held(
     reference = held_reference(run.reference, points)
     cparams = controller_parameters_for(mode, controller_parameters)
     mode = mode_name(cparams, controller)
+    taken = taken_reference(run.reference, points, mode, h)
     p, c = open_pair(plant, controller, plant_parameters, cparams, tag=tag or f"_held_{run.name}_{mode}")
     ncol = len(COLUMNS) + len(TASK_COMMANDS)
     view = np.empty((n + 1, ncol))
@@ -276,7 +317,7 @@ def simulate_two_fmu_held(
             row[13:] = read_controller()  # before the controller's step at t_k
             if k == n:
                 break
-            cin[0:3] = ref
+            cin[0:3] = taken(t)
             cin[3:9] = y[0:6]
             write_controller(cin)
             c.do_step(t, h)

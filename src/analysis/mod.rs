@@ -17,6 +17,7 @@ mod margins;
 mod numerics;
 mod polynomial;
 mod report;
+mod response_model;
 mod task_loop;
 
 #[cfg(test)]
@@ -28,6 +29,10 @@ pub use report::{
     robustness_table, AnalysisReport, DelayModelReport, DesignRobustness, DiscreteJointLoopReport,
     DiscreteModeReport, InnerDynamicsReport, JointLoopReport, JointTypeTaskReport, PairReport,
     PaperFigures, PayloadLoops, PoleReport, TaskLoopReport,
+};
+pub use response_model::{
+    response_report, MeasuredAxis, ResponseModel, ResponseReport, MEASURED_FREQUENCIES_HZ,
+    MEASURING_AMPLITUDE,
 };
 
 use nalgebra::{Complex, Matrix3};

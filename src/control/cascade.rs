@@ -6,6 +6,7 @@ use super::cascade_params::validate_k_i;
 use super::fine_interpolator::FineInterpolator;
 use super::reference_model::{InverseGains, ReferenceModel, ReferenceModelCoefficients};
 use super::sample_clock::{SampleClock, SampleInstants};
+use super::task_shaper::{ShaperLimits, TaskShaper};
 use super::workspace::{clamp_strokes, inside, violation};
 use super::{CascadeParams, ControlMode, JointController, JointDesign, SetPointShaper};
 use crate::kinematics::{Geometry, Pose};
@@ -136,7 +137,7 @@ pub struct CascadeController {
     hold: FineInterpolator,
     /// `cascade_ff`: the followed task-space command, one shaper per axis (roll, pitch,
     /// heave); `None` before the first sample (they start at rest at the measured pose).
-    task_shapers: Option<[SetPointShaper; 3]>,
+    task_shapers: Option<[TaskShaper; 3]>,
     /// `cascade_ff`: every leg's reference model; `None` before the first sample (they start
     /// at rest at the first set-points).
     reference_models: Option<[ReferenceModel; 3]>,
@@ -156,7 +157,7 @@ pub struct ControllerMotion {
     shapers: Option<[SetPointShaper; 3]>,
     hold: FineInterpolator,
     applied_correction: FineInterpolator,
-    task_shapers: Option<[SetPointShaper; 3]>,
+    task_shapers: Option<[TaskShaper; 3]>,
     reference_models: Option<[ReferenceModel; 3]>,
 }
 
@@ -261,7 +262,7 @@ impl CascadeController {
         // `abs() <= MAX` is `is_finite` as a plain compare (see `SampleClock::due`).
         let times_finite = t.abs() <= f64::MAX && h.abs() <= f64::MAX;
         let due = self.clock.due(t, h);
-        self.hold.begin(due.end - due.start);
+        self.begin_step(due.end - due.start);
         self.run_samples(due, inputs, times_finite)
     }
 
@@ -307,7 +308,9 @@ impl CascadeController {
     /// ([`FineInterpolator`]).
     #[inline]
     pub fn begin_step(&mut self, samples: u64) {
-        self.hold.begin(samples);
+        if self.params.mode == ControlMode::CascadeFeedforward {
+            self.hold.begin(samples);
+        }
     }
 
     pub fn outputs(&self) -> &ControllerOutputs {
@@ -381,7 +384,7 @@ impl CascadeController {
             && self.applied_correction.is_finite()
             && self
                 .task_shapers
-                .is_none_or(|s| s.iter().all(SetPointShaper::is_finite))
+                .is_none_or(|s| s.iter().all(TaskShaper::is_finite))
             && self
                 .reference_models
                 .is_none_or(|m| m.iter().all(ReferenceModel::is_finite))
@@ -555,7 +558,7 @@ impl CascadeController {
                 } else {
                     target
                 };
-                self.task_shapers = Some(from.map(SetPointShaper::at_rest));
+                self.task_shapers = Some(from.map(TaskShaper::at_rest));
             }
         }
         if task {
@@ -566,25 +569,24 @@ impl CascadeController {
             .next(&Pose::from_array(self.task.state))
             .to_array();
         let command: [f64; 3] = std::array::from_fn(|i| target[i] + correction[i]);
+        let (command, unreachable) = self.within_workspace(command);
         let shapers = self
             .task_shapers
-            .get_or_insert_with(|| command.map(SetPointShaper::at_rest));
+            .get_or_insert_with(|| command.map(TaskShaper::at_rest));
         let p = &self.params;
         let shaped = Pose::from_array(std::array::from_fn(|i| {
-            shapers[i]
-                .advance(
-                    command[i],
-                    p.t_inner,
-                    p.reference_speed_limit[i],
-                    p.reference_acceleration_limit[i],
-                )
-                .0
+            let limits = ShaperLimits {
+                speed: p.reference_speed_limit[i],
+                acceleration: p.reference_acceleration_limit[i],
+                jerk: p.reference_jerk_limit[i],
+            };
+            shapers[i].advance(command[i], p.t_inner, &limits)
         }));
         if shaped.is_finite() {
             self.outputs.x_c = shaped;
         }
         let strokes = self.set_point_strokes(&shaped);
-        self.apply_set_points(n, &strokes, events);
+        self.apply_set_points_of(n, &strokes, unreachable, events);
         if task {
             let shaped = shaped.to_array();
             let measured = inputs.measured_pose.to_array();
@@ -595,11 +597,44 @@ impl CascadeController {
         }
     }
 
+    /// `cascade_ff`'s command kept inside the workspace, and the legs whose set-point it
+    /// would put outside: a command beyond the workspace is replaced by the point
+    /// [`BOUNDARY_SHARE`] of the way from home to where the ray from home to it leaves the
+    /// workspace, so the shapers stop short of the boundary instead of running on beyond
+    /// it (and then taking as long to come back when the reference returns); what the
+    /// shapers' landing adds stays inside.
+    fn within_workspace(&self, command: [f64; 3]) -> ([f64; 3], [bool; 3]) {
+        let stroke = self.geometry.stroke;
+        let strokes = self.set_point_strokes(&Pose::from_array(command));
+        let unreachable = strokes.map(|s| !(0.0..=stroke).contains(&s));
+        if !unreachable.contains(&true) || !inside(&self.set_point_strokes(&Pose::HOME), stroke) {
+            return (command, unreachable);
+        }
+        let fraction = BOUNDARY_SHARE * self.fraction_to_boundary(&Pose::HOME, &command);
+        (command.map(|c| fraction * c), unreachable)
+    }
+
     /// The set-points `strokes` clamped to the stroke range, with the clamp's onsets and
     /// ends at sample `n` recorded in `events`.
     #[inline]
     fn apply_set_points(&mut self, n: u64, strokes: &[f64; 3], events: &mut StepEvents) {
-        let command = clamp_strokes(strokes, self.geometry.stroke, &self.outputs.q_ref);
+        self.apply_set_points_of(n, strokes, [false; 3], events);
+    }
+
+    /// [`CascadeController::apply_set_points`], with the legs of `unreachable` reported as
+    /// clamped too (a command outside the workspace that the set-points were kept from).
+    #[inline]
+    fn apply_set_points_of(
+        &mut self,
+        n: u64,
+        strokes: &[f64; 3],
+        unreachable: [bool; 3],
+        events: &mut StepEvents,
+    ) {
+        let mut command = clamp_strokes(strokes, self.geometry.stroke, &self.outputs.q_ref);
+        for (outside, beyond) in command.outside.iter_mut().zip(unreachable) {
+            *outside |= beyond;
+        }
         self.outputs.q_ref = command.q_ref;
         let time = self.clock.time_of(n);
         for leg in 0..3 {
@@ -780,6 +815,11 @@ fn start_offset(
     }
 }
 
+/// How far towards the workspace boundary `cascade_ff` follows a command beyond it: short
+/// of it by a thousandth of the way from home (a quarter of a millimetre of stroke), more
+/// than the task shapers' landing overshoots.
+const BOUNDARY_SHARE: f64 = 0.999;
+
 /// Bisection steps locating the workspace boundary along an increment: 2⁻⁴⁰ of it.
 const BOUNDARY_BISECTIONS: u32 = 40;
 
@@ -874,12 +914,41 @@ mod tests {
         }
     }
 
+    /// The inputs of the `samples` inner samples of a step over which `step` is held, as
+    /// the controller takes them: in `cascade_ff` the reference interpolated across the step
+    /// by `hold` (the same arithmetic as the controller's), held as it is otherwise.
+    fn per_sample_inputs(
+        mode: ControlMode,
+        hold: &mut FineInterpolator,
+        step: &ControllerInputs,
+        samples: u32,
+    ) -> Vec<ControllerInputs> {
+        if mode == ControlMode::CascadeFeedforward {
+            hold.begin(u64::from(samples));
+        }
+        (0..samples)
+            .map(|_| match mode {
+                ControlMode::CascadeFeedforward => ControllerInputs {
+                    reference: hold.next(&step.reference),
+                    ..*step
+                },
+                _ => *step,
+            })
+            .collect()
+    }
+
     #[test]
     fn outputs_do_not_depend_on_the_communication_step() {
         for mode in ControlMode::ALL {
             let reference = run_with_step(mode, 1e-3, 400);
             assert_eq!(reference.last().unwrap().0, 400);
-            for (h, steps) in [(5e-4, 800), (2.5e-3, 160)] {
+            // cascade_ff interpolates a reference held over several samples (see
+            // `long_steps_equal_one_step_per_sample_of_the_interpolated_reference`).
+            let steps: &[(f64, u32)] = match mode {
+                ControlMode::CascadeFeedforward => &[(5e-4, 800)],
+                _ => &[(5e-4, 800), (2.5e-3, 160)],
+            };
+            for &(h, steps) in steps {
                 let other = run_with_step(mode, h, steps);
                 assert_eq!(other.last().unwrap().0, 400, "{mode} h = {h}");
                 let mut compared = 0;
@@ -990,8 +1059,14 @@ mod tests {
         assert_eq!(c.outputs().q_ref, expected);
     }
 
+    /// `cascade_ff`'s task loop: at each task sample the correction integrates the error
+    /// sampled at the last one, `c(k) = c(k−1) + T_outer·K_I·e(k−1)`, the correction applied
+    /// moves to it across the task period (1/60 of the way at the task sample itself), the
+    /// set-points are the followed command's nominal inverse kinematics moved by the start
+    /// offset, and the error is the followed command less the applied correction against
+    /// the measured pose, less the joints' lag mapped to the task by the Jacobian at `x_c`.
     #[test]
-    fn cascade_ff_feeds_the_reference_forward() {
+    fn cascade_ff_integrates_the_mismatch_and_ramps_its_correction() {
         let g = nominal();
         let mut c = controller(ControlMode::CascadeFeedforward);
         let references = [
@@ -1003,30 +1078,55 @@ mod tests {
         let measured = Pose::new(0.005, 0.01, -0.003);
         let strokes = [0.25, 0.252, 0.247];
         let start_nominal = g.strokes(&measured);
-        let mut sum = [0.0; 3];
         for (k, r) in references.iter().enumerate() {
-            c.do_step(k as f64 * T_OUT, T_OUT, &inputs(*r, measured, strokes));
-            let expected: [f64; 3] =
-                std::array::from_fn(|i| r.to_array()[i] + T_OUT * 3.0 * sum[i]);
-            let got = c.outputs().x_c.to_array();
-            for i in 0..3 {
-                assert!(
-                    (got[i] - expected[i]).abs() < 1e-15,
-                    "k = {k}: {got:?} vs {expected:?}"
-                );
-            }
+            let (state_before, error_before) = (c.task.state, c.task.last_error);
+            let step = inputs(*r, measured, strokes);
+            c.do_step(k as f64 * T_OUT, T_IN, &step);
+            let state = c.task.state;
+            let expected: [f64; 3] = std::array::from_fn(|i| {
+                if k == 0 {
+                    0.0
+                } else {
+                    state_before[i] + T_OUT * 3.0 * error_before[i]
+                }
+            });
+            assert_eq!(state, expected, "k = {k}");
+            let applied: [f64; 3] = std::array::from_fn(|i| {
+                if k == 0 {
+                    0.0
+                } else {
+                    state_before[i] + (state[i] - state_before[i]) * (1.0 / 60.0)
+                }
+            });
             // Set-points: the nominal inverse kinematics moved by the start offset.
-            let ik = g.strokes(&c.outputs().x_c);
+            let x_c = c.outputs().x_c;
+            let ik = g.strokes(&x_c);
             let q_ref: [f64; 3] = std::array::from_fn(|i| strokes[i] + (ik[i] - start_nominal[i]));
-            assert_eq!(c.outputs().q_ref, q_ref);
-            // The integrator takes the task error less the joints' tracking error mapped to
-            // the task by the inverse kinematics' Jacobian at x_c (computed here by nalgebra).
-            let (_, jacobian) = g.lengths_and_jacobian(&c.outputs().x_c);
+            assert_eq!(c.outputs().q_ref, q_ref, "k = {k}");
+            let (_, jacobian) = g.lengths_and_jacobian(&x_c);
             let joint_error = nalgebra::Vector3::from_fn(|i, _| q_ref[i] - strokes[i]);
             let explained = jacobian.try_inverse().unwrap() * joint_error;
-            sum = std::array::from_fn(|i| {
-                sum[i] + r.to_array()[i] - measured.to_array()[i] - explained[i]
+            let error: [f64; 3] = std::array::from_fn(|i| {
+                x_c.to_array()[i] - applied[i] - measured.to_array()[i] - explained[i]
             });
+            for i in 0..3 {
+                assert!(
+                    (c.task.last_error[i] - error[i]).abs() < 1e-15,
+                    "k = {k}: {:?} vs {error:?}",
+                    c.task.last_error
+                );
+            }
+            for n in 1..60u32 {
+                let t = k as f64 * T_OUT + f64::from(n) * T_IN;
+                c.do_step(t, T_IN, &step);
+            }
+            // The applied correction has reached the state by the period's last sample.
+            assert_eq!(
+                c.applied_correction
+                    .next(&Pose::from_array(state))
+                    .to_array(),
+                state
+            );
         }
     }
 
@@ -1088,11 +1188,14 @@ mod tests {
     /// One step over many samples gives what one step per sample gives with the same held
     /// inputs, in every mode, outputs, events and states alike; references that clamp and
     /// come back are included.
+    /// A step of several samples equals one 1 ms step per sample fed what the controller
+    /// takes at each sample (in `cascade_ff` the reference interpolated across the step).
     #[test]
-    fn long_steps_equal_one_step_per_sample() {
+    fn long_steps_equal_one_step_per_sample_of_the_interpolated_reference() {
         for mode in ControlMode::ALL {
             let mut long = controller(mode);
             let mut short = controller(mode);
+            let mut hold = FineInterpolator::default();
             let mut t = 0.0;
             for k in 0..200u32 {
                 let w = f64::from(k);
@@ -1108,8 +1211,9 @@ mod tests {
                 let h = f64::from(samples) * T_IN;
                 let events = long.do_step(t, h, &step);
                 let (mut clamp_started, mut clamp_ended) = ([None; 3], [None; 3]);
-                for j in 0..samples {
-                    let e = short.do_step(t + f64::from(j) * T_IN, T_IN, &step);
+                let per_sample = per_sample_inputs(mode, &mut hold, &step, samples);
+                for (j, sample_inputs) in (0..samples).zip(&per_sample) {
+                    let e = short.do_step(t + f64::from(j) * T_IN, T_IN, sample_inputs);
                     for leg in 0..3 {
                         clamp_started[leg] = clamp_started[leg].or(e.clamp_started[leg]);
                         clamp_ended[leg] = e.clamp_ended[leg].or(clamp_ended[leg]);
@@ -1182,7 +1286,13 @@ mod tests {
                 states.push(c.task.state);
             }
             assert_eq!(onsets, [1; 3], "{mode}: one onset per leg");
-            assert_eq!(c.outputs().q_ref, [g.stroke; 3], "{mode}");
+            if mode == ControlMode::CascadeFeedforward {
+                // Its followed command stops just short of the boundary (BOUNDARY_SHARE).
+                let q = c.outputs().q_ref;
+                assert!(q.iter().all(|s| (g.stroke - s).abs() < 1e-3), "{q:?}");
+            } else {
+                assert_eq!(c.outputs().q_ref, [g.stroke; 3], "{mode}");
+            }
             assert_eq!(c.clamped_legs(), [true; 3]);
             // The integrator stops: its state no longer moves, and in the cascade it rests
             // on the workspace boundary, not beyond.
@@ -1203,13 +1313,22 @@ mod tests {
             let mut ends = [None; 3];
             for k in 20..30 {
                 let ev = step(&mut c, k, 0.01);
-                if mode != ControlMode::Cascade {
-                    // Nothing of the unreachable episode was integrated: the command strays
-                    // from the reference no more than after a step from where the platform
-                    // stood (the one error sampled while the platform still lags there).
-                    let bound = T_OUT * 3.0 * (top - 0.01) + 1e-12;
-                    let x_c = c.outputs().x_c;
-                    assert!((x_c.heave - 0.01).abs() <= bound, "{mode} k = {k}: {x_c:?}");
+                // Nothing of the unreachable episode was integrated: the command strays
+                // from the reference no more than after a step from where the platform
+                // stood (the one error sampled while the platform still lags there).
+                let bound = T_OUT * 3.0 * (top - 0.01) + 1e-12;
+                match mode {
+                    ControlMode::Joint => {
+                        let x_c = c.outputs().x_c;
+                        assert!((x_c.heave - 0.01).abs() <= bound, "{mode} k = {k}: {x_c:?}");
+                    }
+                    // cascade_ff's followed command comes back at its speed limit; its
+                    // correction is what must not have wound up.
+                    ControlMode::CascadeFeedforward => {
+                        let correction = c.task.state[2];
+                        assert!(correction.abs() <= bound, "{mode} k = {k}: {correction}");
+                    }
+                    ControlMode::Cascade => {}
                 }
                 assert!(
                     ev.clamp_started.iter().all(Option::is_none),

@@ -52,8 +52,12 @@ pub struct CascadeParams {
     /// pitch in rad/s; heave in m/s): a step of the reference becomes a move no faster.
     pub reference_speed_limit: [f64; 3],
     /// `cascade_ff`: the largest acceleration of the followed task-space reference, per
-    /// axis (rad/s², m/s²): it bounds the jerk the reference model asks of the valves.
+    /// axis (rad/s², m/s²).
     pub reference_acceleration_limit: [f64; 3],
+    /// `cascade_ff`: the largest jerk of the followed task-space reference, per axis
+    /// (rad/s³, m/s³): it bounds the jerk the reference models, and so the feedforward, ask
+    /// of the valves ([`TaskShaper`](super::TaskShaper)).
+    pub reference_jerk_limit: [f64; 3],
     /// The fastest set-point speed of the robust design's joint and cascade modes, m/s:
     /// their set-point shaper moves no faster (the piston's `v_max` is 0.6 m/s).
     pub set_point_speed_limit: f64,
@@ -85,6 +89,7 @@ impl Default for CascadeParams {
             reference_bandwidth: REFERENCE_BANDWIDTH,
             reference_speed_limit: REFERENCE_SPEED_LIMIT,
             reference_acceleration_limit: REFERENCE_ACCELERATION_LIMIT,
+            reference_jerk_limit: REFERENCE_JERK_LIMIT,
             set_point_speed_limit: 0.6,
             set_point_acceleration_limit: 1.5,
             u_max: 5.0,
@@ -149,6 +154,10 @@ impl CascadeParams {
                 element_name("reference_acceleration_limit", i),
                 self.reference_acceleration_limit[i],
             )?;
+            require_positive(
+                element_name("reference_jerk_limit", i),
+                self.reference_jerk_limit[i],
+            )?;
         }
         PAYLOAD.check("payload", self.payload)?;
         REFERENCE_BANDWIDTH_RANGE.check("reference_bandwidth", self.reference_bandwidth)?;
@@ -208,8 +217,14 @@ pub const REFERENCE_BANDWIDTH_RANGE: crate::params::Range = crate::params::Range
 /// Default task-space speed limits (roll, pitch rad/s; heave m/s).
 pub const REFERENCE_SPEED_LIMIT: [f64; 3] = [0.8, 0.8, 0.4];
 
-/// Default task-space acceleration limits (roll, pitch rad/s²; heave m/s²).
-pub const REFERENCE_ACCELERATION_LIMIT: [f64; 3] = [12.0, 12.0, 6.0];
+/// Default task-space acceleration limits (roll, pitch rad/s²; heave m/s²): above the
+/// bumps a road gives (a 3°, 0.4 s raised cosine: 6.5 rad/s²; 30 mm: 3.7 m/s²).
+pub const REFERENCE_ACCELERATION_LIMIT: [f64; 3] = [10.0, 10.0, 5.0];
+
+/// Default task-space jerk limits (roll, pitch rad/s³; heave m/s³): leg 1 moves by about
+/// 0.5 m per radian of pitch, so both ask it for at most 300 m/s³, which its feedforward
+/// turns into 1.2 V at payload 1 and 2.4 V at payload 2 (of u_max = 5 V).
+pub const REFERENCE_JERK_LIMIT: [f64; 3] = [600.0, 600.0, 300.0];
 
 /// `K_I` must be finite and not negative (0 switches an axis's task integrator off).
 pub(super) fn validate_k_i(k_i: &[f64; 3]) -> Result<(), ParamError> {

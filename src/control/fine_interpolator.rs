@@ -33,8 +33,12 @@ impl FineInterpolator {
     /// one with none).
     #[inline]
     pub fn begin(&mut self, samples: u64) {
-        self.taken = 0;
-        self.samples = samples;
+        // An interval with no sample changes nothing: the last one has ended (all its
+        // samples ran), so its end value is already where the next one starts from.
+        if samples > 0 {
+            self.taken = 0;
+            self.samples = samples;
+        }
     }
 
     /// The value for the next sample of the interval, with `held` held over it: the last
@@ -51,10 +55,9 @@ impl FineInterpolator {
             return *held;
         }
         let fraction = self.taken as f64 / self.samples as f64;
-        let value = Pose::from_array(std::array::from_fn(|i| {
+        Pose::from_array(std::array::from_fn(|i| {
             from[i] + (held_values[i] - from[i]) * fraction
-        }));
-        value
+        }))
     }
 
     /// Whether the state is finite (a deserialized one may not be).

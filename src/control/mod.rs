@@ -18,6 +18,7 @@ mod mode;
 mod reference_model;
 mod sample_clock;
 mod shaper;
+mod task_shaper;
 mod workspace;
 
 pub use cascade::{
@@ -37,3 +38,4 @@ pub use reference_model::{InverseGains, ModelSample, ReferenceModel, ReferenceMo
 pub(crate) use sample_clock::SampleClock;
 pub use sample_clock::SampleInstants;
 pub use shaper::SetPointShaper;
+pub use task_shaper::{ShaperLimits, TaskShaper};

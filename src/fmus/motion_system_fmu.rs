@@ -263,7 +263,7 @@ impl FmuModel for MotionSystemFmu {
 mod tests {
     use super::*;
     use crate::closed_loop::{ClosedLoop, Run};
-    use crate::control::{CascadeParams, ControlMode};
+    use crate::control::{CascadeParams, ControlMode, FineInterpolator};
     use crate::fmi2::{Causality, VariableKind};
     use crate::plant::PlantParams;
 
@@ -335,6 +335,7 @@ mod tests {
             shared,
             [
                 "u_max",
+                "payload",
                 "base_radius",
                 "platform_radius",
                 "azimuth[1]",
@@ -379,7 +380,8 @@ mod tests {
     }
 
     /// The FMU at any whole-multiple step, references held over each step, against the
-    /// in-process SPEC §6 loop at 1 ms fed the same held references: every output equal.
+    /// in-process SPEC §6 loop at 1 ms fed what the controller takes at each sample (the
+    /// held references; in `cascade_ff` interpolated across each step): every output equal.
     #[test]
     fn steps_of_whole_samples_equal_the_one_millisecond_loop() {
         for mode in ControlMode::ALL {
@@ -393,6 +395,7 @@ mod tests {
                 let mut model = MotionSystemFmu::new_default();
                 model.controller = ControllerFmu::with_params(controller);
                 model.initialize(0.0).unwrap();
+                let mut hold = FineInterpolator::default();
                 let h = samples_per_step as f64 * 1e-3;
                 // Across the first pulse edge (2 s) and many outer samples.
                 for k in 0..(2.5 / h) as u64 {
@@ -402,8 +405,13 @@ mod tests {
                     set_real(&mut model, "pitch_ref", reference.pitch);
                     set_real(&mut model, "heave_ref", reference.heave);
                     let mut last = None;
+                    hold.begin(samples_per_step);
                     for _ in 0..samples_per_step {
-                        last = Some(reference_loop.step(reference).unwrap());
+                        let taken = match mode {
+                            ControlMode::CascadeFeedforward => hold.next(&reference),
+                            _ => reference,
+                        };
+                        last = Some(reference_loop.step(taken).unwrap());
                     }
                     assert_eq!(model.do_step(t, h, &mut Silent), StepOutcome::Completed);
                     let plant = reference_loop.plant().outputs();

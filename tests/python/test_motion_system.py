@@ -40,6 +40,11 @@ DURATION = 3.0  # s
 LIVE_FROM = {"pulse": 2.0, "sine": 0.06}
 SEED = 20261218
 TOLERANCE = 1e-12  # the non-multiple slicings (measured: < 2e-13, in u)
+# cascade_ff's valve commands at the non-multiple slicings: its reference models turn a
+# set-point that differs by rounding, δ m, into a jerk of about ω³·δ and a command of
+# ω³·δ/b0 ≈ 2.6e5·δ V (ω = 400 rad/s, b0 = 246), so rounding of 1e-16 m reads as 1e-11 V
+# (measured: ≤ 5e-11 V); the strokes and the pose stay within TOLERANCE.
+FEEDFORWARD_U_TOLERANCE = 1e-9
 
 
 def _ms_points(spec: str) -> np.ndarray:
@@ -133,7 +138,11 @@ def test_within_rounding_at_other_steps(motion_system_fmu, plant_fmu, controller
     a, b = result["ms"], result["two"]
     diff = np.abs(a - b)
     print(f"\n{run}/{mode} {spec}: {len(a)} points, max |diff| {diff.max():.3g}")
-    assert (diff <= TOLERANCE).all(), _first_difference(result, TOLERANCE)
+    tolerance = np.array([
+        FEEDFORWARD_U_TOLERANCE if mode == "cascade_ff" and name.startswith("u[") else TOLERANCE
+        for name in result["columns"]
+    ])
+    assert (diff <= tolerance).all(), _first_difference(result, tolerance)
 
 
 def test_the_comparison_has_teeth(motion_system_fmu, plant_fmu, controller_fmu):

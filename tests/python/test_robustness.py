@@ -57,12 +57,14 @@ def test_a_payload_outside_its_range_is_refused_naming_it(plant_fmu, motion_syst
 
 def test_motion_system_runs_the_payload_and_the_design_like_the_two_fmus(motion_system_fmu, plant_fmu, controller_fmu):
     """MotionSystem at 10 ms with payload 2 and the robust design equals the two-FMU loop fed
-    the same held reference, bit for bit: the parameters reach its parts."""
+    the same held reference, bit for bit: the parameters reach its parts (``payload`` both:
+    MotionSystem shares it between the plant and the controller's feedforward)."""
     pts = np.array([m * 1e-3 for m in range(0, 3001, 10)])
     params = {"payload": 2.0, "design": 2}
     ms = simulate_motion_system(motion_system_fmu, "pulse", "cascade_ff", points=pts, parameters=params, tag="_m2")
     two = simulate_two_fmu_held(plant_fmu, controller_fmu, "pulse", "cascade_ff", pts,
-                                plant_parameters={"payload": 2.0}, controller_parameters={"design": 2}, tag="_m2")
+                                plant_parameters={"payload": 2.0}, controller_parameters={"design": 2, "payload": 2.0},
+                                tag="_m2")
     result = compare_with_two_fmu(ms, two)
     assert (result["ms"].view(np.uint64) == result["two"].view(np.uint64)).all()
     # … and it is not the default run: the payload changes the motion.

@@ -4,7 +4,7 @@
 use clap::Args;
 
 use pneumatic_platform::analysis::{
-    analyze, payload_robustness, robustness_table, REQUIRED_GAIN_MARGIN_DB,
+    analyze, payload_robustness, response_report, robustness_table, REQUIRED_GAIN_MARGIN_DB,
     REQUIRED_PHASE_MARGIN_DEG, ROBUSTNESS_PAYLOADS,
 };
 use pneumatic_platform::control::{CascadeParams, JointDesign};
@@ -16,9 +16,10 @@ use crate::output::{with_units, Output};
 #[derive(Args, Debug)]
 #[command(
     about = "Linear analysis of the loops with the default parameters: poles, margins, \
-             sensitivity, payload robustness",
-    after_long_help = "With --json: one object with \"paper_figures\", \"payload_robustness\" \
-and \"units\": for each key, the unit of every number under it (the innermost listed key \
+             sensitivity, payload robustness, and cascade_ff's reference-to-pose response",
+    after_long_help = "With --json: one object with \"paper_figures\", \"payload_robustness\", \
+\"response\" (the model every leg follows in cascade_ff, M(z), and the closed loop's measured \
+gain, phase and cross-coupling) and \"units\": for each key, the unit of every number under it (the innermost listed key \
 decides; \"1\": dimensionless). Exit status: 0 done, 2 a bad command line, 1 a failed analysis or write; a closed \
 stdout pipe ends it quietly with 0."
 )]
@@ -51,19 +52,27 @@ pub fn run(args: AnalyzeArgs) -> Outcome {
         controller.t_inner,
     )
     .map_err(|e| Failure::runtime(format!("the robustness analysis failed: {e}")))?;
+    // What cascade_ff's legs follow, stated and measured in process (issue 18).
+    let response = response_report(&plant, &controller)
+        .map_err(|e| Failure::runtime(format!("the response measurement failed: {e}")))?;
     let mut out = Output::stdout();
     if args.json {
-        let both = serde_json::json!({ "paper_figures": report, "payload_robustness": robustness });
-        return out.write_json(&with_units(both, UNITS));
+        let all = serde_json::json!({
+            "paper_figures": report,
+            "payload_robustness": robustness,
+            "response": response,
+        });
+        return out.write_json(&with_units(all, UNITS));
     }
     let text = format!(
-        "{}\n{}",
+        "{}\n{}{}",
         report.to_table(),
         robustness_table(
             &robustness,
             REQUIRED_PHASE_MARGIN_DEG,
             REQUIRED_GAIN_MARGIN_DB
-        )
+        ),
+        response.to_table()
     );
     out.write_text(&text)
 }
@@ -111,4 +120,19 @@ const UNITS: &[(&str, &str)] = &[
     ("phase_crossover_rad_s", "rad/s"),
     ("phase_margin_deg", "deg"),
     ("gain_margin_db", "dB"),
+    ("frequencies_hz", "Hz"),
+    ("bandwidth_parameter_rad_s", "rad/s"),
+    ("pole_z", "1"),
+    ("pole_s", "1/s"),
+    ("numerator", "1"),
+    ("zeros_z", "1"),
+    ("dc_gain", "1"),
+    ("bandwidth_hz", "Hz"),
+    ("delay_s", "s"),
+    ("gain", "1 (rad/rad, m/m)"),
+    ("phase_deg", "deg"),
+    ("gain_error_pct", "%"),
+    ("phase_error_deg", "deg"),
+    ("cross_coupling", "1 (rad/rad, m/rad, rad/m alike)"),
+    ("axis", "1"),
 ];

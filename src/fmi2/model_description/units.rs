@@ -117,6 +117,26 @@ pub const UNITS: &[UnitDefinition] = &[
         display_units: &[],
     },
     UnitDefinition {
+        // Jerk (the limit of cascade_ff's followed heave reference).
+        name: "m/s3",
+        base: BaseUnit {
+            m: 1,
+            s: -3,
+            ..NO_BASE
+        },
+        display_units: &[],
+    },
+    UnitDefinition {
+        // Angular jerk (the limit of cascade_ff's followed roll and pitch references).
+        name: "rad/s3",
+        base: BaseUnit {
+            rad: 1,
+            s: -3,
+            ..NO_BASE
+        },
+        display_units: &[],
+    },
+    UnitDefinition {
         name: "rad/s",
         base: BaseUnit {
             rad: 1,
