@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CascadeController" guid="{4bd47a22-c86b-7325-e3e5-556d98839547}" description="Kinematic task-space cascade controller of the SIMPRO platform (Izaguirre, Hernandez, Urquijo): decoupled joint controllers (7)/(8) every T_inner inside a task-space integral loop (16) every T_outer, with the nominal inverse kinematics" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CascadeController" guid="{3663640c-f9e8-a9e9-a398-1b02dc4f99df}" description="Kinematic task-space cascade controller of the SIMPRO platform (Izaguirre, Hernandez, Urquijo): decoupled joint controllers (7)/(8) every T_inner inside a task-space integral loop (16) every T_outer, with the nominal inverse kinematics" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="CascadeController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -20,6 +20,12 @@
     </Unit>
     <Unit name="m/s2">
       <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="m/s3">
+      <BaseUnit m="1" s="-3"/>
+    </Unit>
+    <Unit name="rad/s3">
+      <BaseUnit s="-3" rad="1"/>
     </Unit>
     <Unit name="rad/s">
       <BaseUnit s="-1" rad="1"/>
@@ -287,42 +293,51 @@
       <Real unit="m/s" min="0" start="0.4"/>
     </ScalarVariable>
     <ScalarVariable name="reference_acceleration_limit[1]" valueReference="76" description="Largest roll acceleration of the reference cascade_ff follows" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s2" displayUnit="deg/s2" min="0" start="8"/>
+      <Real unit="rad/s2" displayUnit="deg/s2" min="0" start="10"/>
     </ScalarVariable>
     <ScalarVariable name="reference_acceleration_limit[2]" valueReference="77" description="Largest pitch acceleration of the reference cascade_ff follows" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s2" displayUnit="deg/s2" min="0" start="8"/>
+      <Real unit="rad/s2" displayUnit="deg/s2" min="0" start="10"/>
     </ScalarVariable>
     <ScalarVariable name="reference_acceleration_limit[3]" valueReference="78" description="Largest heave acceleration of the reference cascade_ff follows" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" min="0" start="4"/>
+      <Real unit="m/s2" min="0" start="5"/>
     </ScalarVariable>
-    <ScalarVariable name="set_point_speed_limit" valueReference="79" description="Fastest set-point speed of the robust design in joint and cascade mode: its shaped set-point moves no faster (the piston's v_max is 0.6 m/s)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="reference_jerk_limit[1]" valueReference="79" description="Largest roll jerk of the reference cascade_ff follows: bounds what its feedforward asks of the valves" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s3" min="0" start="600"/>
+    </ScalarVariable>
+    <ScalarVariable name="reference_jerk_limit[2]" valueReference="80" description="Largest pitch jerk of the reference cascade_ff follows: bounds what its feedforward asks of the valves" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s3" min="0" start="600"/>
+    </ScalarVariable>
+    <ScalarVariable name="reference_jerk_limit[3]" valueReference="81" description="Largest heave jerk of the reference cascade_ff follows: bounds what its feedforward asks of the valves" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s3" min="0" start="300"/>
+    </ScalarVariable>
+    <ScalarVariable name="set_point_speed_limit" valueReference="82" description="Fastest set-point speed of the robust design in joint and cascade mode: its shaped set-point moves no faster (the piston's v_max is 0.6 m/s)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" min="0" start="0.6"/>
     </ScalarVariable>
-    <ScalarVariable name="set_point_acceleration_limit" valueReference="80" description="Largest acceleration of the robust design's shaped set-point in joint and cascade mode" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="set_point_acceleration_limit" valueReference="83" description="Largest acceleration of the robust design's shaped set-point in joint and cascade mode" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" min="0" start="1.5"/>
     </ScalarVariable>
-    <ScalarVariable name="base_radius" valueReference="81" description="Nominal radius of the circle of base joints" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="base_radius" valueReference="84" description="Nominal radius of the circle of base joints" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.55"/>
     </ScalarVariable>
-    <ScalarVariable name="platform_radius" valueReference="82" description="Nominal radius of the circle of platform joints" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="platform_radius" valueReference="85" description="Nominal radius of the circle of platform joints" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="azimuth[1]" valueReference="83" description="Azimuth of leg 1 about z" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="azimuth[1]" valueReference="86" description="Azimuth of leg 1 about z" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="3.141592653589793"/>
     </ScalarVariable>
-    <ScalarVariable name="azimuth[2]" valueReference="84" description="Azimuth of leg 2 about z" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="azimuth[2]" valueReference="87" description="Azimuth of leg 2 about z" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="1.0471975511965976"/>
     </ScalarVariable>
-    <ScalarVariable name="azimuth[3]" valueReference="85" description="Azimuth of leg 3 about z" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="azimuth[3]" valueReference="88" description="Azimuth of leg 3 about z" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="-1.0471975511965976"/>
     </ScalarVariable>
-    <ScalarVariable name="l_min" valueReference="86" description="Nominal pin-to-pin length at zero stroke" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="l_min" valueReference="89" description="Nominal pin-to-pin length at zero stroke" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.65"/>
     </ScalarVariable>
-    <ScalarVariable name="stroke" valueReference="87" description="Piston stroke; set-points are clamped to [0, stroke]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="stroke" valueReference="90" description="Piston stroke; set-points are clamped to [0, stroke]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="home_stroke" valueReference="88" description="Stroke of every leg at the home pose (heave = 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="home_stroke" valueReference="91" description="Stroke of every leg at the home pose (heave = 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.25"/>
     </ScalarVariable>
   </ModelVariables>

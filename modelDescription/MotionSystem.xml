@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MotionSystem" guid="{9ac34ab7-69e9-bdbb-86b2-e670a01e7c52}" description="SIMPRO 3-DOF pneumatic motion platform with its kinematic task-space cascade controller, closed inside one FMU: the joint loops run at T_inner whatever the master's communication step (docs/specification.md §8)" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MotionSystem" guid="{e56f5746-a0cd-45d8-8db8-9261d5b2dc19}" description="SIMPRO 3-DOF pneumatic motion platform with its kinematic task-space cascade controller, closed inside one FMU: the joint loops run at T_inner whatever the master's communication step (docs/specification.md §8)" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MotionSystem" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -20,6 +20,12 @@
     </Unit>
     <Unit name="m/s2">
       <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="m/s3">
+      <BaseUnit m="1" s="-3"/>
+    </Unit>
+    <Unit name="rad/s3">
+      <BaseUnit s="-3" rad="1"/>
     </Unit>
     <Unit name="rad/s">
       <BaseUnit s="-1" rad="1"/>
@@ -272,165 +278,174 @@
       <Real unit="m/s" min="0" start="0.4"/>
     </ScalarVariable>
     <ScalarVariable name="reference_acceleration_limit[1]" valueReference="70" description="Largest roll acceleration of the reference cascade_ff follows" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s2" displayUnit="deg/s2" min="0" start="8"/>
+      <Real unit="rad/s2" displayUnit="deg/s2" min="0" start="10"/>
     </ScalarVariable>
     <ScalarVariable name="reference_acceleration_limit[2]" valueReference="71" description="Largest pitch acceleration of the reference cascade_ff follows" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s2" displayUnit="deg/s2" min="0" start="8"/>
+      <Real unit="rad/s2" displayUnit="deg/s2" min="0" start="10"/>
     </ScalarVariable>
     <ScalarVariable name="reference_acceleration_limit[3]" valueReference="72" description="Largest heave acceleration of the reference cascade_ff follows" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" min="0" start="4"/>
+      <Real unit="m/s2" min="0" start="5"/>
     </ScalarVariable>
-    <ScalarVariable name="set_point_speed_limit" valueReference="73" description="Fastest set-point speed of the robust design in joint and cascade mode: its shaped set-point moves no faster (the piston's v_max is 0.6 m/s)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="reference_jerk_limit[1]" valueReference="73" description="Largest roll jerk of the reference cascade_ff follows: bounds what its feedforward asks of the valves" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s3" min="0" start="600"/>
+    </ScalarVariable>
+    <ScalarVariable name="reference_jerk_limit[2]" valueReference="74" description="Largest pitch jerk of the reference cascade_ff follows: bounds what its feedforward asks of the valves" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s3" min="0" start="600"/>
+    </ScalarVariable>
+    <ScalarVariable name="reference_jerk_limit[3]" valueReference="75" description="Largest heave jerk of the reference cascade_ff follows: bounds what its feedforward asks of the valves" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s3" min="0" start="300"/>
+    </ScalarVariable>
+    <ScalarVariable name="set_point_speed_limit" valueReference="76" description="Fastest set-point speed of the robust design in joint and cascade mode: its shaped set-point moves no faster (the piston's v_max is 0.6 m/s)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" min="0" start="0.6"/>
     </ScalarVariable>
-    <ScalarVariable name="set_point_acceleration_limit" valueReference="74" description="Largest acceleration of the robust design's shaped set-point in joint and cascade mode" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="set_point_acceleration_limit" valueReference="77" description="Largest acceleration of the robust design's shaped set-point in joint and cascade mode" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" min="0" start="1.5"/>
     </ScalarVariable>
-    <ScalarVariable name="base_radius" valueReference="75" description="Nominal radius of the circle of base joints" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="base_radius" valueReference="78" description="Nominal radius of the circle of base joints" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.55"/>
     </ScalarVariable>
-    <ScalarVariable name="platform_radius" valueReference="76" description="Nominal radius of the circle of platform joints" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="platform_radius" valueReference="79" description="Nominal radius of the circle of platform joints" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="azimuth[1]" valueReference="77" description="Azimuth of leg 1 about z" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="azimuth[1]" valueReference="80" description="Azimuth of leg 1 about z" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="3.141592653589793"/>
     </ScalarVariable>
-    <ScalarVariable name="azimuth[2]" valueReference="78" description="Azimuth of leg 2 about z" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="azimuth[2]" valueReference="81" description="Azimuth of leg 2 about z" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="1.0471975511965976"/>
     </ScalarVariable>
-    <ScalarVariable name="azimuth[3]" valueReference="79" description="Azimuth of leg 3 about z" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="azimuth[3]" valueReference="82" description="Azimuth of leg 3 about z" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="-1.0471975511965976"/>
     </ScalarVariable>
-    <ScalarVariable name="l_min" valueReference="80" description="Nominal pin-to-pin length at zero stroke" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="l_min" valueReference="83" description="Nominal pin-to-pin length at zero stroke" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.65"/>
     </ScalarVariable>
-    <ScalarVariable name="stroke" valueReference="81" description="Piston stroke; set-points are clamped to [0, stroke]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="stroke" valueReference="84" description="Piston stroke; set-points are clamped to [0, stroke]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="home_stroke" valueReference="82" description="Stroke of every leg at the home pose (heave = 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="home_stroke" valueReference="85" description="Stroke of every leg at the home pose (heave = 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.25"/>
     </ScalarVariable>
-    <ScalarVariable name="q[1]" valueReference="83" description="Stroke of actuator 1 as its linear potentiometer reads it" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[1]" valueReference="86" description="Stroke of actuator 1 as its linear potentiometer reads it" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="q[2]" valueReference="84" description="Stroke of actuator 2 as its linear potentiometer reads it" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[2]" valueReference="87" description="Stroke of actuator 2 as its linear potentiometer reads it" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="q[3]" valueReference="85" description="Stroke of actuator 3 as its linear potentiometer reads it" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[3]" valueReference="88" description="Stroke of actuator 3 as its linear potentiometer reads it" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="roll" valueReference="86" description="Roll as the IMU measures it (K_M_roll * true + noise)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="roll" valueReference="89" description="Roll as the IMU measures it (K_M_roll * true + noise)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="pitch" valueReference="87" description="Pitch as the IMU measures it (K_M_pitch * true + noise)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="pitch" valueReference="90" description="Pitch as the IMU measures it (K_M_pitch * true + noise)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="heave" valueReference="88" description="Heave from home as the encoder measures it (K_M_heave * true + noise)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="heave" valueReference="91" description="Heave from home as the encoder measures it (K_M_heave * true + noise)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="roll_true" valueReference="89" description="True roll of the platform" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="roll_true" valueReference="92" description="True roll of the platform" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="pitch_true" valueReference="90" description="True pitch of the platform" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="pitch_true" valueReference="93" description="True pitch of the platform" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="heave_true" valueReference="91" description="True heave of the platform centre from home" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="heave_true" valueReference="94" description="True heave of the platform centre from home" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="z0" valueReference="92" description="Height of the platform centre at the home pose" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <ScalarVariable name="z0" valueReference="95" description="Height of the platform centre at the home pose" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="leg_length_offset[1]" valueReference="93" description="As-built leg-length offset of leg 1: true length = l_min + stroke + offset" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="leg_length_offset[1]" valueReference="96" description="As-built leg-length offset of leg 1: true length = l_min + stroke + offset" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.006"/>
     </ScalarVariable>
-    <ScalarVariable name="leg_length_offset[2]" valueReference="94" description="As-built leg-length offset of leg 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="leg_length_offset[2]" valueReference="97" description="As-built leg-length offset of leg 2" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.003"/>
     </ScalarVariable>
-    <ScalarVariable name="leg_length_offset[3]" valueReference="95" description="As-built leg-length offset of leg 3" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="leg_length_offset[3]" valueReference="98" description="As-built leg-length offset of leg 3" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.004"/>
     </ScalarVariable>
-    <ScalarVariable name="platform_joint_offset_x[1]" valueReference="96" description="As-built displacement of platform joint b_1 along x'" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="platform_joint_offset_x[1]" valueReference="99" description="As-built displacement of platform joint b_1 along x'" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.008"/>
     </ScalarVariable>
-    <ScalarVariable name="platform_joint_offset_x[2]" valueReference="97" description="As-built displacement of platform joint b_2 along x'" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="platform_joint_offset_x[2]" valueReference="100" description="As-built displacement of platform joint b_2 along x'" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="platform_joint_offset_x[3]" valueReference="98" description="As-built displacement of platform joint b_3 along x'" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="platform_joint_offset_x[3]" valueReference="101" description="As-built displacement of platform joint b_3 along x'" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="platform_joint_offset_y[1]" valueReference="99" description="As-built displacement of platform joint b_1 along y'" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="platform_joint_offset_y[1]" valueReference="102" description="As-built displacement of platform joint b_1 along y'" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="platform_joint_offset_y[2]" valueReference="100" description="As-built displacement of platform joint b_2 along y'" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="platform_joint_offset_y[2]" valueReference="103" description="As-built displacement of platform joint b_2 along y'" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="platform_joint_offset_y[3]" valueReference="101" description="As-built displacement of platform joint b_3 along y'" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="platform_joint_offset_y[3]" valueReference="104" description="As-built displacement of platform joint b_3 along y'" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="initial_stroke[1]" valueReference="102" description="Stroke of actuator 1 at the start, at rest (set it together with home_stroke to start away from the home pose)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="initial_stroke[1]" valueReference="105" description="Stroke of actuator 1 at the start, at rest (set it together with home_stroke to start away from the home pose)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.25"/>
     </ScalarVariable>
-    <ScalarVariable name="initial_stroke[2]" valueReference="103" description="Stroke of actuator 2 at the start, at rest (set it together with home_stroke to start away from the home pose)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="initial_stroke[2]" valueReference="106" description="Stroke of actuator 2 at the start, at rest (set it together with home_stroke to start away from the home pose)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.25"/>
     </ScalarVariable>
-    <ScalarVariable name="initial_stroke[3]" valueReference="104" description="Stroke of actuator 3 at the start, at rest (set it together with home_stroke to start away from the home pose)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="initial_stroke[3]" valueReference="107" description="Stroke of actuator 3 at the start, at rest (set it together with home_stroke to start away from the home pose)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.25"/>
     </ScalarVariable>
-    <ScalarVariable name="b0[1]" valueReference="105" description="Gain b0 of actuator 1, eq. (4)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="b0[1]" valueReference="108" description="Gain b0 of actuator 1, eq. (4)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/(V.s3)" min="0" start="246"/>
     </ScalarVariable>
-    <ScalarVariable name="b0[2]" valueReference="106" description="Gain b0 of actuator 2, eq. (5)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="b0[2]" valueReference="109" description="Gain b0 of actuator 2, eq. (5)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/(V.s3)" min="0" start="2008"/>
     </ScalarVariable>
-    <ScalarVariable name="b0[3]" valueReference="107" description="Gain b0 of actuator 3, eq. (5)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="b0[3]" valueReference="110" description="Gain b0 of actuator 3, eq. (5)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/(V.s3)" min="0" start="2008"/>
     </ScalarVariable>
-    <ScalarVariable name="c1[1]" valueReference="108" description="Damping coefficient c1 = 2 xi wn of actuator 1, eq. (4)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="c1[1]" valueReference="111" description="Damping coefficient c1 = 2 xi wn of actuator 1, eq. (4)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" min="0" start="7.73"/>
     </ScalarVariable>
-    <ScalarVariable name="c1[2]" valueReference="109" description="Damping coefficient c1 of actuator 2, eq. (5)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="c1[2]" valueReference="112" description="Damping coefficient c1 of actuator 2, eq. (5)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" min="0" start="7.28"/>
     </ScalarVariable>
-    <ScalarVariable name="c1[3]" valueReference="110" description="Damping coefficient c1 of actuator 3, eq. (5)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="c1[3]" valueReference="113" description="Damping coefficient c1 of actuator 3, eq. (5)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" min="0" start="7.28"/>
     </ScalarVariable>
-    <ScalarVariable name="c0[1]" valueReference="111" description="Stiffness coefficient c0 = wn^2 of actuator 1, eq. (4)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="c0[1]" valueReference="114" description="Stiffness coefficient c0 = wn^2 of actuator 1, eq. (4)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s2" min="0" start="253"/>
     </ScalarVariable>
-    <ScalarVariable name="c0[2]" valueReference="112" description="Stiffness coefficient c0 of actuator 2, eq. (5)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="c0[2]" valueReference="115" description="Stiffness coefficient c0 of actuator 2, eq. (5)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s2" min="0" start="1349"/>
     </ScalarVariable>
-    <ScalarVariable name="c0[3]" valueReference="113" description="Stiffness coefficient c0 of actuator 3, eq. (5)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="c0[3]" valueReference="116" description="Stiffness coefficient c0 of actuator 3, eq. (5)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s2" min="0" start="1349"/>
     </ScalarVariable>
-    <ScalarVariable name="v_max" valueReference="114" description="Piston speed limit |dy/dt| &lt;= v_max" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="v_max" valueReference="117" description="Piston speed limit |dy/dt| &lt;= v_max" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" min="0" start="0.6"/>
     </ScalarVariable>
-    <ScalarVariable name="K_M_roll" valueReference="115" description="Measuring gain of the IMU roll" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="K_M_roll" valueReference="118" description="Measuring gain of the IMU roll" causality="parameter" variability="tunable" initial="exact">
       <Real start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="K_M_pitch" valueReference="116" description="Measuring gain of the IMU pitch" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="K_M_pitch" valueReference="119" description="Measuring gain of the IMU pitch" causality="parameter" variability="tunable" initial="exact">
       <Real start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="K_M_heave" valueReference="117" description="Measuring gain of the heave encoder" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="K_M_heave" valueReference="120" description="Measuring gain of the heave encoder" causality="parameter" variability="tunable" initial="exact">
       <Real start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="sigma_roll" valueReference="118" description="Standard deviation of the roll noise" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="sigma_roll" valueReference="121" description="Standard deviation of the roll noise" causality="parameter" variability="tunable" initial="exact">
       <Real unit="rad" displayUnit="deg" min="0" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="sigma_pitch" valueReference="119" description="Standard deviation of the pitch noise" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="sigma_pitch" valueReference="122" description="Standard deviation of the pitch noise" causality="parameter" variability="tunable" initial="exact">
       <Real unit="rad" displayUnit="deg" min="0" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="sigma_heave" valueReference="120" description="Standard deviation of the heave noise" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="sigma_heave" valueReference="123" description="Standard deviation of the heave noise" causality="parameter" variability="tunable" initial="exact">
       <Real unit="m" min="0" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="sigma_q" valueReference="121" description="Standard deviation of the stroke-sensor noise" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="sigma_q" valueReference="124" description="Standard deviation of the stroke-sensor noise" causality="parameter" variability="tunable" initial="exact">
       <Real unit="m" min="0" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="sensor_period" valueReference="122" description="Period at which the sensor noise is redrawn and held; the true values are read at every communication point" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="sensor_period" valueReference="125" description="Period at which the sensor noise is redrawn and held; the true values are read at every communication point" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" start="0.001"/>
     </ScalarVariable>
-    <ScalarVariable name="noise_seed" valueReference="123" description="Seed of the sensor noise: the same seed, the same run" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="noise_seed" valueReference="126" description="Seed of the sensor noise: the same seed, the same run" causality="parameter" variability="fixed" initial="exact">
       <Integer start="1"/>
     </ScalarVariable>
   </ModelVariables>
@@ -445,15 +460,15 @@
       <Unknown index="10" dependencies=""/>
       <Unknown index="11" dependencies=""/>
       <Unknown index="12" dependencies=""/>
-      <Unknown index="84" dependencies=""/>
-      <Unknown index="85" dependencies=""/>
-      <Unknown index="86" dependencies=""/>
       <Unknown index="87" dependencies=""/>
       <Unknown index="88" dependencies=""/>
       <Unknown index="89" dependencies=""/>
       <Unknown index="90" dependencies=""/>
       <Unknown index="91" dependencies=""/>
       <Unknown index="92" dependencies=""/>
+      <Unknown index="93" dependencies=""/>
+      <Unknown index="94" dependencies=""/>
+      <Unknown index="95" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="4"/>
@@ -465,9 +480,6 @@
       <Unknown index="10"/>
       <Unknown index="11"/>
       <Unknown index="12"/>
-      <Unknown index="84"/>
-      <Unknown index="85"/>
-      <Unknown index="86"/>
       <Unknown index="87"/>
       <Unknown index="88"/>
       <Unknown index="89"/>
@@ -475,6 +487,9 @@
       <Unknown index="91"/>
       <Unknown index="92"/>
       <Unknown index="93"/>
+      <Unknown index="94"/>
+      <Unknown index="95"/>
+      <Unknown index="96"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -42,7 +42,8 @@ speed (the pistons' ``v_max`` = 0.6 m/s). The :func:`analysis` runs (reported, n
 show the rest: the bumps with the plant's as-built deviations zeroed (what the 60 ms task loop
 leaves of the kinematic mismatch during a bump); at 10 ms a master that previews the reference
 by one step, and a reference model twice as fast; the steps and the pulse of the robust design
-at payload 1.5, and at payload 2 with the task shapers' acceleration limits halved.
+at payload 1.5, and at payload 2 with the task shapers' jerk limits doubled (what they keep
+from the valves).
 
 Writes ``out/decoupling.json``, ``out/decoupling.md`` and the figure ``out/decoupling.png``;
 exits 0 when every requirement passes, 1 if one fails, 2 if an FMU is missing (or on a
@@ -721,9 +722,9 @@ def chirp_summary(c: dict) -> str:
 #: The analysis runs (reported, not required): (label, system, design, payload, kinds, keywords of run_case).
 def _analysis_variants(fmus: Fmus, model: ResponseModel):
     nominal = {name: 0.0 for name in AS_BUILT_DEVIATIONS}
-    names = [f"reference_acceleration_limit[{i}]" for i in (1, 2, 3)]
-    halved = {n: 0.5 * float(fmus.motion_system.variable(n).start) for n in names}
-    halved_text = ", ".join(f"{a} {v:g} {u}" for a, v, u in zip(AXES, halved.values(), ("rad/s²", "rad/s²", "m/s²")))
+    names = [f"reference_jerk_limit[{i}]" for i in (1, 2, 3)]
+    doubled = {n: 2.0 * float(fmus.motion_system.variable(n).start) for n in names}
+    doubled_text = ", ".join(f"{a} {v:g} {u}" for a, v, u in zip(AXES, doubled.values(), ("rad/s³", "rad/s³", "m/s³")))
     return (
         ("as-built deviations zeroed (no kinematic mismatch)", SYSTEMS[1], "paper", 1.0, ("bump",),
          dict(plant_overrides=nominal)),
@@ -732,8 +733,8 @@ def _analysis_variants(fmus: Fmus, model: ResponseModel):
         ("reference_bandwidth = 800 rad/s", SYSTEMS[2], "paper", 1.0, ("bump",),
          dict(controller_overrides={"reference_bandwidth": 800.0}, model=response_model(800.0, model.period))),
         ("robust design at payload 1.5", SYSTEMS[1], "robust", 1.5, ("step", "pulse"), {}),
-        (f"reference_acceleration_limit halved ({halved_text})", SYSTEMS[1], "robust", 2.0, ("step", "pulse"),
-         dict(controller_overrides=halved)),
+        (f"reference_jerk_limit doubled ({doubled_text})", SYSTEMS[1], "robust", 2.0, ("step", "pulse"),
+         dict(controller_overrides=doubled)),
     )
 
 
@@ -743,7 +744,7 @@ def analysis(fmus: Fmus, log=print) -> list[dict]:
     nominal geometry then holds: no kinematic mismatch for the 60 ms task loop to remove); at
     10 ms a master that previews the reference by one step, and a reference model twice as
     fast; the steps and the pulse of the robust design at payload 1.5, and at payload 2 with
-    the task shapers' acceleration limits halved."""
+    the task shapers' jerk limits doubled."""
     out = []
     model = model_of(fmus.motion_system)
     for label, system, design, payload, kinds, kw in _analysis_variants(fmus, model):
@@ -968,11 +969,10 @@ def limits_text(rows: list[dict], model: ResponseModel, analysis_rows: list[dict
         lines.append(
             "- Every failing case has a valve at u_max (rows at the limit): " + "; ".join(
                 f"{r['system']} {r['design']} {r['payload']:g} {r['kind']} {r['axis']} ({r.get('rows_at_u_max', 0)})"
-                for r in sat) + ". The task shapers limit the acceleration (reference_acceleration_limit), not the "
-            "jerk, and do not depend on the payload; the reference model turns an acceleration step a into a jerk "
-            "peaking near 0.27·a·ω, of which the feedforward asks leg 1 (b0 = 246) for payload·jerk/b0 volts.")
+                for r in sat) + ". The feedforward asks leg 1 (b0 = 246) for payload·jerk/b0 volts, and the task shapers' "
+            "reference_jerk_limit bounds that jerk.")
     for label in dict.fromkeys(r["variant"] for r in analysis_rows):
-        if label.startswith(("robust design at payload", "reference_acceleration_limit halved")):
+        if label.startswith(("robust design at payload", "reference_jerk_limit doubled")):
             sel = [r for r in analysis_rows if r["variant"] == label]
             lines.append(f"  - {label} ({sel[0]['system']}, payload {sel[0]['payload']:g}): "
                          + "; ".join(summary(r) for r in sel) + ".")

@@ -12,10 +12,6 @@ paper's pulse run through MotionSystem at 1 and 10 ms and the two-FMU loop once;
 the paper's ``cascade`` mode). The full matrix and its report: ``python -m
 platform_cosim.decoupling``.
 
-Known failures, marked ``xfail(strict=True)`` (so that they fail the suite once fixed): the
-robust design at payload 2 saturates leg 1's valve on a reference step through the task shapers
-(pitch and heave steps, the pulse's edges); see ``SATURATES``.
-
     PYTHONPATH=python .venv/bin/python -m pytest tests/python/test_decoupling.py -q
 """
 
@@ -34,23 +30,6 @@ from platform_cosim.metrics import AXES
 REPO = Path(__file__).resolve().parents[2]
 SYSTEM_IDS = {s: s.label.replace(" ", "") for s in dec.SYSTEMS}
 TWO_FMU, MS_1MS, MS_10MS = dec.SYSTEMS
-
-SATURATES = pytest.mark.xfail(
-    strict=True,
-    reason=(
-        "issue 18, found by this study: the robust design at payload 2 drives leg 1's valve to u_max for 12 ms "
-        "on a 2° pitch or 20 mm heave step through the task shapers (66 % / 28 % overshoot, 5.8 mm heave / 1.3° "
-        "pitch off-axis) and for 66 ms in all on the pulse's six edges (7.95 % overshoot): reference_acceleration_limit "
-        "does not depend on payload, and the jerk feedforward payload·jerk/b0 of leg 1 (b0 = 246) then exceeds "
-        "u_max; halving the limits passes"
-    ),
-)
-KNOWN_FAILURES = {("robust", 2.0, "step", "pitch"), ("robust", 2.0, "step", "heave"), ("robust", 2.0, "pulse", "heave")}
-
-
-def _marks(design, payload, kind, axis):
-    return [SATURATES] if (design, payload, kind, axis) in KNOWN_FAILURES else []
-
 
 @pytest.fixture(scope="module")
 def fmus(plant_fmu, controller_fmu, motion_system_fmu):
@@ -153,8 +132,7 @@ def test_the_model_of_the_fmu_uses_its_declared_bandwidth_and_sample_period(fmus
 
 
 TRANSIENTS = [
-    pytest.param(system, design, payload, kind, axis, marks=_marks(design, payload, kind, axis),
-                 id=f"{SYSTEM_IDS[system]}-{design}-{payload:g}-{kind}-{axis}")
+    pytest.param(system, design, payload, kind, axis, id=f"{SYSTEM_IDS[system]}-{design}-{payload:g}-{kind}-{axis}")
     for system in dec.SYSTEMS
     for design, payload in dec.DESIGN_PAYLOADS
     for kind in ("bump", "step")
@@ -180,12 +158,15 @@ def test_a_bump_or_step_on_one_axis_moves_no_other_axis_and_does_not_overshoot(c
 def test_at_10_ms_a_bump_errs_by_the_interpolation_delay_and_the_models_own(case, design, payload):
     """At 10 ms the max error is reported, not required: the reference set at t_k is reached
     over the next step, so even a perfect follower leaves the bound |ref(t_k) − ref(t_{k−1})|
-    (7.8 % of the bump), and the platform errs as the model on the interpolated reference does."""
+    (7.8 % of the bump), and the platform errs as the model on the interpolated reference does,
+    give or take what the task shapers' jerk limit takes off the bump's start (a jump of its
+    acceleration, and the kinks of the interpolated reference; up to 1.5 % of the
+    amplitude)."""
     for axis in AXES:
         (row,) = case(MS_10MS, design, payload, "bump", axis)
         assert 7.5 < row["bound_pct"] < 7.9
-        assert row["bound_pct"] < row["max_error_pct"] < 15.0
-        assert abs(row["max_error_pct"] - row["model_max_error_pct"]) < 0.6
+        assert row["bound_pct"] < row["max_error_pct"] < 16.0
+        assert abs(row["max_error_pct"] - row["model_max_error_pct"]) < 2.5
 
 
 SINES = [pytest.param(MS_1MS, d, m, id=f"MotionSystem1ms-{d}-{m:g}") for d, m in dec.DESIGN_PAYLOADS] + [
@@ -206,7 +187,7 @@ def test_the_papers_sine_is_tracked_to_1_percent_rms_and_errs_as_the_model(case,
 
 
 PULSES = [
-    pytest.param(system, d, m, marks=_marks(d, m, "pulse", "heave"), id=f"{SYSTEM_IDS[system]}-{d}-{m:g}")
+    pytest.param(system, d, m, id=f"{SYSTEM_IDS[system]}-{d}-{m:g}")
     for system in (MS_1MS, MS_10MS)
     for d, m in dec.DESIGN_PAYLOADS
 ] + [pytest.param(TWO_FMU, "paper", 1.0, id="two-FMU1ms-paper-1")]
