@@ -3,10 +3,10 @@
 use serde::{Deserialize, Serialize};
 
 use super::cascade_params::validate_k_i;
-use super::fine_interpolator::FineInterpolator;
+use super::fine_interpolator::{CorrectionRamp, FineInterpolator};
 use super::reference_model::{InverseGains, ReferenceModel, ReferenceModelCoefficients};
 use super::sample_clock::{SampleClock, SampleInstants};
-use super::task_shaper::{ShaperLimits, TaskShaper};
+use super::task_shaper::{ShaperCoefficients, ShaperLimits, TaskShaper};
 use super::workspace::{clamp_strokes, inside, violation};
 use super::{CascadeParams, ControlMode, JointController, JointDesign, SetPointShaper};
 use crate::kinematics::{Geometry, Pose};
@@ -128,7 +128,7 @@ pub struct CascadeController {
     /// `cascade_ff`: the correction `state` as applied, moved to each new value across the
     /// task period that follows it (a step of the correction would ask the reference
     /// models for a jerk spike).
-    applied_correction: FineInterpolator,
+    applied_correction: CorrectionRamp,
     /// The robust design's set-point shapers, one per leg; `None` before the first sample
     /// (they start at rest at the measured strokes).
     shapers: Option<[SetPointShaper; 3]>,
@@ -143,6 +143,12 @@ pub struct CascadeController {
     reference_models: Option<[ReferenceModel; 3]>,
     /// The reference model sampled at `T_inner` (derived from the parameters).
     model_coefficients: ReferenceModelCoefficients,
+    /// The task shapers' limits at `T_inner`, per axis (derived from the parameters).
+    shaper_coefficients: [ShaperCoefficients; 3],
+    /// `cascade_ff`: how far from its end stops every set-point must be for no command to
+    /// need the workspace check (the shapers' largest stopping distances through the
+    /// levers of [`CascadeController::within_workspace`]; derived from the parameters).
+    clear_margin: f64,
 }
 
 /// Everything [`CascadeController::do_step`] changes, so that a model running the
@@ -156,7 +162,7 @@ pub struct ControllerMotion {
     outputs: ControllerOutputs,
     shapers: Option<[SetPointShaper; 3]>,
     hold: FineInterpolator,
-    applied_correction: FineInterpolator,
+    applied_correction: CorrectionRamp,
     task_shapers: Option<[TaskShaper; 3]>,
     reference_models: Option<[ReferenceModel; 3]>,
 }
@@ -206,6 +212,15 @@ impl CascadeController {
         let active = params.active_joint();
         let joint = |i: usize| JointController::new(&active[i], i, params.t_inner, params.u_max);
         let joints = [joint(0)?, joint(1)?, joint(2)?];
+        let shaper_coefficients: [ShaperCoefficients; 3] = std::array::from_fn(|i| {
+            let limits = ShaperLimits {
+                speed: params.reference_speed_limit[i],
+                acceleration: params.reference_acceleration_limit[i],
+                jerk: params.reference_jerk_limit[i],
+            };
+            ShaperCoefficients::new(&limits, params.t_inner)
+        });
+        let lever = levers(&params);
         let home = clamp_strokes(
             &geometry.strokes(&Pose::HOME),
             geometry.stroke,
@@ -232,13 +247,17 @@ impl CascadeController {
             },
             shapers: None,
             hold: FineInterpolator::default(),
-            applied_correction: FineInterpolator::default(),
+            applied_correction: CorrectionRamp::default(),
             task_shapers: None,
             reference_models: None,
             model_coefficients: ReferenceModelCoefficients::new(
                 params.reference_bandwidth,
                 params.t_inner,
             ),
+            shaper_coefficients,
+            clear_margin: (0..3).fold(APPROACH_SLACK, |sum, i| {
+                sum + lever[i] * shaper_coefficients[i].largest_stopping_distance()
+            }),
         })
     }
 
@@ -360,6 +379,8 @@ impl CascadeController {
         if self.geometry != built.geometry
             || self.outer_ratio != built.outer_ratio
             || self.model_coefficients != built.model_coefficients
+            || self.shaper_coefficients != built.shaper_coefficients
+            || self.clear_margin.to_bits() != built.clear_margin.to_bits()
             || !self.clock.has_instants_of(&built.clock)
         {
             return Err("its derived constants do not match its parameters".into());
@@ -562,25 +583,18 @@ impl CascadeController {
             }
         }
         if task {
-            self.applied_correction.begin(self.outer_ratio);
+            self.applied_correction
+                .begin(self.task.state, self.outer_ratio);
         }
-        let correction = self
-            .applied_correction
-            .next(&Pose::from_array(self.task.state))
-            .to_array();
+        let correction = self.applied_correction.next(&self.task.state);
         let command: [f64; 3] = std::array::from_fn(|i| target[i] + correction[i]);
         let (command, unreachable) = self.within_workspace(command);
         let shapers = self
             .task_shapers
             .get_or_insert_with(|| command.map(TaskShaper::at_rest));
-        let p = &self.params;
+        let coefficients = &self.shaper_coefficients;
         let shaped = Pose::from_array(std::array::from_fn(|i| {
-            let limits = ShaperLimits {
-                speed: p.reference_speed_limit[i],
-                acceleration: p.reference_acceleration_limit[i],
-                jerk: p.reference_jerk_limit[i],
-            };
-            shapers[i].advance(command[i], p.t_inner, &limits)
+            shapers[i].advance(command[i], &coefficients[i])
         }));
         if shaped.is_finite() {
             self.outputs.x_c = shaped;
@@ -603,8 +617,32 @@ impl CascadeController {
     /// workspace, so the shapers stop short of the boundary instead of running on beyond
     /// it (and then taking as long to come back when the reference returns); what the
     /// shapers' landing adds stays inside.
+    ///
+    /// Cheap where it can be: while every leg's set-point is farther from its end stops
+    /// than the followed command can travel before standing still (the shapers' stopping
+    /// distances through the largest stroke per unit of each axis: the platform radius per
+    /// radian, 1 per metre of heave), no command can carry it out in time to matter, and
+    /// the command's own inverse kinematics is not computed: it is checked on the approach.
     fn within_workspace(&self, command: [f64; 3]) -> ([f64; 3], [bool; 3]) {
         let stroke = self.geometry.stroke;
+        if !self.clamped.contains(&true) {
+            let q = self.outputs.q_ref;
+            let within = |margin: f64| q.iter().all(|&s| s >= margin && s <= stroke - margin);
+            // First against the largest stopping distance (one compare a leg), then
+            // against the shapers' own from where they are.
+            if within(self.clear_margin) {
+                return (command, [false; 3]);
+            }
+            if let Some(shapers) = &self.task_shapers {
+                let lever = levers(&self.params);
+                let margin = (0..3).fold(APPROACH_SLACK, |sum, i| {
+                    sum + lever[i] * shapers[i].stopping_distance(&self.shaper_coefficients[i])
+                });
+                if within(margin) {
+                    return (command, [false; 3]);
+                }
+            }
+        }
         let strokes = self.set_point_strokes(&Pose::from_array(command));
         let unreachable = strokes.map(|s| !(0.0..=stroke).contains(&s));
         if !unreachable.contains(&true) || !inside(&self.set_point_strokes(&Pose::HOME), stroke) {
@@ -813,6 +851,18 @@ fn start_offset(
     } else {
         ([0.0; 3], [0.0; 3], false)
     }
+}
+
+/// Stroke added to `cascade_ff`'s approach margin, m: a sample's travel at the pistons'
+/// speed limit, and more.
+const APPROACH_SLACK: f64 = 2e-3;
+
+/// The largest stroke per unit of each task axis anywhere: the platform radius per radian
+/// of roll or pitch (a platform joint moves by at most its radius per radian), 1 per metre
+/// of heave (a leg's length changes at most by the platform's own motion).
+fn levers(params: &CascadeParams) -> [f64; 3] {
+    let r = params.geometry.platform_radius;
+    [r, r, 1.0]
 }
 
 /// How far towards the workspace boundary `cascade_ff` follows a command beyond it: short
@@ -1095,7 +1145,7 @@ mod tests {
                 if k == 0 {
                     0.0
                 } else {
-                    state_before[i] + (state[i] - state_before[i]) * (1.0 / 60.0)
+                    state_before[i] + (state[i] - state_before[i]) / 60.0
                 }
             });
             // Set-points: the nominal inverse kinematics moved by the start offset.
@@ -1121,12 +1171,7 @@ mod tests {
                 c.do_step(t, T_IN, &step);
             }
             // The applied correction has reached the state by the period's last sample.
-            assert_eq!(
-                c.applied_correction
-                    .next(&Pose::from_array(state))
-                    .to_array(),
-                state
-            );
+            assert_eq!(c.applied_correction.applied, state);
         }
     }
 

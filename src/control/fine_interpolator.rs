@@ -47,6 +47,11 @@ impl FineInterpolator {
     /// controller then refuses).
     #[inline]
     pub fn next(&mut self, held: &Pose) -> Pose {
+        if self.samples <= 1 {
+            // One sample an interval (the common step): the held value itself.
+            self.from = Some(held.to_array());
+            return *held;
+        }
         let held_values = held.to_array();
         let from = *self.from.get_or_insert(held_values);
         self.taken += 1;
@@ -63,6 +68,52 @@ impl FineInterpolator {
     /// Whether the state is finite (a deserialized one may not be).
     pub fn is_finite(&self) -> bool {
         self.from.is_none_or(|f| f.iter().all(|x| x.is_finite())) && self.taken <= self.samples
+    }
+}
+
+/// The task integrator's correction as `cascade_ff` applies it: moved to each new value in
+/// equal increments across the task period that follows it, reaching it exactly at the
+/// period's last sample (the [`FineInterpolator`]'s ramp, by increments: three additions a
+/// sample, on the hot path of every sample).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct CorrectionRamp {
+    pub(super) applied: [f64; 3],
+    increment: [f64; 3],
+    /// Samples left until the target is reached.
+    remaining: u64,
+}
+
+impl CorrectionRamp {
+    /// Moves from the value applied now to `target` over the next `samples` samples.
+    #[inline]
+    pub fn begin(&mut self, target: [f64; 3], samples: u64) {
+        let n = samples.max(1) as f64;
+        self.increment = std::array::from_fn(|i| (target[i] - self.applied[i]) / n);
+        self.remaining = samples.max(1);
+    }
+
+    /// The value applied at the next sample, towards `target` (the one given to `begin`;
+    /// the task integrator's state, which does not change within a task period).
+    #[inline]
+    pub fn next(&mut self, target: &[f64; 3]) -> [f64; 3] {
+        if self.remaining > 1 {
+            for (a, d) in self.applied.iter_mut().zip(self.increment) {
+                *a += d;
+            }
+            self.remaining -= 1;
+        } else {
+            self.applied = *target;
+            self.remaining = 0;
+        }
+        self.applied
+    }
+
+    /// Whether the state is finite (a deserialized one may not be).
+    pub fn is_finite(&self) -> bool {
+        self.applied
+            .iter()
+            .chain(&self.increment)
+            .all(|x| x.is_finite())
     }
 }
 
@@ -103,5 +154,17 @@ mod tests {
             );
         }
         assert_eq!(heaves[9], 0.02);
+    }
+
+    #[test]
+    fn the_correction_reaches_each_new_value_at_the_periods_last_sample() {
+        let mut ramp = CorrectionRamp::default();
+        ramp.begin([0.0, 0.3, -0.6], 3);
+        let applied: Vec<[f64; 3]> = (0..4).map(|_| ramp.next(&[0.0, 0.3, -0.6])).collect();
+        let near = |a: [f64; 3], b: [f64; 3]| (0..3).all(|i| (a[i] - b[i]).abs() < 1e-15);
+        assert!(near(applied[0], [0.0, 0.1, -0.2]), "{:?}", applied[0]);
+        assert!(near(applied[1], [0.0, 0.2, -0.4]), "{:?}", applied[1]);
+        assert_eq!(applied[2], [0.0, 0.3, -0.6]);
+        assert_eq!(applied[3], [0.0, 0.3, -0.6], "held after the period");
     }
 }

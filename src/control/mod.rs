@@ -38,4 +38,4 @@ pub use reference_model::{InverseGains, ModelSample, ReferenceModel, ReferenceMo
 pub(crate) use sample_clock::SampleClock;
 pub use sample_clock::SampleInstants;
 pub use shaper::SetPointShaper;
-pub use task_shaper::{ShaperLimits, TaskShaper};
+pub use task_shaper::{ShaperCoefficients, ShaperLimits, TaskShaper};

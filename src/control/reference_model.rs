@@ -39,6 +39,11 @@ pub struct ReferenceModelCoefficients {
     period: f64,
     /// `j = −(k[0]·(r − q_ref) + k[1]·ṙ + k[2]·r̈)`.
     k: [f64; 3],
+    /// `T/2`, `T²/2`, `T²/6`, `T³/6`: the held jerk's polynomials over a sample.
+    half_period: f64,
+    half_period_squared: f64,
+    sixth_period_squared: f64,
+    sixth_period_cubed: f64,
 }
 
 impl ReferenceModelCoefficients {
@@ -60,7 +65,14 @@ impl ReferenceModelCoefficients {
             .try_inverse()
             .map(|inverse| RowVector3::new(0.0, 0.0, 1.0) * inverse * shifted * shifted * shifted)
             .map_or([0.0; 3], |k| [k[0], k[1], k[2]]);
-        Self { period, k }
+        Self {
+            period,
+            k,
+            half_period: 0.5 * t,
+            half_period_squared: 0.5 * t * t,
+            sixth_period_squared: t * t / 6.0,
+            sixth_period_cubed: t * t * t / 6.0,
+        }
     }
 }
 
@@ -129,10 +141,10 @@ impl ReferenceModel {
         let t = c.period;
         let (r, v, a) = (self.position, self.speed, self.acceleration);
         let jerk = -(c.k[0] * (r - target) + c.k[1] * v + c.k[2] * a);
-        let mean_acceleration = a + 0.5 * jerk * t;
-        let mean_speed = v + 0.5 * a * t + jerk * t * t / 6.0;
-        self.position = r + t * (v + t * (0.5 * a + t * jerk / 6.0));
-        self.speed = v + t * (a + 0.5 * t * jerk);
+        let mean_acceleration = a + c.half_period * jerk;
+        let mean_speed = v + c.half_period * a + c.sixth_period_squared * jerk;
+        self.position = r + t * v + c.half_period_squared * a + c.sixth_period_cubed * jerk;
+        self.speed = v + t * a + c.half_period_squared * jerk;
         self.acceleration = a + t * jerk;
         ModelSample {
             position: r,

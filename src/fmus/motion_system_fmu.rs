@@ -96,7 +96,23 @@ impl MotionSystemFmu {
         worse(control, self.plant.do_step(t_n, span, log))
     }
 
-    /// The whole communication step; the state is left wherever it failed.
+    /// The common step, exactly the next sample from its instant to the one after (within
+    /// [`MASTER_DRIFT`]): that sample, its instant and its span.
+    #[inline]
+    fn common_sample(&self, t: f64, h: f64) -> Option<(u64, f64, f64)> {
+        let controller = self.controller.controller()?;
+        let t_inner = controller.params().t_inner;
+        let instants = controller.inner_instants();
+        let drift = MASTER_DRIFT * t_inner;
+        let next = controller.next_inner_sample();
+        let t_next = instants.time_of(next);
+        let common =
+            (t_next - t).abs() <= drift && (instants.time_of(next + 1) - (t + h)).abs() <= drift;
+        common.then_some((next, t_next, t_inner))
+    }
+
+    /// The whole communication step (other than the common one, which `do_step` runs
+    /// itself); the state is left wherever it failed.
     ///
     /// A master that accumulates `t += h` (fmpy.ssp, ECOS) drifts off the sample instants, in
     /// long runs by more than the controller clock's own tolerance, so instants are matched
@@ -114,11 +130,6 @@ impl MotionSystemFmu {
         let end = t + h;
         let next = controller.next_inner_sample();
         let t_next = instants.time_of(next);
-        if (t_next - t).abs() <= drift && (instants.time_of(next + 1) - end).abs() <= drift {
-            // The common step: exactly the next sample, from its instant to the one after.
-            self.controller.begin_step(1);
-            return self.sample(next, t_next, t_inner, log);
-        }
         let mut due = controller.inner_samples_due(t, h);
         if next < due.start && t_next >= t - drift {
             due.start = next;
@@ -249,6 +260,19 @@ impl FmuModel for MotionSystemFmu {
         // A step is all or nothing: a plant that fails in its middle leaves the state of
         // the step's start (fmi2Discard), as in either part alone. Only what a step changes
         // is kept aside (a fifth of the parts; the rest is parameters and what they derive).
+        if let Some((n, t_n, span)) = self.common_sample(t, h) {
+            // The common step, one sample: the plant's step changes nothing of it when it
+            // fails, so only the controller's motion and the command fed to the plant are
+            // kept aside.
+            let start = (self.controller.motion(), self.plant.motion_inputs());
+            self.controller.begin_step(1);
+            let outcome = self.sample(n, t_n, span, log);
+            if matches!(outcome, StepOutcome::Discarded(_)) {
+                self.controller.restore_motion(&start.0);
+                self.plant.restore_motion_inputs(start.1);
+            }
+            return outcome;
+        }
         let start = (self.controller.motion(), self.plant.motion());
         let outcome = self.run_step(t, h, log);
         if matches!(outcome, StepOutcome::Discarded(_)) {

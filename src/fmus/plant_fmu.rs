@@ -40,6 +40,19 @@ impl PlantFmu {
         }
     }
 
+    /// The valve commands as set: all a failed step of the plant leaves changed (the plant
+    /// itself changes nothing on a failed step, [`Plant::step`]).
+    #[inline]
+    pub fn motion_inputs(&self) -> [f64; 3] {
+        self.u
+    }
+
+    /// Puts back the valve commands of [`PlantFmu::motion_inputs`].
+    #[inline]
+    pub fn restore_motion_inputs(&mut self, u: [f64; 3]) {
+        self.u = u;
+    }
+
     pub fn restore_motion(&mut self, motion: &PlantFmuMotion) {
         self.u = motion.u;
         if let (Some(plant), Some(saved)) = (self.plant.as_mut(), motion.plant.as_ref()) {
