@@ -301,7 +301,7 @@ impl ResponseReport {
         let m = &self.model;
         let mut out = String::new();
         out.push_str(&format!(
-            "\nReference-to-pose response of cascade_ff (the model every leg follows; docs/controller-design.md §8)\n\
+            "\nReference-to-pose response of cascade_ff (the model every leg follows; docs/controller-design.md §7)\n\
              per task axis, at T_inner = {} s: M(z) = ({:.6e} z^2 + {:.6e} z + {:.6e}) / (z - {:.6})^3\n\
              the sampled w^3/(s + w)^3, w = reference_bandwidth = {} rad/s (pole s = {}); zeros z = {:.4}, {:.4}; M(1) = {:.12}\n\
              bandwidth (-3 dB) {:.2} Hz, delay at low frequency {:.2} ms; cross-coupling in the model: 0\n",
