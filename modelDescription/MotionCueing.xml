@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MotionCueing" guid="{722c52bd-ca71-9a39-bab2-74ef99bdd409}" description="Classical washout motion cueing (Reid &amp; Nahon) for the SIMPRO roll-pitch-heave platform: from the vehicle's specific force and angular velocity at the driver's head to platform references inside the workspace (docs/specification.md §9)" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MotionCueing" guid="{a7f9c965-14e6-0859-0947-8beb9773cf09}" description="Classical washout motion cueing (Reid &amp; Nahon) for the SIMPRO roll-pitch-heave platform: from the vehicle's specific force and angular velocity at the driver's head to platform references inside the workspace (docs/specification.md §9)" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MotionCueing" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -104,46 +104,46 @@
       <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <ScalarVariable name="k_f" valueReference="21" description="Scale of the longitudinal and lateral specific force" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" max="10" start="0.62"/>
+      <Real min="0" max="10" start="0.6175"/>
     </ScalarVariable>
     <ScalarVariable name="k_z" valueReference="22" description="Scale of the vertical specific force (heave channel)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" max="10" start="0.005"/>
+      <Real min="0" max="10" start="0.7792"/>
     </ScalarVariable>
     <ScalarVariable name="k_omega" valueReference="23" description="Scale of the roll and pitch rates" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="10" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="omega_tilt" valueReference="24" description="Natural frequency of the tilt-coordination low-pass w^2/(s^2 + 2 zeta w s + w^2)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.001" max="100000" start="8"/>
+      <Real unit="1/s" min="0.001" max="100000" start="7.96"/>
     </ScalarVariable>
     <ScalarVariable name="zeta_tilt" valueReference="25" description="Damping of the tilt-coordination low-pass" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.001" max="10" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="tilt_rate_max" valueReference="26" description="Tilt rate limit (below the perception threshold of rotation)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" displayUnit="deg/s" min="1e-6" max="10" start="0.0834"/>
+      <Real unit="rad/s" displayUnit="deg/s" min="1e-6" max="10" start="0.09356"/>
     </ScalarVariable>
     <ScalarVariable name="tilt_acceleration_max" valueReference="27" description="Tilt acceleration limit, so that the rate limit does not jerk" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s2" displayUnit="deg/s2" min="1e-6" max="1000" start="0.698"/>
+      <Real unit="rad/s2" displayUnit="deg/s2" min="1e-6" max="1000" start="0.6977"/>
     </ScalarVariable>
     <ScalarVariable name="tilt_max" valueReference="28" description="Tilt angle limit" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="1e-6" max="0.99" start="0.337"/>
+      <Real unit="rad" displayUnit="deg" min="1e-6" max="0.99" start="0.3442"/>
     </ScalarVariable>
     <ScalarVariable name="omega_roll" valueReference="29" description="Natural frequency of the roll-rate high-pass s^2/(s^2 + 2 zeta w s + w^2)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.001" max="100000" start="1"/>
+      <Real unit="1/s" min="0.001" max="100000" start="0.2"/>
     </ScalarVariable>
     <ScalarVariable name="omega_pitch" valueReference="30" description="Natural frequency of the pitch-rate high-pass" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.001" max="100000" start="0.8"/>
+      <Real unit="1/s" min="0.001" max="100000" start="0.9133"/>
     </ScalarVariable>
     <ScalarVariable name="zeta_rotation" valueReference="31" description="Damping of the rotation high-passes" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.001" max="10" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="omega_heave" valueReference="32" description="Natural frequency of the heave high-pass s^2/(s^2 + 2 zeta w s + w^2) * s/(s + w_b)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.001" max="100000" start="10"/>
+      <Real unit="1/s" min="0.001" max="100000" start="1.424"/>
     </ScalarVariable>
     <ScalarVariable name="zeta_heave" valueReference="33" description="Damping of the heave high-pass" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.001" max="10" start="1"/>
+      <Real min="0.001" max="10" start="0.5002"/>
     </ScalarVariable>
     <ScalarVariable name="omega_heave_break" valueReference="34" description="Break frequency w_b of the heave high-pass's first-order part (returns the heave home)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.001" max="100000" start="1"/>
+      <Real unit="1/s" min="0.001" max="100000" start="0.5332"/>
     </ScalarVariable>
     <ScalarVariable name="T_cueing" valueReference="35" description="Sample period of the washout's own clock (Tustin with pre-warping)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.00001" max="0.1" start="0.001"/>

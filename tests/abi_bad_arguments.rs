@@ -57,9 +57,10 @@ fn reference(step: usize) -> [f64; 3] {
 }
 
 /// Where in the vehicle profile ([`fmi_host::vehicle_cues`]) the MotionCueing runs start: the
-/// workspace guard scales the references back from the first step to step 217, so the bad
-/// calls of step [`MIDDLE`] meet the guard at work and the run crosses its release.
-const CUEING_PROFILE_START: f64 = 12.5;
+/// workspace guard scales the references back from the first step to step 218 (with the
+/// default gains), so the bad calls of step [`MIDDLE`] meet the guard at work and the run
+/// crosses its release.
+const CUEING_PROFILE_START: f64 = 19.0;
 
 // ----- the disturbed closed loop ---------------------------------------------------------
 

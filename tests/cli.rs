@@ -704,6 +704,8 @@ fn cueing_runs_on_clap_with_its_metrics_and_units() {
     assert_eq!(value["manoeuvres"].as_array().unwrap().len(), 1);
     assert_eq!(value["manoeuvres"][0]["name"], "brake");
     assert!(value["units"]["peak_stroke_used"].is_string());
+    assert_eq!(value["units"]["peak_heave_used"], "m");
+    assert!(value["manoeuvres"][0]["peak_heave_used"].as_f64().unwrap() >= 0.0);
     let plain = succeed(&["cueing", "--vehicle", &path]);
     assert!(plain.starts_with("brake: dominant axis f_x"), "{plain}");
     assert_usage_error(

@@ -79,6 +79,8 @@ def evaluate(run: ChainRun, head_height: float, stroke: float = 0.5, margin: flo
     ws["stroke_min"], ws["stroke_max"] = float(strokes.min()), float(strokes.max())
     ws["home_strokes"] = [float(x) for x in strokes[0]]
     ws["guard_scale_min"] = float(np.min(cue["guard_scale"]))
+    # the heave the washout uses: the platform's true heave from where the run starts
+    ws["peak_heave_used"] = float(np.abs(mot["heave_true"] - mot["heave_true"][0]).max())
     result["workspace"] = ws
     result["platform_cues"] = platform
     for axis in cm.AXES:
@@ -121,12 +123,13 @@ def markdown(results: dict, meta: dict) -> str:
                          f"{_num(p['correlation'], 2)} | {p['false_cue_time']:.2f} | {n['false_cue_time']:.2f} |")
     lines += [
         "",
-        "| manoeuvre | peak stroke used (from home) | of home − margin | strokes min / max | guard active | min guard scale | end-stop contacts |",
-        "|---|---:|---:|---:|---:|---:|---:|",
+        "| manoeuvre | peak stroke used (from home) | of home − margin | heave used | strokes min / max | guard active | min guard scale | end-stop contacts |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for name, r in results.items():
         w = r["workspace"]
         lines.append(f"| {name} | {w['peak_stroke_used'] * 1e3:.1f} mm | {100 * w['peak_stroke_fraction']:.0f} % | "
+                     f"{w['peak_heave_used'] * 1e3:.1f} mm | "
                      f"{w['stroke_min'] * 1e3:.1f} / {w['stroke_max'] * 1e3:.1f} mm | {w['guard_active_time']:.2f} s | "
                      f"{w['guard_scale_min']:.3f} | {w['end_stop_contacts']} |")
     lines += ["", "References' cues (MotionCueing f_sim_*, the platform assumed perfect), RMS perceived error:", "",

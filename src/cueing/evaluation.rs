@@ -57,6 +57,9 @@ pub struct ManoeuvreMetrics {
     /// distance from home to the nearer end stop.
     pub peak_stroke_used: f64,
     pub peak_stroke_fraction: f64,
+    /// The largest heave excursion of the platform's true pose from where the run starts, m:
+    /// how much of the heave the washout uses.
+    pub peak_heave_used: f64,
     /// Time the workspace guard scaled the references back, s, and its share of the run.
     pub guard_active_time: f64,
     pub guard_active_fraction: f64,
@@ -151,6 +154,7 @@ pub fn evaluate(manoeuvre: &Manoeuvre, chain: &Chain) -> Result<ManoeuvreMetrics
     let reach = home.min(stroke - home);
     let (mut vehicle, mut simulator) = (Vec::new(), Vec::new());
     let (mut peak, mut guard_samples, mut contacts) = (0.0f64, 0u64, 0u32);
+    let mut peak_heave = 0.0f64;
     let mut cursor = 0;
     for k in 0..steps {
         let t = k as f64 * period;
@@ -171,6 +175,7 @@ pub fn evaluate(manoeuvre: &Manoeuvre, chain: &Chain) -> Result<ManoeuvreMetrics
                 contacts += 1;
             }
         }
+        peak_heave = peak_heave.max((plant.true_pose.heave - start_pose.heave).abs());
         vehicle.push(cue);
         simulator.push(head.next(&plant.true_pose));
     }
@@ -183,6 +188,7 @@ pub fn evaluate(manoeuvre: &Manoeuvre, chain: &Chain) -> Result<ManoeuvreMetrics
         no_motion: perceived(&vehicle, &at_home, period, chain.cueing.gravity),
         peak_stroke_used: peak,
         peak_stroke_fraction: peak / reach,
+        peak_heave_used: peak_heave,
         guard_active_time: guard_samples as f64 * period,
         guard_active_fraction: guard_samples as f64 / steps.max(1) as f64,
         end_stop_contacts: contacts,

@@ -61,16 +61,46 @@ pub struct CueingParams {
     pub gravity: f64,
 }
 
-/// The defaults are the literature's starting values (SPEC §9) retuned for SIMPRO's
-/// workspace on the four manoeuvres of the vehicle model (issue 11), by
-/// `platform cueing --tune` (see the README, "Motion cueing"): a faster and larger tilt
-/// than the literature's 3°/s and 10° (4.8°/s, 19.3°: the canal model charges for the
-/// rotation it lets the driver feel, and still prefers it), full rotation, and almost no
-/// heave (on this platform a fast heave also pitches it: actuator 1's joint loop is slower
-/// than 2 and 3's, and the pitch-rate false cue costs more than the heave cue gains).
+/// The defaults are the literature's starting values (SPEC §9) tuned for SIMPRO's workspace
+/// on the four manoeuvres of the vehicle model by `platform cueing --tune` (see the README,
+/// "Motion cueing"), first for issue 11, then again for issue 18 once `cascade_ff` moved the
+/// platform's axes independently (a heave no longer pitches it), starting from issue 11's
+/// values ([`CueingParams::issue_11`]) and rounded to four significant digits:
+/// `platform cueing --set gravity=9.81 --tune` with issue 11's values `--set` and the four
+/// manoeuvres, 1600 evaluations. A faster and larger tilt than the literature's 3°/s and
+/// 10° (5.4°/s, 19.7°: the canal model charges for the rotation it lets the driver feel, and
+/// still prefers it), full rotation with a slow roll washout (0.2 rad/s, the bound: the
+/// vehicle body's own roll in a turn, 3.6° in the step steer, is on the side of the tilt, so
+/// the driver is given it), and a heave channel that cues the bump (`k_z` 0.78, 1.42 rad/s,
+/// ζ 0.5, break 0.53 rad/s).
 impl Default for CueingParams {
     fn default() -> Self {
         Self {
+            k_f: 0.6175,
+            k_z: 0.7792,
+            k_omega: 1.0,
+            omega_tilt: 7.960,
+            zeta_tilt: 1.0,
+            tilt_rate_max: 0.09356,
+            tilt_acceleration_max: 0.6977,
+            tilt_max: 0.3442,
+            omega_roll: 0.2,
+            omega_pitch: 0.9133,
+            zeta_rotation: 1.0,
+            omega_heave: 1.424,
+            zeta_heave: 0.5002,
+            omega_heave_break: 0.5332,
+            ..Self::issue_11()
+        }
+    }
+}
+
+impl CueingParams {
+    /// The defaults of issue 11 (tuned when a fast heave still pitched the platform, so
+    /// almost without heave): where issue 18's tuning started, and what its figures are
+    /// compared with.
+    pub fn issue_11() -> CueingParams {
+        CueingParams {
             k_f: 0.62,
             k_z: 0.005,
             k_omega: 1.0,
@@ -95,9 +125,7 @@ impl Default for CueingParams {
             gravity: G,
         }
     }
-}
 
-impl CueingParams {
     // The range of each parameter, as `validate` checks it and the FMU declares it (min/max).
     /// Why a frequency above half the Nyquist frequency of `T_cueing` is refused, as the
     /// message says it (the documentation's rule for every `omega_*` matches it).

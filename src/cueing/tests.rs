@@ -25,8 +25,8 @@ fn cueing() -> MotionCueing {
     MotionCueing::new(CueingParams::default(), 0.0).unwrap()
 }
 
-/// The heave channel at the literature's gains (the defaults keep almost no heave, see
-/// `CueingParams::default`), so that its shape is tested at a size that shows.
+/// The heave channel at the literature's gains, so that its shape is tested beside the
+/// defaults' (a larger, slower heave: see `CueingParams::default`).
 fn with_heave() -> MotionCueing {
     let params = CueingParams {
         k_z: 0.5,
@@ -137,8 +137,9 @@ fn a_bump_lifts_the_platform_which_then_returns_home() {
         };
         with_force([0.0, 0.0, G + f])
     };
-    // At the literature's heave gain (clearly), and at the defaults' (a little).
-    for (mut c, lift) in [(with_heave(), 5e-4), (cueing(), 1e-5)] {
+    // At the literature's heave gain, and at the defaults', which cue the bump with more
+    // than 5 mm of heave (issue 18).
+    for (mut c, lift) in [(with_heave(), 5e-4), (cueing(), 5e-3)] {
         let outputs = run(&mut c, 12.0, bump);
         let peak = outputs
             .iter()
@@ -157,20 +158,21 @@ fn a_bump_lifts_the_platform_which_then_returns_home() {
 
 #[test]
 fn a_sustained_vertical_input_returns_the_heave_home() {
-    let mut c = with_heave();
-    let outputs = run(&mut c, 20.0, |t| {
-        with_force([0.0, 0.0, G + 1.0 * ramp(t, 0.5, 0.2)])
-    });
-    let peak = outputs
-        .iter()
-        .map(|o| o.reference.heave.abs())
-        .fold(0.0, f64::max);
-    assert!(peak > 1e-3, "{peak}");
-    let end = outputs.last().unwrap().reference.heave;
-    assert!(
-        end.abs() < 1e-3 * peak,
-        "heave {end} after a sustained input (peak {peak})"
-    );
+    for mut c in [with_heave(), cueing()] {
+        let outputs = run(&mut c, 20.0, |t| {
+            with_force([0.0, 0.0, G + 1.0 * ramp(t, 0.5, 0.2)])
+        });
+        let peak = outputs
+            .iter()
+            .map(|o| o.reference.heave.abs())
+            .fold(0.0, f64::max);
+        assert!(peak > 1e-3, "{peak}");
+        let end = outputs.last().unwrap().reference.heave;
+        assert!(
+            end.abs() < 1e-3 * peak,
+            "heave {end} after a sustained input (peak {peak})"
+        );
+    }
 }
 
 #[test]

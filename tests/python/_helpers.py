@@ -42,3 +42,13 @@ def synthetic(n: int, h: float = 1e-3, **columns):
     for name, values in columns.items():
         traj[name][:] = values
     return traj
+
+
+#: MotionCueing's defaults of issue 11 (the Rust crate's ``CueingParams::issue_11``), tuned when
+#: a fast heave still pitched the platform: what issue 18's retuned defaults are compared with.
+ISSUE_11_WASHOUT = {
+    "k_f": 0.62, "k_z": 0.005, "k_omega": 1.0, "omega_tilt": 8.0, "zeta_tilt": 1.0,
+    "tilt_rate_max": 0.0834, "tilt_acceleration_max": 0.698, "tilt_max": 0.337,
+    "omega_roll": 1.0, "omega_pitch": 0.8, "zeta_rotation": 1.0,
+    "omega_heave": 10.0, "zeta_heave": 1.0, "omega_heave_break": 1.0,
+}

@@ -3,7 +3,8 @@
 * The chain through fmpy (Gauss-Seidel, 10 ms; :mod:`platform_cosim.cueing_chain`), each run in
   a child python because the vehicle is a pythonfmu FMU: the signs of SPEC §9 on the platform
   itself (SPEC §2 frame: x backwards, actuator 1 at the front, actuator 2 on the right), the
-  bump's return home, constant speed leaving the platform home, and 0 end-stop contacts.
+  bump's return home, constant speed leaving the platform home, and 0 end-stop contacts; and
+  issue 18's retuned washout against issue 11's on the four manoeuvres.
 * The Python metric layer (:mod:`platform_cosim.cueing_metrics`): the vestibular models against
   their analytic step responses, the head kinematics against MotionCueing's own ``f_sim_*``.
 * ``dist/CueingChain.ssp`` in fmpy.ssp, libcosim and ECOS (child processes), each equal to the
@@ -20,6 +21,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from _helpers import ISSUE_11_WASHOUT
 from conftest import REPO_ROOT
 from platform_cosim import cueing_chain as cc
 from platform_cosim import cueing_metrics as cm
@@ -107,12 +109,14 @@ def test_a_left_turn_lowers_the_platform_right_side(chains):
     home = _home_strokes(run)
     assert (q2[steady] < home[1] - 0.03).all(), "actuator 2 (azimuth +60°, right) retracts"
     assert (q3[steady] > home[2] + 0.03).all(), "actuator 3 (azimuth −60°, left) extends"
-    assert (np.abs(q1[steady] - home[0]) < 0.015).all(), "actuator 1 sits on the roll axis"
+    # the heave channel answers the turn's vertical cue too, and moves every leg alike
+    heave = run["motion.heave_true"] - run["motion.heave_true"][0]
+    assert (np.abs(q1[steady] - home[0] - heave[steady]) < 0.015).all(), "actuator 1 sits on the roll axis"
     assert (run["cueing.f_sim_y"][steady] > 0.5).all()
 
 
-#: The literature's heave channel (the tuned defaults keep almost no heave: see
-#: tests/python/test_cueing_targets.py), so that the bump's sign shows clearly.
+#: The literature's heave channel, faster than the defaults' (whose slow return home outlasts
+#: the run), so that the return home shows within the run.
 LITERATURE_HEAVE = {"k_z": 0.5, "omega_heave": 4.0}
 
 
@@ -120,7 +124,8 @@ def test_the_bump_lifts_the_platform_which_returns_home(chains, chain_fmus):
     default = chains["bump"]
     first = (default.time > T0) & (default.time < T0 + 0.45)
     lift = default["motion.heave_true"] - default["motion.heave_true"][0]
-    assert lift[first].max() > 2e-5, "the defaults lift it a little"
+    assert lift[first].max() > 5e-3, "the defaults cue the bump with more than 5 mm of heave (issue 18)"
+    assert T0 < default.time[np.argmax(lift * first)] < T0 + 0.45, "up first"
     run = cc.run_chain_isolated("bump", DIST, DURATION["bump"], cc.STEP, 240.0, LITERATURE_HEAVE)
     t = run.time
     first = (t > T0) & (t < T0 + 0.45)
@@ -171,6 +176,31 @@ def test_the_evaluation_reports_what_the_cueing_buys(chains, head_height):
               f"{n['rms_perceived_error']:.3g} m/s², r = {p['correlation']:.2f}")
         assert p["rms_perceived_error"] < n["rms_perceived_error"]
         assert p["correlation"] > 0.3
+
+
+def _summed(result: dict, label: str) -> float:
+    """A run's summed RMS perceived error, each axis in units of its perception threshold."""
+    threshold = {"f_x": cm.FALSE_CUE_FORCE, "f_y": cm.FALSE_CUE_FORCE, "f_z": cm.FALSE_CUE_FORCE,
+                 "omega_x": cm.FALSE_CUE_RATE, "omega_y": cm.FALSE_CUE_RATE}
+    return sum(result[label][a]["rms_perceived_error"] / threshold[a] for a in cm.AXES)
+
+
+def test_the_chain_cues_no_manoeuvre_worse_than_issue_11s_washout(chain_fmus, head_height):
+    """Issue 18, item 4, through the FMU chain: the retuned defaults against issue 11's
+    washout, on the four manoeuvres at their full length (as :mod:`platform_cosim.cueing`)."""
+    names = ["braking", "lane_change", "step_steer", "bump"]
+    now = cc.run_chains_isolated(names, DIST, jobs=2)
+    before = cc.run_chains_isolated(names, DIST, jobs=2, cueing_parameters=ISSUE_11_WASHOUT)
+    for name in names:
+        r_now, r_before = evaluate(now[name], head_height), evaluate(before[name], head_height)
+        s_now, s_before = _summed(r_now, "platform"), _summed(r_before, "platform")
+        print(f"\n{name}: summed perceived error {s_now:.4f}, issue 11's washout {s_before:.4f} "
+              f"(no motion {_summed(r_now, 'no_motion'):.4f})")
+        assert s_now <= s_before, (name, s_now, s_before)
+        assert r_now["workspace"]["end_stop_contacts"] == 0
+    bump = evaluate(now["bump"], head_height)
+    assert bump["workspace"]["peak_heave_used"] > 5e-3, bump["workspace"]["peak_heave_used"]
+    assert bump["platform"]["f_z"]["rms_vs_no_motion"] <= 0.8, bump["platform"]["f_z"]
 
 
 # ---- the metric layer ---------------------------------------------------------------------------
@@ -297,6 +327,16 @@ def test_cueing_chain_runs_in_each_master_as_our_jacobi_master(master_runs, mast
     worst = max(diff, key=diff.get)
     print(f"\n{master}: {len(rec.time)} steps, max |difference| from our Jacobi master {diff[worst]:.3g} ({worst})")
     assert diff[worst] <= 1e-12, {c: d for c, d in diff.items() if d > 1e-12}
-    # the parameter set reached the FMUs: the vehicle brakes (manoeuvre 1), the platform tilts
+    # the parameter set reached the FMUs: the vehicle brakes (manoeuvre 1), the washout tilts
     assert rec["vehicle.f_x"][-1] < -2.0
-    assert rec["cueing.pitch_ref"][-1] < -1 * DEG and rec["motion.pitch_true"][-1] < -1 * DEG
+    assert rec["cueing.pitch_tilt"][-1] < -1 * DEG
+    if master == "fmpy":
+        # fmpy.ssp feeds 0.0 to every input on the first step: MotionCueing settles on f_z = 0,
+        # then sees a +9.81 m/s² vertical step, whose heave the guard holds at the workspace's
+        # edge (strokes within the margins), scaling the tilt back with it along the ray from home
+        assert rec["cueing.guard_scale"][-1] < 1.0
+        assert rec["cueing.pitch_ref"][-1] < 0.0 and rec["motion.pitch_true"][-1] < 0.0
+        strokes = np.column_stack([rec[f"motion.q[{i}]"] for i in (1, 2, 3)])
+        assert strokes.min() > 0.01 and strokes.max() < 0.49
+    else:
+        assert rec["cueing.pitch_ref"][-1] < -1 * DEG and rec["motion.pitch_true"][-1] < -1 * DEG

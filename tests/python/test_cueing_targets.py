@@ -1,8 +1,8 @@
-"""Issue 11's tuning targets, on the external vehicle model's four manoeuvres (SPEC §9), as the
-Rust crate measures them (``platform cueing``): the vehicle FMU's cues at the driver's head, the
-washout with its default (tuned) gains, plant and controller at 1 ms, and the vestibular models
-applied to the vehicle's cues and to the cues of the platform's true motion, against the
-platform held at home ("no motion").
+"""The tuning targets of issues 11 and 18, on the external vehicle model's four manoeuvres (SPEC
+§9), as the Rust crate measures them (``platform cueing``): the vehicle FMU's cues at the
+driver's head, the washout with its default (tuned) gains, plant and controller at 1 ms, and the
+vestibular models applied to the vehicle's cues and to the cues of the platform's true motion,
+against the platform held at home ("no motion").
 
 Targets (issue 11, item 4):
 * on every manoeuvre the summed RMS perceived error is below that of no motion (errors in units
@@ -11,9 +11,13 @@ Targets (issue 11, item 4):
   error is at most 60 % of no motion's;
 * no end-stop contact, the guard active at most 5 % of the time.
 
-The bump shows why the tuned washout keeps almost no heave: on this platform a fast heave also
-pitches it (actuator 1's joint loop is slower than those of 2 and 3), and the pitch-rate false
-cue costs more than the heave cue gains, more the larger the heave gain.
+Targets (issue 18, item 4: the washout retuned once ``cascade_ff`` moved the axes independently):
+* the bump is cued: more than 5 mm of heave, its f_z perceived error at most 0.8 of no motion's
+  (issue 11's washout, which kept almost no heave, misses both);
+* no manoeuvre's summed perceived error is worse than with issue 11's washout.
+
+The vehicle cues the crate's own test (``tests/cueing_targets.rs``) reads are committed in
+``tests/data/vehicle_cues``; a test here checks that they are what the vehicle FMU gives.
 """
 
 from __future__ import annotations
@@ -23,11 +27,15 @@ import subprocess
 
 import pytest
 
-from conftest import PLATFORM_CLI, _require
+from _helpers import ISSUE_11_WASHOUT
+from conftest import CHECKOUT_ROOT, PLATFORM_CLI, _require
 from platform_cosim.vehicle_cues import MANOEUVRES, write_vehicle_cues
 
 #: The vehicle model (commonroad-vehicle-models) uses g = 9.81.
 VEHICLE_GRAVITY = 9.81
+#: The crate's copy of the vehicle cues (tests/cueing_targets.rs).
+COMMITTED_CUES = CHECKOUT_ROOT / "tests" / "data" / "vehicle_cues"
+F_Z = 2  # index of f_z in the axes
 
 
 @pytest.fixture(scope="module")
@@ -79,16 +87,36 @@ def test_sustained_cues_lose_at_least_40_percent_of_their_error(results, name, a
     assert m["dominant_ratio"] <= 0.6, m["dominant_ratio"]
 
 
-def test_on_the_bump_more_heave_is_worse(vehicle_csvs, results):
-    """The numbers behind the tuned heave gain: every larger one does worse on the bump."""
-    default = results["bump"]
-    ratio = default["summed_perceived_error"] / default["summed_no_motion"]
-    print(f"\nbump, default k_z: {ratio:.4f}")
-    last = ratio
-    for k_z in (0.05, 0.2, 0.5):
-        m = cueing(vehicle_csvs, ["bump"], k_z=k_z)["bump"]
-        larger = m["summed_perceived_error"] / m["summed_no_motion"]
-        print(f"bump, k_z = {k_z}: {larger:.4f}")
-        assert larger > last, (k_z, larger, last)
-        last = larger
-    assert last > 1.0, "a large heave gain makes the bump worse than no motion"
+def _f_z_ratio(m: dict) -> float:
+    return m["cueing"][F_Z]["rms_perceived_error"] / m["no_motion"][F_Z]["rms_perceived_error"]
+
+
+@pytest.fixture(scope="module")
+def issue_11(vehicle_csvs) -> dict:
+    return cueing(vehicle_csvs, **ISSUE_11_WASHOUT)
+
+
+def test_the_bump_is_cued_with_heave(results, issue_11):
+    bump = results["bump"]
+    print(f"\nbump: heave used {1e3 * bump['peak_heave_used']:.1f} mm, f_z at {_f_z_ratio(bump):.3f} of no motion "
+          f"(issue 11's washout: {1e3 * issue_11['bump']['peak_heave_used']:.2f} mm, {_f_z_ratio(issue_11['bump']):.3f})")
+    assert bump["peak_heave_used"] > 5e-3, bump["peak_heave_used"]
+    assert _f_z_ratio(bump) <= 0.8, _f_z_ratio(bump)
+    # the targets tell the washouts apart: issue 11's missed both
+    assert issue_11["bump"]["peak_heave_used"] < 5e-3
+    assert _f_z_ratio(issue_11["bump"]) > 0.8
+
+
+@pytest.mark.parametrize("name", MANOEUVRES)
+def test_no_manoeuvre_is_cued_worse_than_with_issue_11s_washout(results, issue_11, name):
+    now, before = results[name]["summed_perceived_error"], issue_11[name]["summed_perceived_error"]
+    print(f"\n{name}: summed perceived error {now:.4f}, issue 11's washout {before:.4f}")
+    assert now <= before, (now, before)
+
+
+@pytest.mark.parametrize("name", MANOEUVRES)
+def test_the_committed_vehicle_cues_are_the_vehicle_models(vehicle_csvs, name):
+    committed = (COMMITTED_CUES / f"{name}.csv").read_text()
+    assert committed == vehicle_csvs[name].read_text(), (
+        f"{COMMITTED_CUES / name}.csv is stale: rewrite it with "
+        "`PYTHONPATH=python .venv/bin/python -m platform_cosim.vehicle_cues --dist dist --out tests/data/vehicle_cues`")

@@ -818,8 +818,10 @@ pub type CueingRow = [f64; 15];
 /// A vehicle's cues at the driver's head at `t` (the [`CUEING_INPUTS`]): braking and
 /// accelerating at up to 0.3 g, hard weaving at up to 0.7 g lateral with its yaw, roll and
 /// pitch rates, and a rough road (up to 5 m/s² vertical). Strong enough that the workspace
-/// guard scales the references back now and then (about 3 % of the samples of the first
-/// 40 s with the default gains), so filters, tilt limits and guard all do their normal work.
+/// guard scales the references back (3.6 % of the samples of the first 40 s with issue 11's
+/// gains; 99 % with the defaults, whose heave channel asks metres of heave of this slow
+/// road, and releases them now and then), so filters, tilt limits and guard all do their
+/// work.
 pub fn vehicle_cues(t: f64) -> [f64; 6] {
     let g = 9.80665;
     let brake = (0.7 * t).sin();

@@ -59,7 +59,7 @@ pub struct CueingArgs {
     #[arg(
         long,
         value_name = "N",
-        default_value_t = 300,
+        default_value_t = 1600,
         requires = "tune",
         value_parser = clap::value_parser!(u32).range(1..)
     )]
@@ -169,6 +169,7 @@ pub fn run(args: CueingArgs) -> Outcome {
                 "rms_perceived_error": "m/s2 for f_*, rad/s for omega_*",
                 "false_cue_time": "s",
                 "peak_stroke_used": "m",
+                "peak_heave_used": "m",
                 "guard_active_time": "s",
             },
             "axes": AXES,
@@ -188,13 +189,14 @@ pub fn run(args: CueingArgs) -> Outcome {
         );
         let _ = writeln!(
             text,
-            "{}: summed perceived error {:.3} (no motion {:.3}, ratio {:.2}); peak stroke used {:.1} mm ({:.0} %), guard active {:.2} s ({:.1} %), end-stop contacts {}",
+            "{}: summed perceived error {:.3} (no motion {:.3}, ratio {:.2}); peak stroke used {:.1} mm ({:.0} %), heave used {:.1} mm, guard active {:.2} s ({:.1} %), end-stop contacts {}",
             r.name,
             moving,
             still,
             moving / still,
             1e3 * r.peak_stroke_used,
             100.0 * r.peak_stroke_fraction,
+            1e3 * r.peak_heave_used,
             r.guard_active_time,
             100.0 * r.guard_active_fraction,
             r.end_stop_contacts

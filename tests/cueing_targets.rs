@@ -1,0 +1,117 @@
+//! Issue 18, item 4, in process (what `platform cueing` computes: washout, plant and
+//! controller in `cascade_ff` at 1 ms, the platform's true motion at the head): the shipped
+//! washout defaults on the vehicle model's four manoeuvres cue the bump (more than 5 mm of
+//! heave, its f_z perceived error at most 0.8 of no motion's), cue no manoeuvre worse than
+//! issue 11's washout on the same chain, and still meet issue 11's targets.
+//!
+//! The vehicle's cues are `tests/data/vehicle_cues/*.csv`, written by
+//! `python -m platform_cosim.vehicle_cues --dist dist --out tests/data/vehicle_cues` from
+//! `dist/VehicleDynamics.fmu`; `tests/python/test_cueing_targets.py` checks that they are
+//! what the vehicle FMU gives today.
+
+use std::path::PathBuf;
+
+use pneumatic_platform::control::{CascadeParams, ControlMode};
+use pneumatic_platform::cueing::evaluation::{
+    evaluate, Chain, Manoeuvre, ManoeuvreMetrics, WARMUP,
+};
+use pneumatic_platform::cueing::tuning::{dominant_axis, dominant_ratio, summed_ratio};
+use pneumatic_platform::cueing::CueingParams;
+use pneumatic_platform::plant::PlantParams;
+
+/// The vehicle model's g (commonroad-vehicle-models), as `--set gravity=9.81`.
+const VEHICLE_GRAVITY: f64 = 9.81;
+const MANOEUVRES: [&str; 4] = ["braking", "lane_change", "step_steer", "bump"];
+/// Index of f_z in `cueing::metrics::AXES`.
+const F_Z: usize = 2;
+
+fn manoeuvres() -> Vec<Manoeuvre> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/vehicle_cues");
+    MANOEUVRES
+        .iter()
+        .map(|name| {
+            let path = dir.join(format!("{name}.csv"));
+            let text = std::fs::read_to_string(&path)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            Manoeuvre::from_csv(name, &text).unwrap()
+        })
+        .collect()
+}
+
+fn metrics(cueing: CueingParams, manoeuvres: &[Manoeuvre]) -> Vec<ManoeuvreMetrics> {
+    let chain = Chain {
+        cueing: CueingParams {
+            gravity: VEHICLE_GRAVITY,
+            ..cueing
+        },
+        plant: PlantParams::default(),
+        controller: CascadeParams::with_mode(ControlMode::CascadeFeedforward),
+        warmup: WARMUP,
+    };
+    manoeuvres
+        .iter()
+        .map(|m| evaluate(m, &chain).unwrap())
+        .collect()
+}
+
+#[test]
+fn the_shipped_washout_cues_the_bump_and_no_manoeuvre_worse_than_issue_11s() {
+    let manoeuvres = manoeuvres();
+    let shipped = metrics(CueingParams::default(), &manoeuvres);
+    let issue_11 = metrics(CueingParams::issue_11(), &manoeuvres);
+
+    let bump = &shipped[3];
+    assert_eq!(bump.name, "bump");
+    assert!(
+        bump.peak_heave_used > 5e-3,
+        "the bump uses {} m of heave",
+        bump.peak_heave_used
+    );
+    let f_z = bump.cueing[F_Z].rms_perceived_error / bump.no_motion[F_Z].rms_perceived_error;
+    assert!(f_z <= 0.8, "bump f_z: {f_z} of no motion's");
+
+    for (now, before) in shipped.iter().zip(&issue_11) {
+        let (moving, still) = now.summed_error();
+        let (moving_before, _) = before.summed_error();
+        assert!(
+            moving <= moving_before,
+            "{}: summed perceived error {moving} > issue 11's {moving_before}",
+            now.name
+        );
+        // Issue 11's targets.
+        assert!(
+            moving < still,
+            "{}: {moving} not below no motion's {still}",
+            now.name
+        );
+        assert!(summed_ratio(now) < 1.0);
+        assert_eq!(now.end_stop_contacts, 0, "{}", now.name);
+        assert!(
+            now.guard_active_fraction <= 0.05,
+            "{}: guard active {}",
+            now.name,
+            now.guard_active_fraction
+        );
+        assert!(0.0 < now.peak_stroke_fraction && now.peak_stroke_fraction < 1.0);
+    }
+    for (index, axis) in [(0, 0), (2, 1)] {
+        let m = &shipped[index];
+        assert_eq!(dominant_axis(m), axis, "{}", m.name);
+        assert!(
+            dominant_ratio(m) <= 0.6,
+            "{}: dominant axis at {}",
+            m.name,
+            dominant_ratio(m)
+        );
+    }
+}
+
+#[test]
+fn issue_11s_washout_keeps_almost_no_heave_on_the_bump() {
+    // What the retune changed: the same check fails on issue 11's values.
+    let manoeuvres = manoeuvres();
+    let bump = &metrics(CueingParams::issue_11(), &manoeuvres[3..])[0];
+    assert!(bump.peak_heave_used < 5e-3, "{}", bump.peak_heave_used);
+    let f_z = bump.cueing[F_Z].rms_perceived_error / bump.no_motion[F_Z].rms_perceived_error;
+    assert!(f_z > 0.8, "{f_z}");
+}
