@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CascadeController" guid="{3663640c-f9e8-a9e9-a398-1b02dc4f99df}" description="Kinematic task-space cascade controller of the SIMPRO platform (Izaguirre, Hernandez, Urquijo): decoupled joint controllers (7)/(8) every T_inner inside a task-space integral loop (16) every T_outer, with the nominal inverse kinematics" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CascadeController" guid="{bd5afa05-93fd-4fd3-4771-07785aa85b51}" description="Kinematic task-space cascade controller of the SIMPRO platform (Izaguirre, Hernandez, Urquijo): decoupled joint controllers (7)/(8) every T_inner inside a task-space integral loop (16) every T_outer, with the nominal inverse kinematics" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="CascadeController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -118,7 +118,7 @@
     <ScalarVariable name="heave_c" valueReference="17" description="Task-space command x_c: heave" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="mode" valueReference="18" description="Which loops the controller closes: 1 joint (joint control only, q_ref = IK(y_ref) every inner sample; paper Fig. 5), 2 cascade (the paper's task integrator, eq. 16, q_ref = IK(x_c)), 3 cascade_ff (cascade with the reference fed forward: x_c = y_ref + integral of the error)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="mode" valueReference="18" description="Which loops the controller closes: 1 joint (joint control only, q_ref = IK(y_ref) every inner sample; paper Fig. 5), 2 cascade (the paper's task integrator, eq. 16, q_ref = IK(x_c)), 3 cascade_ff (ours: the reference plus the integrated mismatch, shaped per axis, and every leg following one reference model with the actuator's inverse fed forward, so one axis's reference moves no other axis)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="3" start="2"/>
     </ScalarVariable>
     <ScalarVariable name="K_I[1]" valueReference="19" description="Task integral gain of roll, eq. (14)" causality="parameter" variability="tunable" initial="exact">
@@ -193,7 +193,7 @@
     <ScalarVariable name="jc_den_a0[3]" valueReference="42" description="Denominator constant of joint controller 3" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s2" min="0" start="6267"/>
     </ScalarVariable>
-    <ScalarVariable name="design" valueReference="43" description="Joint-controller design: 1 paper (eq. 7, 8: cancels the identified actuator poles; loses its margins at payload 1.5, unstable at 2), 2 robust (ours: rjc_* controllers with phase margin &gt;= 45 deg and gain margin &gt;= 6 dB at every payload 0.5-2, a speed- and acceleration-limited set-point and its speed fed forward)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="design" valueReference="43" description="Joint-controller design: 1 paper (eq. 7, 8: cancels the identified actuator poles; loses its margins at payload 1.5, unstable at 2), 2 robust (ours: rjc_* controllers with phase margin &gt;= 45 deg and gain margin &gt;= 6 dB at every payload 0.5-2; in joint and cascade mode on a speed- and acceleration-limited set-point with its speed fed forward, in cascade_ff on the reference model)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="rjc_gain[1]" valueReference="44" description="Gain of robust joint controller 1" causality="parameter" variability="fixed" initial="exact">
@@ -251,31 +251,31 @@
       <Real unit="1/s2" min="0" start="67600"/>
     </ScalarVariable>
     <ScalarVariable name="ff_velocity_gain[1]" valueReference="62" description="Set-point speed fed forward to valve 1 (cascade_ff, and the robust design in joint and cascade mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V.s/m" min="0" start="1.0284552845528456"/>
+      <Real unit="V.s/m" min="0" max="1000" start="1.0284552845528456"/>
     </ScalarVariable>
     <ScalarVariable name="ff_velocity_gain[2]" valueReference="63" description="Set-point speed fed forward to valve 2 (cascade_ff, and the robust design in joint and cascade mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V.s/m" min="0" start="0.671812749003984"/>
+      <Real unit="V.s/m" min="0" max="1000" start="0.671812749003984"/>
     </ScalarVariable>
     <ScalarVariable name="ff_velocity_gain[3]" valueReference="64" description="Set-point speed fed forward to valve 3 (cascade_ff, and the robust design in joint and cascade mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V.s/m" min="0" start="0.671812749003984"/>
+      <Real unit="V.s/m" min="0" max="1000" start="0.671812749003984"/>
     </ScalarVariable>
     <ScalarVariable name="ff_acceleration_gain[1]" valueReference="65" description="Set-point acceleration fed forward to valve 1 (cascade_ff): c1/b0 of the actuator model, which the payload does not change" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V.s2/m" min="0" start="0.03142276422764228"/>
+      <Real unit="V.s2/m" min="0" max="1000" start="0.03142276422764228"/>
     </ScalarVariable>
     <ScalarVariable name="ff_acceleration_gain[2]" valueReference="66" description="Set-point acceleration fed forward to valve 2 (cascade_ff): c1/b0 of the actuator model, which the payload does not change" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V.s2/m" min="0" start="0.0036254980079681275"/>
+      <Real unit="V.s2/m" min="0" max="1000" start="0.0036254980079681275"/>
     </ScalarVariable>
     <ScalarVariable name="ff_acceleration_gain[3]" valueReference="67" description="Set-point acceleration fed forward to valve 3 (cascade_ff): c1/b0 of the actuator model, which the payload does not change" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V.s2/m" min="0" start="0.0036254980079681275"/>
+      <Real unit="V.s2/m" min="0" max="1000" start="0.0036254980079681275"/>
     </ScalarVariable>
     <ScalarVariable name="ff_jerk_gain[1]" valueReference="68" description="Set-point jerk fed forward to valve 1 (cascade_ff): 1/b0 of the actuator model at payload 1, multiplied by payload" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V.s3/m" min="0" start="0.0040650406504065045"/>
+      <Real unit="V.s3/m" min="0" max="1000" start="0.0040650406504065045"/>
     </ScalarVariable>
     <ScalarVariable name="ff_jerk_gain[2]" valueReference="69" description="Set-point jerk fed forward to valve 2 (cascade_ff): 1/b0 of the actuator model at payload 1, multiplied by payload" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V.s3/m" min="0" start="0.00049800796812749"/>
+      <Real unit="V.s3/m" min="0" max="1000" start="0.00049800796812749"/>
     </ScalarVariable>
     <ScalarVariable name="ff_jerk_gain[3]" valueReference="70" description="Set-point jerk fed forward to valve 3 (cascade_ff): 1/b0 of the actuator model at payload 1, multiplied by payload" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V.s3/m" min="0" start="0.00049800796812749"/>
+      <Real unit="V.s3/m" min="0" max="1000" start="0.00049800796812749"/>
     </ScalarVariable>
     <ScalarVariable name="payload" valueReference="71" description="Moving-mass ratio m, within min and max (1 = the rig the models (4), (5) were identified on; max = a driver and a cabin mock-up): the plant's actuators run with b0/m, c1/m, c0/m; the controller's cascade_ff feeds the jerk forward with m/b0 (docs/specification.md §11)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.5" max="2" start="1"/>
@@ -284,31 +284,31 @@
       <Real unit="rad/s" displayUnit="deg/s" min="1" max="10000" start="400"/>
     </ScalarVariable>
     <ScalarVariable name="reference_speed_limit[1]" valueReference="73" description="Fastest roll rate of the reference cascade_ff follows (a step becomes a move no faster)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" displayUnit="deg/s" min="0" start="0.8"/>
+      <Real unit="rad/s" displayUnit="deg/s" min="0" max="1000000" start="0.8"/>
     </ScalarVariable>
     <ScalarVariable name="reference_speed_limit[2]" valueReference="74" description="Fastest pitch rate of the reference cascade_ff follows (a step becomes a move no faster)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" displayUnit="deg/s" min="0" start="0.8"/>
+      <Real unit="rad/s" displayUnit="deg/s" min="0" max="1000000" start="0.8"/>
     </ScalarVariable>
     <ScalarVariable name="reference_speed_limit[3]" valueReference="75" description="Fastest heave speed of the reference cascade_ff follows (a step becomes a move no faster)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" min="0" start="0.4"/>
+      <Real unit="m/s" min="0" max="1000000" start="0.4"/>
     </ScalarVariable>
     <ScalarVariable name="reference_acceleration_limit[1]" valueReference="76" description="Largest roll acceleration of the reference cascade_ff follows" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s2" displayUnit="deg/s2" min="0" start="10"/>
+      <Real unit="rad/s2" displayUnit="deg/s2" min="0" max="1000000" start="10"/>
     </ScalarVariable>
     <ScalarVariable name="reference_acceleration_limit[2]" valueReference="77" description="Largest pitch acceleration of the reference cascade_ff follows" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s2" displayUnit="deg/s2" min="0" start="10"/>
+      <Real unit="rad/s2" displayUnit="deg/s2" min="0" max="1000000" start="10"/>
     </ScalarVariable>
     <ScalarVariable name="reference_acceleration_limit[3]" valueReference="78" description="Largest heave acceleration of the reference cascade_ff follows" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" min="0" start="5"/>
+      <Real unit="m/s2" min="0" max="1000000" start="5"/>
     </ScalarVariable>
     <ScalarVariable name="reference_jerk_limit[1]" valueReference="79" description="Largest roll jerk of the reference cascade_ff follows: bounds what its feedforward asks of the valves" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s3" min="0" start="600"/>
+      <Real unit="rad/s3" min="0" max="1000000" start="600"/>
     </ScalarVariable>
     <ScalarVariable name="reference_jerk_limit[2]" valueReference="80" description="Largest pitch jerk of the reference cascade_ff follows: bounds what its feedforward asks of the valves" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s3" min="0" start="600"/>
+      <Real unit="rad/s3" min="0" max="1000000" start="600"/>
     </ScalarVariable>
     <ScalarVariable name="reference_jerk_limit[3]" valueReference="81" description="Largest heave jerk of the reference cascade_ff follows: bounds what its feedforward asks of the valves" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s3" min="0" start="300"/>
+      <Real unit="m/s3" min="0" max="1000000" start="300"/>
     </ScalarVariable>
     <ScalarVariable name="set_point_speed_limit" valueReference="82" description="Fastest set-point speed of the robust design in joint and cascade mode: its shaped set-point moves no faster (the piston's v_max is 0.6 m/s)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" min="0" start="0.6"/>

@@ -68,6 +68,7 @@ from .master import Trajectory, simulate
 from .metrics import AXES, SINE_SETTLE, compute_metrics, pulse_overshoot, step_responses
 from .motion_system import MOTION_SYSTEM_FILE, TASK_COMMANDS, simulate_motion_system
 from .references import PULSE_FIRST_EDGE, PULSE_HEIGHT, SINE_AMPLITUDES
+from .report import print_verdict
 
 PLANT_FILE = "PneumaticPlatform.fmu"
 CONTROLLER_FILE = "CascadeController.fmu"
@@ -1135,13 +1136,8 @@ def main(argv=None) -> int:
     write_report(args.out, rows, chirp_rows, analysis_rows, checks, model, wall)
     bumps = {r["axis"]: r["traj"] for r in rows if r["kind"] == "bump" and "traj" in r}
     png = plot(bumps, args.out / "decoupling.png")
-    print()
-    for w, p, m in checks:
-        print(f"{'PASS' if p else 'FAIL'}  {w}: {m}")
-    print(f"\nWrote {args.out / 'decoupling.json'}, {args.out / 'decoupling.md'}, {png} ({wall:.0f} s)")
-    ok = all(p for _, p, _ in checks)
-    print("RESULT: " + ("every decoupling requirement passes" if ok else "FAILED (see above)"))
-    return 0 if ok else 1
+    written = [args.out / "decoupling.json", args.out / "decoupling.md", f"{png} ({wall:.0f} s)"]
+    return print_verdict(checks, written, "decoupling")
 
 
 if __name__ == "__main__":

@@ -141,3 +141,17 @@ def markdown_table(metrics: Mapping[tuple[str, str], dict], modes: Sequence[str]
 
 def criteria_lines(criteria: Sequence[Criterion]) -> list[str]:
     return [c.describe() for c in criteria]
+
+
+def print_verdict(checks: Sequence[tuple[str, bool, str]], written: Sequence[object], what: str) -> int:
+    """Prints each requirement check ``(what, passed, measured)`` as a PASS/FAIL line, the files
+    written and the one-line result of a study (``what``: "robustness", "decoupling"); returns
+    the study's exit code: 0 when every check passes, 1 otherwise."""
+    print()
+    for w, p, m in checks:
+        print(f"{'PASS' if p else 'FAIL'}  {w}: {m}")
+    print("\nWrote " + ", ".join(str(f) for f in written))
+    ok = all(p for _, p, _ in checks)
+    print("RESULT: " + (f"every {what} requirement passes" if ok else "FAILED (see above)"))
+    return 0 if ok else 1
+

@@ -36,6 +36,7 @@ from .fmu import load_fmu
 from .master import simulate
 from .metrics import AXES, SINE_AMPLITUDES, compute_metrics
 from .references import MODES
+from .report import print_verdict
 from .step_sizes import hit_end_stop, oscillates
 
 PLANT_FILE = "PneumaticPlatform.fmu"
@@ -258,13 +259,7 @@ def main(argv=None) -> int:
     md += [f"- {'PASS' if p else 'FAIL'}  {w}: {m}" for w, p, m in checks]
     (out / "robustness.md").write_text("\n".join(md) + "\n")
     png = plot(rows, out / "robustness.png")
-    print()
-    for w, p, m in checks:
-        print(f"{'PASS' if p else 'FAIL'}  {w}: {m}")
-    print(f"\nWrote {out / 'robustness.json'}, {out / 'robustness.md'}, {png}")
-    ok = all(p for _, p, _ in checks)
-    print("RESULT: " + ("every robustness requirement passes" if ok else "FAILED (see above)"))
-    return 0 if ok else 1
+    return print_verdict(checks, [out / "robustness.json", out / "robustness.md", png], "robustness")
 
 
 if __name__ == "__main__":

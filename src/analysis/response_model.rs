@@ -45,8 +45,8 @@ pub struct ResponseModel {
     pub dc_gain: f64,
     /// Where `|M|` falls to −3 dB, Hz.
     pub bandwidth_hz: f64,
-    /// The delay at low frequency, `−dφ/dω` at 0, s (`3/ω` for `ω³/(s + ω)³`, plus the sample
-    /// the set-point is held before the model moves).
+    /// The delay at low frequency, `−dφ/dω` at 0, s: `3T/(1 − p) − T ≈ 3/ω + T/2 + ωT²/4`
+    /// (`3/ω` for `ω³/(s + ω)³`; about half a sample more for the set-point held over it).
     pub delay_s: f64,
     /// `|M|` and its phase at the measured frequencies.
     pub gain: Vec<f64>,
@@ -152,9 +152,6 @@ pub fn response_report(
             gain.push(own.norm());
             phase.push(own.arg().to_degrees());
             cross = others.iter().fold(cross, |m, c| m.max(c.norm()));
-            if std::env::var("RESPONSE_DEBUG").is_ok() {
-                eprintln!("{name} {f} {own} {others:?}");
-            }
         }
         let gain_error_pct = gain
             .iter()
@@ -303,7 +300,7 @@ impl ResponseReport {
         out.push_str(&format!(
             "\nReference-to-pose response of cascade_ff (the model every leg follows; docs/controller-design.md §7)\n\
              per task axis, at T_inner = {} s: M(z) = ({:.6e} z^2 + {:.6e} z + {:.6e}) / (z - {:.6})^3\n\
-             the sampled w^3/(s + w)^3, w = reference_bandwidth = {} rad/s (pole s = {}); zeros z = {:.4}, {:.4}; M(1) = {:.12}\n\
+             the pole-matched w^3/(s + w)^3, w = reference_bandwidth = {} rad/s (pole s = {}); zeros z = {:.4}, {:.4}; M(1) = {:.12}\n\
              bandwidth (-3 dB) {:.2} Hz, delay at low frequency {:.2} ms; cross-coupling in the model: 0\n",
             m.t_inner,
             m.numerator[0],
@@ -318,11 +315,14 @@ impl ResponseReport {
             m.bandwidth_hz,
             1e3 * m.delay_s
         ));
-        out.push_str(
-            "measured in process (as-built plant, payload 1, sines of 1 deg / 10 mm): gain, phase \
-             and their error to the model; cross-coupling = the largest response of another axis \
-             per unit of the commanded reference\n",
-        );
+        out.push_str(&format!(
+            "measured in process (the default plant, as built; sines of {:.2} deg, {:.2} deg, {} mm \
+             faded in over a period): gain, phase and their error to the model; cross-coupling = \
+             the largest response of another axis per unit of the commanded reference\n",
+            MEASURING_AMPLITUDE[0].to_degrees(),
+            MEASURING_AMPLITUDE[1].to_degrees(),
+            1e3 * MEASURING_AMPLITUDE[2]
+        ));
         out.push_str("| axis | f (Hz) | model gain | model phase (deg) | measured gain | measured phase (deg) | gain error (%) | phase error (deg) |\n|---|---:|---:|---:|---:|---:|---:|---:|\n");
         for axis in &self.measured {
             for (i, f) in self.frequencies_hz.iter().enumerate() {

@@ -53,7 +53,8 @@ pub struct ControllerOutputs {
     /// Joint set-points, m, within `[0, stroke]`.
     pub q_ref: [f64; 3],
     /// The task-space command whose nominal inverse kinematics (before clamping) is `q_ref`:
-    /// `y_ref` in joint mode, the integrator output of (16) in the cascade modes.
+    /// `y_ref` in joint mode, the integrator output of (16) in `cascade`, the followed
+    /// (shaped) command in `cascade_ff`.
     pub x_c: Pose,
 }
 
@@ -149,6 +150,9 @@ pub struct CascadeController {
     /// need the workspace check (the shapers' largest stopping distances through the
     /// levers of [`CascadeController::within_workspace`]; derived from the parameters).
     clear_margin: f64,
+    /// What a sample can carry a set-point towards its end stop beyond the shapers' stopping
+    /// distances, m (derived from the parameters).
+    approach_slack: f64,
 }
 
 /// Everything [`CascadeController::do_step`] changes, so that a model running the
@@ -220,7 +224,25 @@ impl CascadeController {
             };
             ShaperCoefficients::new(&limits, params.t_inner)
         });
-        let lever = levers(&params);
+        let model_coefficients =
+            ReferenceModelCoefficients::new(params.reference_bandwidth, params.t_inner);
+        if !model_coefficients.is_usable() {
+            return Err(ParamError::new(
+                "reference_bandwidth",
+                params.reference_bandwidth,
+                format!(
+                    "gives no usable reference model at T_inner = {} s",
+                    params.t_inner
+                ),
+            ));
+        }
+        let lever = levers(&geometry);
+        // What one sample can add to a leg's distance to its end stop beyond what the last
+        // sample's stopping distances allowed for: the travel at the speed limits and the
+        // growth of the stopping distances, on every axis at once, and a millimetre.
+        let approach_slack = (0..3).fold(1e-3, |sum, i| {
+            sum + lever[i] * shaper_coefficients[i].largest_travel_and_growth()
+        });
         let home = clamp_strokes(
             &geometry.strokes(&Pose::HOME),
             geometry.stroke,
@@ -250,14 +272,12 @@ impl CascadeController {
             applied_correction: CorrectionRamp::default(),
             task_shapers: None,
             reference_models: None,
-            model_coefficients: ReferenceModelCoefficients::new(
-                params.reference_bandwidth,
-                params.t_inner,
-            ),
+            model_coefficients,
             shaper_coefficients,
-            clear_margin: (0..3).fold(APPROACH_SLACK, |sum, i| {
+            clear_margin: (0..3).fold(approach_slack, |sum, i| {
                 sum + lever[i] * shaper_coefficients[i].largest_stopping_distance()
             }),
+            approach_slack,
         })
     }
 
@@ -381,6 +401,7 @@ impl CascadeController {
             || self.model_coefficients != built.model_coefficients
             || self.shaper_coefficients != built.shaper_coefficients
             || self.clear_margin.to_bits() != built.clear_margin.to_bits()
+            || self.approach_slack.to_bits() != built.approach_slack.to_bits()
             || !self.clock.has_instants_of(&built.clock)
         {
             return Err("its derived constants do not match its parameters".into());
@@ -406,9 +427,10 @@ impl CascadeController {
             && self
                 .task_shapers
                 .is_none_or(|s| s.iter().all(TaskShaper::is_finite))
-            && self
-                .reference_models
-                .is_none_or(|m| m.iter().all(ReferenceModel::is_finite))
+            && self.reference_models.is_none_or(|m| {
+                m.iter()
+                    .all(|m| m.is_finite() && (0.0..=self.geometry.stroke).contains(&m.position()))
+            })
             && (0..3).all(|i| {
                 (self.task.start_strokes[i] - self.task.start_nominal[i]).abs()
                     <= START_OFFSET_LIMIT
@@ -437,10 +459,9 @@ impl CascadeController {
     /// all this function holds; the set-point update is kept out of line, where its many
     /// intermediate values do not cost the common sample register spills.
     ///
-    /// `cascade_ff` feeds the reference forward at every inner sample, not only at the task
-    /// samples: its set-points `IK(y_ref + correction) + d` follow the reference at 1 ms, and
-    /// their speed goes to the valves through `ff_velocity_gain`, so the joints need not lag
-    /// behind to make the command that moves them.
+    /// `cascade_ff` updates its set-points at every inner sample, not only at the task
+    /// samples ([`CascadeController::followed_set_points`]), and its legs follow the reference
+    /// model ([`CascadeController::model_following_joints`]).
     #[inline]
     fn run_sample(&mut self, n: u64, inputs: &ControllerInputs, events: &mut StepEvents) {
         let task_due = || !self.task.started || n.checked_rem(self.outer_ratio) == Some(0);
@@ -491,8 +512,8 @@ impl CascadeController {
         }
     }
 
-    /// The robust design, in every mode: each leg's set-point shaped (speed and acceleration
-    /// limited), the shaped set-point's speed fed forward through `ff_velocity_gain`, and
+    /// The robust design in `joint` and `cascade` mode: each leg's set-point shaped (speed
+    /// and acceleration limited), the shaped set-point's speed fed forward through `ff_velocity_gain`, and
     /// the joint controller closing on the shaped set-point.
     #[inline]
     fn robust_joints(&mut self, inputs: &ControllerInputs) {
@@ -634,8 +655,8 @@ impl CascadeController {
                 return (command, [false; 3]);
             }
             if let Some(shapers) = &self.task_shapers {
-                let lever = levers(&self.params);
-                let margin = (0..3).fold(APPROACH_SLACK, |sum, i| {
+                let lever = levers(&self.geometry);
+                let margin = (0..3).fold(self.approach_slack, |sum, i| {
                     sum + lever[i] * shapers[i].stopping_distance(&self.shaper_coefficients[i])
                 });
                 if within(margin) {
@@ -687,12 +708,12 @@ impl CascadeController {
         self.clamped = command.outside;
     }
 
-    /// One outer sample of (16) (or its feedforward variant); returns the strokes of the
-    /// nominal inverse kinematics of the new command `x_c`, not yet clamped.
+    /// One outer sample of (16) (`cascade`); returns the strokes of the nominal inverse
+    /// kinematics of the new command `x_c`, not yet clamped.
     fn task_update(&mut self, inputs: &ControllerInputs) -> [f64; 3] {
         let reference = inputs.reference.to_array();
         let measured = inputs.measured_pose.to_array();
-        let base = [0.0; 3];
+        let base = [0.0; 3]; // (16) integrates x_c itself: no reference under it.
         let (command, strokes) = if self.task.started {
             let increment: [f64; 3] = std::array::from_fn(|i| {
                 self.params.t_outer * self.params.k_i[i] * self.task.last_error[i]
@@ -853,15 +874,14 @@ fn start_offset(
     }
 }
 
-/// Stroke added to `cascade_ff`'s approach margin, m: a sample's travel at the pistons'
-/// speed limit, and more.
-const APPROACH_SLACK: f64 = 2e-3;
-
-/// The largest stroke per unit of each task axis anywhere: the platform radius per radian
-/// of roll or pitch (a platform joint moves by at most its radius per radian), 1 per metre
-/// of heave (a leg's length changes at most by the platform's own motion).
-fn levers(params: &CascadeParams) -> [f64; 3] {
-    let r = params.geometry.platform_radius;
+/// The largest stroke per unit of each task axis anywhere: the largest distance of a
+/// platform joint from the platform centre per radian of roll or pitch (a joint moves by at
+/// most its distance per radian), 1 per metre of heave (a leg's length changes at most by the
+/// platform's own motion).
+fn levers(geometry: &Geometry) -> [f64; 3] {
+    let r = geometry.platform_joints.iter().fold(0.0f64, |m, b| {
+        m.max((b[0] * b[0] + b[1] * b[1] + b[2] * b[2]).sqrt())
+    });
     [r, r, 1.0]
 }
 
@@ -961,6 +981,27 @@ mod tests {
             let mut bad = c.clone();
             alter(&mut bad);
             assert!(bad.check_consistent().is_err(), "alteration {i} accepted");
+        }
+        // cascade_ff's own state and derived constants.
+        let mut c = controller(ControlMode::CascadeFeedforward);
+        for k in 0..200u32 {
+            c.do_step(f64::from(k) * 1e-3, 1e-3, &windowed_inputs(k as usize / 3));
+        }
+        assert_eq!(c.check_consistent(), Ok(()));
+        let altered: [fn(&mut CascadeController); 5] = [
+            |c| c.reference_models.as_mut().unwrap()[1] = ReferenceModel::at_rest(0.6),
+            |c| c.reference_models.as_mut().unwrap()[0] = ReferenceModel::at_rest(f64::NAN),
+            |c| c.task_shapers.as_mut().unwrap()[2] = TaskShaper::at_rest(f64::INFINITY),
+            |c| c.clear_margin *= 0.5,
+            |c| c.model_coefficients = ReferenceModelCoefficients::new(100.0, 1e-3),
+        ];
+        for (i, alter) in altered.iter().enumerate() {
+            let mut bad = c.clone();
+            alter(&mut bad);
+            assert!(
+                bad.check_consistent().is_err(),
+                "cascade_ff alteration {i} accepted"
+            );
         }
     }
 

@@ -29,7 +29,8 @@ pub struct CascadeParams {
     pub robust_joint: [JointControllerParams; 3],
     /// Which of the two sets the joint loops run.
     pub design: JointDesign,
-    /// `cascade_ff` only: the set-point speed fed forward to each valve, V·s/m. The
+    /// The set-point speed fed forward to each valve (`cascade_ff`, along its reference
+    /// model; the robust design's `joint` and `cascade`, along its shaped set-point), V·s/m. The
     /// actuator's speed per volt at low frequency is `b0/c0`, which the payload does not
     /// change (both scale with `1/m`, SPEC §11), so `c0/b0` of (4), (5) is right at every
     /// payload. 0 switches a leg's feedforward off.
@@ -137,27 +138,26 @@ impl CascadeParams {
             joint.validate_as(ROBUST_PREFIX, i)?;
         }
         for i in 0..3 {
-            require_non_negative(
+            FF_GAIN.check(
                 element_name("ff_velocity_gain", i),
                 self.ff_velocity_gain[i],
             )?;
-            require_non_negative(
+            FF_GAIN.check(
                 element_name("ff_acceleration_gain", i),
                 self.ff_acceleration_gain[i],
             )?;
-            require_non_negative(element_name("ff_jerk_gain", i), self.ff_jerk_gain[i])?;
-            require_positive(
-                element_name("reference_speed_limit", i),
-                self.reference_speed_limit[i],
-            )?;
-            require_positive(
-                element_name("reference_acceleration_limit", i),
-                self.reference_acceleration_limit[i],
-            )?;
-            require_positive(
-                element_name("reference_jerk_limit", i),
-                self.reference_jerk_limit[i],
-            )?;
+            FF_GAIN.check(element_name("ff_jerk_gain", i), self.ff_jerk_gain[i])?;
+            let limits = [
+                ("reference_speed_limit", self.reference_speed_limit[i]),
+                (
+                    "reference_acceleration_limit",
+                    self.reference_acceleration_limit[i],
+                ),
+                ("reference_jerk_limit", self.reference_jerk_limit[i]),
+            ];
+            for (name, value) in limits {
+                REFERENCE_LIMIT.check(element_name(name, i), value)?;
+            }
         }
         PAYLOAD.check("payload", self.payload)?;
         REFERENCE_BANDWIDTH_RANGE.check("reference_bandwidth", self.reference_bandwidth)?;
@@ -210,6 +210,23 @@ pub const FF_JERK_GAIN: [f64; 3] = [1.0 / 246.0, 1.0 / 2008.0, 1.0 / 2008.0];
 
 /// The default reference-model bandwidth, rad/s: a delay of 3/ω = 7.5 ms.
 pub const REFERENCE_BANDWIDTH: f64 = 400.0;
+
+/// The accepted feedforward gains (`ff_*_gain[i]`), V·s^k/m: not negative, and far below any
+/// overflow of the feedforward (the actuators' own are below 1.1).
+pub const FF_GAIN: crate::params::Range = crate::params::Range {
+    min: Some(0.0),
+    max: Some(1e3),
+    min_exclusive: false,
+};
+
+/// The accepted limits of `cascade_ff`'s task shapers (`reference_*_limit[i]`): positive,
+/// and at most 1e6 (in rad/s^k or m/s^k), so that their ratios, which the shapers' laws
+/// use, stay finite.
+pub const REFERENCE_LIMIT: crate::params::Range = crate::params::Range {
+    min: Some(0.0),
+    max: Some(1e6),
+    min_exclusive: true,
+};
 
 /// The accepted reference-model bandwidths, rad/s.
 pub const REFERENCE_BANDWIDTH_RANGE: crate::params::Range = crate::params::Range::closed(1.0, 1e4);

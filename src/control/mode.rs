@@ -14,7 +14,8 @@ pub enum ControlMode {
     /// The paper's kinematic task-space cascade, Fig. 8 and (16).
     #[default]
     Cascade,
-    /// The cascade with the reference fed forward; the integrator only removes the mismatch.
+    /// The cascade with the reference followed: every leg follows one reference model with
+    /// the actuator's inverse fed forward; the integrator only removes the mismatch.
     CascadeFeedforward,
 }
 

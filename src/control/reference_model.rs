@@ -47,6 +47,13 @@ pub struct ReferenceModelCoefficients {
 }
 
 impl ReferenceModelCoefficients {
+    /// Whether the gains are usable: finite and positive (they are for any bandwidth and
+    /// period the parameters accept, unless the period is so small that `[B AB A²B]`
+    /// cannot be inverted in floating point).
+    pub fn is_usable(&self) -> bool {
+        self.k.iter().all(|k| k.is_finite() && *k > 0.0)
+    }
+
     /// The model of bandwidth `omega` (rad/s) sampled every `period` s; both validated > 0.
     ///
     /// The gains by Ackermann's formula for the sampled triple integrator

@@ -97,6 +97,19 @@ impl ShaperCoefficients {
         }
     }
 
+    /// An upper bound of what one sample can add to the distance the followed reference
+    /// travels before standing still: its travel over the sample at the speed limit, plus the
+    /// growth of [`TaskShaper::stopping_distance`] over the sample (its slopes in speed and
+    /// acceleration at the limits, times the largest change of each in a sample).
+    pub fn largest_travel_and_growth(&self) -> f64 {
+        let (v, a) = (self.speed, self.acceleration);
+        let speed = v + a * a * self.half_per_jerk;
+        let ramp = (a + self.braking) * self.per_jerk;
+        let per_speed = ramp + speed * 2.0 * self.half_per_braking;
+        let per_acceleration = a * self.per_jerk * per_speed + speed * self.per_jerk;
+        v * self.period + per_speed * a * self.period + per_acceleration * self.jerk_step
+    }
+
     /// The farthest the followed reference can travel before standing still from any
     /// motion within the limits (the largest [`TaskShaper::stopping_distance`]).
     pub fn largest_stopping_distance(&self) -> f64 {

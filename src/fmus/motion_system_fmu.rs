@@ -546,6 +546,14 @@ mod tests {
     /// A plant that fails in the middle of a long step leaves the state of the step's start.
     #[test]
     fn a_discarded_step_keeps_the_state_of_its_start() {
+        // 100 ms steps (many samples each), and 1 ms steps (the one-sample path, which keeps
+        // aside only the controller's motion and the plant's command).
+        for h in [0.1, 1e-3] {
+            discarded_step_keeps_its_start(h);
+        }
+    }
+
+    fn discarded_step_keeps_its_start(h: f64) {
         let mut model = MotionSystemFmu::new_default();
         for (name, value) in [
             ("base_radius", 1.0),
@@ -561,8 +569,7 @@ mod tests {
             set_real(&mut model, name, value);
         }
         model.initialize(0.0).unwrap();
-        let h = 0.1;
-        for k in 0..200 {
+        for k in 0..(20.0 / h) as u64 {
             let before = postcard::to_stdvec(&model).unwrap();
             match model.do_step(k as f64 * h, h, &mut Silent) {
                 StepOutcome::Discarded(reason) => {
@@ -573,6 +580,6 @@ mod tests {
                 _ => continue,
             }
         }
-        panic!("no step failed: the test no longer reaches a discarded step");
+        panic!("h = {h}: no step failed: the test no longer reaches a discarded step");
     }
 }

@@ -67,9 +67,12 @@ def test_motion_system_runs_the_payload_and_the_design_like_the_two_fmus(motion_
                                 tag="_m2")
     result = compare_with_two_fmu(ms, two)
     assert (result["ms"].view(np.uint64) == result["two"].view(np.uint64)).all()
-    # … and it is not the default run: the payload changes the motion.
+    # … and it is not the default run: the payload reaches both parts. The plant needs more
+    # valve command for the same motion, which the controller's feedforward gives it
+    # (issue 18: with the payload known the motion is the default's, to a micrometre).
     default = simulate_two_fmu_held(plant_fmu, controller_fmu, "pulse", "cascade_ff", pts, tag="_m1")
-    assert np.max(np.abs(two["heave_true"] - default["heave_true"])) > 1e-4
+    assert np.max(np.abs(two["u[1]"] - default["u[1]"])) > 1e-2
+    assert np.max(np.abs(two["heave_true"] - default["heave_true"])) < 1e-5
 
 
 @pytest.mark.parametrize("design", [1, 2])

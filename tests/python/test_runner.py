@@ -136,9 +136,11 @@ def test_the_report_has_overshoot_and_settling_time_per_pulse_for_every_mode(fmu
         for cell, mode in zip(settle_cells, modes):
             st = step[mode]["settling_time"]
             assert cell == ("not settled" if st is None else f"{st:.4g}"), (mode, cell)
-    # the issue's observation: cascade_ff overshoots the 30 mm pulse by far more than cascade
+    # issue 18: cascade_ff follows its reference model onto the 30 mm pulse within 5 %, and
+    # below the paper's cascade (4.1 %) and joint control (35 %)
     first = {m: next(s for s in metrics[("pulse", m)]["steps"]["heave"] if s["time"] == 2.0) for m in modes}
-    assert first["cascade_ff"]["overshoot_pct"] > 20.0 > first["cascade"]["overshoot_pct"], first
+    assert first["cascade_ff"]["overshoot_pct"] < first["cascade"]["overshoot_pct"] < 5.0, first
+    assert first["joint"]["overshoot_pct"] > 20.0, first
 
 
 def test_main_returns_the_exit_code_for_usage_errors(tmp_path, capsys):

@@ -139,7 +139,7 @@ enum Mode {
     Joint,
     /// The paper's task-space cascade (mode=2)
     Cascade,
-    /// The cascade with the reference fed forward (mode=3)
+    /// The cascade with the reference followed by one reference model on every leg (mode=3)
     #[value(name = "cascade_ff")]
     CascadeFf,
 }
