@@ -144,6 +144,9 @@ pub struct CascadeController {
     reference_models: Option<[ReferenceModel; 3]>,
     /// The reference model sampled at `T_inner` (derived from the parameters).
     model_coefficients: ReferenceModelCoefficients,
+    /// The actuator inverse each leg's feedforward applies, `payload·ff_jerk_gain`,
+    /// `ff_acceleration_gain`, `ff_velocity_gain` (derived from the parameters).
+    inverse_gains: [InverseGains; 3],
     /// The task shapers' limits at `T_inner`, per axis (derived from the parameters).
     shaper_coefficients: [ShaperCoefficients; 3],
     /// `cascade_ff`: how far from its end stops every set-point must be for no command to
@@ -273,6 +276,11 @@ impl CascadeController {
             task_shapers: None,
             reference_models: None,
             model_coefficients,
+            inverse_gains: std::array::from_fn(|leg| InverseGains {
+                jerk: params.payload * params.ff_jerk_gain[leg],
+                acceleration: params.ff_acceleration_gain[leg],
+                velocity: params.ff_velocity_gain[leg],
+            }),
             shaper_coefficients,
             clear_margin: (0..3).fold(approach_slack, |sum, i| {
                 sum + lever[i] * shaper_coefficients[i].largest_stopping_distance()
@@ -400,6 +408,7 @@ impl CascadeController {
             || self.outer_ratio != built.outer_ratio
             || self.model_coefficients != built.model_coefficients
             || self.shaper_coefficients != built.shaper_coefficients
+            || self.inverse_gains != built.inverse_gains
             || self.clear_margin.to_bits() != built.clear_margin.to_bits()
             || self.approach_slack.to_bits() != built.approach_slack.to_bits()
             || !self.clock.has_instants_of(&built.clock)
@@ -498,14 +507,9 @@ impl CascadeController {
         let models = self
             .reference_models
             .get_or_insert_with(|| q_ref.map(ReferenceModel::at_rest));
-        let p = &self.params;
         for (leg, model) in models.iter_mut().enumerate() {
-            let gains = InverseGains {
-                jerk: p.payload * p.ff_jerk_gain[leg],
-                acceleration: p.ff_acceleration_gain[leg],
-                velocity: p.ff_velocity_gain[leg],
-            };
-            let sample = model.advance(q_ref[leg], &self.model_coefficients, &gains);
+            let gains = &self.inverse_gains[leg];
+            let sample = model.advance(q_ref[leg], &self.model_coefficients, gains);
             let error = sample.position - inputs.measured_strokes[leg];
             self.outputs.u[leg] =
                 self.joints[leg].update_with_feedforward(error, sample.feedforward);

@@ -95,7 +95,7 @@ pub struct ModelSample {
 
 /// The actuator model the feedforward inverts, per leg: `u = jerk·r⃛ + acceleration·r̈ +
 /// velocity·ṙ`, i.e. `m/b0`, `c1/b0`, `c0/b0` of `b0/m / (s (s² + c1/m s + c0/m))`.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct InverseGains {
     pub jerk: f64,
     pub acceleration: f64,
