@@ -274,9 +274,10 @@ fn motion_system_steps_allocate_nothing_in_any_mode() {
                 let held = Run::Sine.reference(k as f64 * h);
                 hold.begin(samples as u64);
                 for _ in 0..samples {
-                    let taken = match mode {
-                        ControlMode::CascadeFeedforward => hold.next(&held),
-                        _ => held,
+                    let taken = if mode.interpolates_held_reference() {
+                        hold.next(&held)
+                    } else {
+                        held
                     };
                     last = Some(reference.step(taken).unwrap());
                 }

@@ -355,7 +355,7 @@ impl CascadeController {
     /// ([`FineInterpolator`]).
     #[inline]
     pub fn begin_step(&mut self, samples: u64) {
-        if self.params.mode == ControlMode::CascadeFeedforward {
+        if self.params.mode.interpolates_held_reference() {
             self.hold.begin(samples);
         }
     }
@@ -1018,16 +1018,16 @@ mod tests {
         step: &ControllerInputs,
         samples: u32,
     ) -> Vec<ControllerInputs> {
-        if mode == ControlMode::CascadeFeedforward {
+        if mode.interpolates_held_reference() {
             hold.begin(u64::from(samples));
         }
         (0..samples)
-            .map(|_| match mode {
-                ControlMode::CascadeFeedforward => ControllerInputs {
+            .map(|_| match mode.interpolates_held_reference() {
+                true => ControllerInputs {
                     reference: hold.next(&step.reference),
                     ..*step
                 },
-                _ => *step,
+                false => *step,
             })
             .collect()
     }

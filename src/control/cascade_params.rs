@@ -78,14 +78,18 @@ pub struct CascadeParams {
 impl Default for CascadeParams {
     /// The paper's controller: nominal geometry, (7)/(8), 1 ms / 60 ms, `K_I = diag(3, 3, 3)`.
     fn default() -> Self {
+        // The feedforward inverts the identified actuators (4), (5): `c0/b0` (the valve command
+        // per set-point speed in steady state), `c1/b0`, `1/b0`, taken from the plant's own
+        // models rather than written again.
+        let actuators = crate::actuator::ActuatorParams::nominal_set();
         Self {
             geometry: GeometryParams::nominal(),
             joint: JointControllerParams::nominal_set(),
             robust_joint: JointControllerParams::robust_set(),
             design: JointDesign::Paper,
-            ff_velocity_gain: FF_VELOCITY_GAIN,
-            ff_acceleration_gain: FF_ACCELERATION_GAIN,
-            ff_jerk_gain: FF_JERK_GAIN,
+            ff_velocity_gain: actuators.map(|a| a.c0 / a.b0),
+            ff_acceleration_gain: actuators.map(|a| a.c1 / a.b0),
+            ff_jerk_gain: actuators.map(|a| 1.0 / a.b0),
             payload: 1.0,
             reference_bandwidth: REFERENCE_BANDWIDTH,
             reference_speed_limit: REFERENCE_SPEED_LIMIT,
@@ -197,16 +201,6 @@ impl CascadeParams {
         Ok(whole as u64)
     }
 }
-
-/// `c0/b0` of (4) and (5): the valve command per set-point speed that moves the actuator at
-/// that speed in steady state, V·s/m.
-pub const FF_VELOCITY_GAIN: [f64; 3] = [253.0 / 246.0, 1349.0 / 2008.0, 1349.0 / 2008.0];
-
-/// `c1/b0` of (4) and (5), V·s²/m.
-pub const FF_ACCELERATION_GAIN: [f64; 3] = [7.73 / 246.0, 7.28 / 2008.0, 7.28 / 2008.0];
-
-/// `1/b0` of (4) and (5), V·s³/m.
-pub const FF_JERK_GAIN: [f64; 3] = [1.0 / 246.0, 1.0 / 2008.0, 1.0 / 2008.0];
 
 /// The default reference-model bandwidth, rad/s: a delay of 3/ω = 7.5 ms.
 pub const REFERENCE_BANDWIDTH: f64 = 400.0;

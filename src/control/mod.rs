@@ -25,9 +25,8 @@ pub use cascade::{
     CascadeController, ControllerInputs, ControllerMotion, ControllerOutputs, StepEvents,
 };
 pub use cascade_params::{
-    CascadeParams, FF_ACCELERATION_GAIN, FF_GAIN, FF_JERK_GAIN, FF_VELOCITY_GAIN,
-    REFERENCE_ACCELERATION_LIMIT, REFERENCE_BANDWIDTH, REFERENCE_BANDWIDTH_RANGE,
-    REFERENCE_JERK_LIMIT, REFERENCE_LIMIT, REFERENCE_SPEED_LIMIT,
+    CascadeParams, FF_GAIN, REFERENCE_ACCELERATION_LIMIT, REFERENCE_BANDWIDTH,
+    REFERENCE_BANDWIDTH_RANGE, REFERENCE_JERK_LIMIT, REFERENCE_LIMIT, REFERENCE_SPEED_LIMIT,
 };
 pub use design::{JointDesign, UnknownJointDesign};
 pub use fine_interpolator::FineInterpolator;

@@ -49,6 +49,12 @@ impl ControlMode {
         }
     }
 
+    /// Whether the controller interpolates a reference held over a communication step of
+    /// several samples across them (`cascade_ff`, [`FineInterpolator`](super::FineInterpolator)).
+    pub fn interpolates_held_reference(self) -> bool {
+        self == ControlMode::CascadeFeedforward
+    }
+
     /// The name used by the SPEC, the FMU's `mode` description and the CLI.
     pub fn name(self) -> &'static str {
         match self {

@@ -431,9 +431,10 @@ mod tests {
                     let mut last = None;
                     hold.begin(samples_per_step);
                     for _ in 0..samples_per_step {
-                        let taken = match mode {
-                            ControlMode::CascadeFeedforward => hold.next(&reference),
-                            _ => reference,
+                        let taken = if mode.interpolates_held_reference() {
+                            hold.next(&reference)
+                        } else {
+                            reference
                         };
                         last = Some(reference_loop.step(taken).unwrap());
                     }
