@@ -8,6 +8,7 @@
 //! platform analyze [--json]
 //! platform cueing --vehicle FILE.csv [--vehicle FILE.csv ...] [--set NAME=VALUE ...]
 //!                 [--tune [--evaluations N]] [--json]
+//! platform view RUN.csv -o FILE.html [--title TEXT] [--rate N]
 //! ```
 //!
 //! The command line is clap's: `--help` and `--version` everywhere; a bad command line
@@ -19,7 +20,7 @@
 //! a full disk or a closed pipe. A closed stdout pipe ends a command quietly with status 0.
 //! JSON output carries a `"units"` object: for each key, the unit of the numbers under it.
 //!
-//! One module per command (`simulate`, `analyze`, `cueing`), and the helpers they share:
+//! One module per command (`simulate`, `analyze`, `cueing`, `view`), and the helpers they share:
 //! value parsers (`args`), `--set` through the FMU declarations (`parameters`), checked
 //! output (`output`) and the failures with their exit codes (`failure`).
 
@@ -37,6 +38,8 @@ mod output;
 mod parameters;
 #[path = "platform/simulate.rs"]
 mod simulate;
+#[path = "platform/view.rs"]
+mod view;
 
 use std::io::{self, Write};
 use std::process::ExitCode;
@@ -68,6 +71,7 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     Analyze(analyze::AnalyzeArgs),
     Cueing(cueing::CueingArgs),
+    View(view::ViewArgs),
 }
 
 impl Command {
@@ -76,6 +80,7 @@ impl Command {
             Command::Simulate(_) => "simulate",
             Command::Analyze(_) => "analyze",
             Command::Cueing(_) => "cueing",
+            Command::View(_) => "view",
         }
     }
 }
@@ -90,6 +95,7 @@ fn main() -> ExitCode {
         Command::Simulate(args) => simulate::run(args),
         Command::Analyze(args) => analyze::run(args),
         Command::Cueing(args) => cueing::run(args),
+        Command::View(args) => view::run(args),
     };
     match outcome {
         Ok(()) | Err(Failure::ClosedPipe) => ExitCode::SUCCESS,
