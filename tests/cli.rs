@@ -820,3 +820,77 @@ fn analyze_to_a_closed_pipe_is_quiet() {
     );
     assert!(stderr(&output).is_empty(), "{}", stderr(&output));
 }
+
+// ---- view: the 3-D page of a run's CSV ---------------------------------------------------
+
+#[test]
+fn view_writes_the_page_of_a_simulated_run_and_refuses_a_broken_csv() {
+    let dir = scratch("view");
+    let csv = dir.join("run.csv");
+    let csv = csv.to_str().unwrap();
+    succeed(&[
+        "simulate",
+        "--run",
+        "pulse",
+        "--mode",
+        "cascade",
+        "--stop-time",
+        "3",
+        "--csv",
+        csv,
+    ]);
+    let html = dir.join("view.html");
+    let html = html.to_str().unwrap();
+    succeed(&["view", csv, "-o", html, "--title", "pulse <cascade>"]);
+    let page = std::fs::read_to_string(html).unwrap();
+    // Every marker of the shared template filled; the renderer and the viewer inside.
+    for marker in [
+        "@TITLE@",
+        "@RUN_JSON@",
+        "@THREE_JS@",
+        "@VIEWER_JS@",
+        "@VIEWER_CSS@",
+    ] {
+        assert!(!page.contains(marker), "{marker} left in the page");
+    }
+    assert!(page.contains("three.js 0.187.0") && page.contains("PlatformView"));
+    assert!(page.contains("<title>pulse &lt;cascade&gt;</title>"));
+    // The run's data: 100 rows per second of the 1 ms CSV, the strokes among them.
+    let start = page.find(r#"id="run-data">"#).unwrap() + r#"id="run-data">"#.len();
+    let end = start + page[start..].find("</script>").unwrap();
+    let run: Value = serde_json::from_str(&page[start..end]).unwrap();
+    let rows: Vec<&str> = run["csv"].as_str().unwrap().lines().collect();
+    assert!(rows[0].starts_with("time,roll_ref") && rows[0].contains("q[3]"));
+    // 3000 rows at 1 ms: t = 0, 0.01, ..., 2.99 and the last row, 2.999.
+    assert_eq!(
+        rows.len(),
+        1 + 300 + 1,
+        "header, 3 s at 100 Hz and the last row"
+    );
+    assert!(
+        rows.last().unwrap().starts_with("2.999,"),
+        "{:?}",
+        rows.last()
+    );
+    assert_eq!(
+        run["geometry"]["leg_length_offset"][0].as_f64(),
+        Some(0.006)
+    );
+    // A broken CSV: status 2, its line and column named.
+    let text = std::fs::read_to_string(csv).unwrap();
+    let broken: Vec<String> = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| {
+            if i == 4 {
+                l.replacen(",", ",x", 1)
+            } else {
+                l.to_owned()
+            }
+        })
+        .collect();
+    let bad = write_file(&dir, "bad.csv", &broken.join("\n"));
+    assert_usage_error(&["view", &bad, "-o", html], &["line 5", "is not a number"]);
+    let short = write_file(&dir, "short.csv", "time,roll_ref\n0,0\n1,0\n");
+    assert_usage_error(&["view", &short, "-o", html], &["no column pitch_ref"]);
+}

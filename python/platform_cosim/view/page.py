@@ -190,7 +190,8 @@ class PageBuilder:
         body = [f"<h1>{html.escape(title)}</h1>"]
         runs = []
         if run_glob:
-            for csv in sorted(self.out.glob(run_glob)):
+            # The two-FMU loop's runs first, then MotionSystem's.
+            for csv in sorted(self.out.glob(run_glob), key=lambda p: ("motion_system" in p.stem, p.stem)):
                 key = csv.stem
                 label = describe_run(csv.stem)
                 if self.add_run(key, csv, f"{title}: {label}", self._plant_for(csv)):
@@ -307,15 +308,22 @@ class PageBuilder:
 
 
 def _describe_step_run(stem: str) -> str:
-    # step_sizes_<system>_<h>ms_<run>_<mode>, system "two_fmus" or "motion_system"
+    """``step_sizes_two_fmus_5ms_pulse_cascade`` → ``two FMUs at 5 ms: pulse / cascade``."""
     rest = stem[len("step_sizes_"):]
-    system = "MotionSystem" if rest.startswith("motion_system") else "two FMUs"
-    rest = rest.split("_", 2)[-1] if rest.startswith(("two_fmus", "motion_system")) else rest
-    return f"{system}, {rest.replace('_', ' ')}"
+    for prefix, system in (("two_fmus_", "two FMUs"), ("motion_system_", "MotionSystem")):
+        if rest.startswith(prefix):
+            step, _, case = rest[len(prefix):].partition("_")
+            run, _, mode = case.partition("_")
+            return f"{system} at {step.replace('ms', ' ms')}: {run} / {mode}"
+    return rest.replace("_", " ")
 
 
 def _describe_robustness_run(stem: str) -> str:
-    return stem[len("robustness_worst_"):].replace("_", " ")
+    """``robustness_worst_paper_payload2_cascade_ff_pulse`` → ``paper design, payload 2, cascade_ff, pulse``."""
+    design, _, rest = stem[len("robustness_worst_"):].partition("_")
+    payload, _, rest = rest.partition("_")
+    mode, _, run = rest.rpartition("_")
+    return f"{design} design, payload {payload[len('payload'):]}, {mode}, {run}"
 
 
 def write_page(out: Path, dist: Path, rate: float = DEFAULT_RATE) -> Path:

@@ -15,7 +15,8 @@
 // Base frame: x backwards, y right, z up; the camera's up is z.
 //
 // What is drawn is read back into the element #view-readout (data-time, data-strokes: the
-// strokes of the drawn leg meshes, m), so a test compares them with the CSV.
+// strokes of the drawn leg meshes, m; data-stage: where the 3-D canvas is on the page, CSS px),
+// so a test compares them with the CSV and crops screenshots to the 3-D view.
 (function () {
   "use strict";
 
@@ -538,6 +539,9 @@
       readout.dataset.index = String(index);
       readout.dataset.strokes = JSON.stringify(drawn);
       readout.dataset.csvStrokes = JSON.stringify([cols["q[1]"][index], cols["q[2]"][index], cols["q[3]"][index]]);
+      var box = stage.getBoundingClientRect();
+      readout.dataset.stage = [box.left + window.scrollX, box.top + window.scrollY, box.width, box.height]
+        .map(Math.round).join(",");
       readout.textContent = "t = " + t[index].toFixed(3) + " s";
       $(".pv-time").textContent = t[index].toFixed(2) + " / " + t[n - 1].toFixed(2) + " s";
       plots.draw(t[index]);
