@@ -130,6 +130,13 @@ def page(out) -> Path:
     return write_page(out, DIST)
 
 
+def _run_data(page: Path) -> dict:
+    text = page.read_text(encoding="utf-8")
+    found = re.search(r'<script type="application/json" id="run-data">(.*?)</script>', text, flags=re.S)
+    assert found, f"{page.name} holds no run data"
+    return json.loads(found.group(1))
+
+
 def _csv_strokes(csv: Path, time: float) -> np.ndarray:
     traj = Trajectory.read_csv(csv)
     row = int(np.argmin(np.abs(traj.time - time)))
@@ -195,6 +202,12 @@ def test_view_of_a_users_run_and_of_the_rust_cli(out, cli_path, tmp_path):
         assert got["console"] == [], f"{path.name}: console messages {got['console']}"
         want = _csv_strokes(csv, got["time"])
         assert np.abs(np.array(got["strokes"]) - want).max() < TOLERANCE, (path.name, got["strokes"], want)
+    # The same data: the CSV thinned and rounded alike (the geometry: the FMU's declared values
+    # in Python, the crate's plant defaults in Rust, the same numbers).
+    runs = [_run_data(p) for p in (python_page, rust_page)]
+    assert runs[0]["csv"] == runs[1]["csv"]
+    for name, value in runs[1]["geometry"].items():
+        assert np.allclose(runs[0]["geometry"][name], value, rtol=0, atol=1e-12), name
     # One page: the same template, viewer and renderer, only the run's data differs.
     strip = lambda t: re.sub(r'<script type="application/json" id="run-data">.*?</script>', "", t, flags=re.S)
     strip_meta = lambda t: re.sub(r"<title>.*?</title>", "", strip(t), flags=re.S)
@@ -212,3 +225,42 @@ def test_a_malformed_csv_is_refused_with_its_row(out, cli_path, tmp_path):
     assert result.returncode == 2 and "line 6, column pitch_ref" in result.stderr, result.stderr
     with pytest.raises(PlatformError, match="bad.csv"):
         view(bad, tmp_path / "bad_py.html", fmu_dir=DIST)
+
+
+def test_play_runs_the_slider_at_the_chosen_speed(out, tmp_path):
+    """Play at x4 on a clock the test steps (performance.now and requestAnimationFrame
+    replaced before the viewer loads): 5 frames 100 ms apart move the slider 2 s; paused, it
+    stays; played past the end, it stops at the last row."""
+    page = view(out / "pulse_cascade.csv", tmp_path / "play.html", fmu_dir=DIST)
+    clock = """<head><script>
+      var fakeNow = 0, frames = [];
+      performance.now = function () { return fakeNow; };
+      window.requestAnimationFrame = function (f) { frames.push(f); return frames.length; };
+      function advance(ms) {
+        fakeNow += ms; var due = frames; frames = []; due.forEach(function (f) { f(fakeNow); });
+      }
+    </script>"""
+    script = """<script>
+      var seen = [];
+      var speed = document.querySelector('.pv-speed');
+      speed.value = '4'; speed.dispatchEvent(new Event('change'));
+      platformView.play();
+      for (var k = 0; k < 5; k++) advance(100);
+      seen.push(platformView.time());
+      platformView.pause(); advance(100); advance(100);
+      seen.push(platformView.time());
+      platformView.play(); for (var k = 0; k < 100; k++) advance(100);
+      seen.push(platformView.time());
+      var o = document.createElement('div'); o.id = 'played'; o.textContent = JSON.stringify(seen);
+      document.body.appendChild(o);
+    </script></body>"""
+    text = page.read_text(encoding="utf-8").replace("<head>", clock, 1).replace("</body>", script)
+    page.write_text(text, encoding="utf-8")
+    result = _browse(page.resolve().as_uri(), "--dump-dom")
+    found = re.search(r'<div id="played">([^<]*)</div>', result.stdout)
+    assert found, f"the page did not play: {_console(result.stderr)}"
+    after_play, after_pause, at_end = json.loads(found.group(1))
+    assert after_play == pytest.approx(2.0, abs=1e-9), after_play
+    assert after_pause == after_play
+    last = Trajectory.read_csv(out / "pulse_cascade.csv").time[-1]
+    assert at_end == pytest.approx(last, abs=1e-9)

@@ -225,16 +225,24 @@ class PageBuilder:
                     "<p class=lead>Vehicle dynamics → MotionCueing → MotionSystem (cascade_ff), fmpy at "
                     f"{meta.get('step', 0.01) * 1e3:g} ms: the platform's motion for this manoeuvre, the "
                     "references of the washout as the ghost.</p>"]
-            if blocks:
-                for table in markdown.tables(blocks):
-                    if table.header and table.header[0] == "manoeuvre":
-                        body.append(markdown.table_html(table.where_first(lambda c: c == name)))
             runs = []
             if self.add_run(f"cueing_{name}", csv, f"cueing: {name}", self.dist / MOTION_SYSTEM_FILE):
                 runs.append((f"cueing_{name}", name))
             else:
                 body.append(self.missing(f"cueing_{name}.csv (written by python -m platform_cosim.cueing)"))
             body.append(self.view_html(runs))
+            if blocks:
+                body.append("<h2>Metrics</h2>")
+                caption = None
+                for block in blocks:
+                    if block.kind == "p":
+                        caption = block.content
+                    elif block.kind == "table" and block.content.header[0] == "manoeuvre":
+                        # A table's own caption, the paragraph before it that ends in ':'.
+                        if caption and caption.rstrip().endswith(":"):
+                            body.append(f"<p>{markdown.inline(caption)}</p>")
+                        body.append(markdown.table_html(block.content.where_first(lambda c: c == name)))
+                        caption = None
             body.append(self.figures([(f"cueing_{name}.png", f"{name}: perceived cues")]))
             body.append(self.files([f"cueing_{name}.csv", f"cueing_{name}.png"]))
             self.sections.append(Section(f"cueing_{name}", "Motion cueing", name.replace("_", " "), "\n".join(body), None, runs))
