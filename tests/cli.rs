@@ -876,6 +876,15 @@ fn view_writes_the_page_of_a_simulated_run_and_refuses_a_broken_csv() {
         run["geometry"]["leg_length_offset"][0].as_f64(),
         Some(0.006)
     );
+    // The plant's geometry as the run had it: --set through the FMU's declarations.
+    succeed(&["view", csv, "-o", html, "--set", "leg_length_offset[1]=0"]);
+    let page = std::fs::read_to_string(html).unwrap();
+    assert!(page.contains(r#""leg_length_offset":[0.0,0.003,0.004]"#));
+    assert_usage_error(
+        &["view", csv, "-o", html, "--set", "leg_lenght_offset[1]=0"],
+        &["leg_length_offset[1]"],
+    );
+    assert_usage_error(&["view", csv, "-o", html, "--set", "l_min=-1"], &["l_min"]);
     // A broken CSV: status 2, its line and column named.
     let text = std::fs::read_to_string(csv).unwrap();
     let broken: Vec<String> = text

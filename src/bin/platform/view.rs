@@ -4,18 +4,22 @@
 //! The page is the Python package's (python/platform_cosim/view/assets/: the template, the
 //! viewer, the vendored three.js), included here as it is and filled the same way: `@NAME@`
 //! markers replaced in one pass, the run's data as JSON in the page. One page, two front doors
-//! (`platform_cosim.view()` is the other). The geometry is the plant's default (the as-built
-//! mechanism of SPEC §3-§4), the guard margin and head height `MotionCueing`'s defaults.
+//! (`platform_cosim.view()` is the other). The geometry is the plant's (its defaults, the
+//! as-built mechanism of SPEC §3-§4, and any `--set`), the guard margin and head height
+//! `MotionCueing`'s defaults.
 
 use std::path::PathBuf;
 
 use clap::Args;
 use pneumatic_platform::cueing::CueingParams;
-use pneumatic_platform::plant::PlantParams;
+use pneumatic_platform::fmi2::FmuModel;
+use pneumatic_platform::fmus::PlantFmu;
+use pneumatic_platform::kinematics::GeometryParams;
 use serde_json::json;
 
 use crate::failure::{Failure, Outcome};
 use crate::output::Output;
+use crate::parameters::{self, Assignment, Setting};
 
 const TEMPLATE: &str = include_str!("../../../python/platform_cosim/view/assets/view.html");
 const VIEWER_JS: &str = include_str!("../../../python/platform_cosim/view/assets/viewer.js");
@@ -65,11 +69,54 @@ pub struct ViewArgs {
     #[arg(long)]
     title: Option<String>,
     /// Rows per second kept in the page
-    #[arg(long, default_value_t = 100.0, value_parser = crate::args::positive_seconds)]
+    #[arg(long, default_value_t = 100.0, value_parser = rows_per_second)]
     rate: f64,
+    /// A parameter of the plant the run had, by its FMI name, when it is not the default:
+    /// the geometry drawn is the plant's (e.g. --set 'leg_length_offset[1]=0'); repeatable
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = plant_setting)]
+    sets: Vec<Setting<PlantFmu>>,
+}
+
+fn rows_per_second(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Ok(v) => Err(format!("{v} rows per second: must be finite and > 0")),
+        Err(_) => Err(format!("'{text}' is not a number")),
+    }
+}
+
+fn plant_setting(text: &str) -> Result<Setting<PlantFmu>, String> {
+    let assignment = Assignment::parse(text)?;
+    Setting::<PlantFmu>::parse(&assignment).unwrap_or_else(|| {
+        let names: Vec<&'static str> = parameters::names::<PlantFmu>().collect();
+        Err(parameters::unknown(
+            &assignment.name,
+            "PneumaticPlatform has no parameter",
+            &names,
+        ))
+    })
+}
+
+/// The plant's geometry: its defaults (the as-built mechanism), then each `--set`, checked as
+/// the FMU checks them at fmi2ExitInitializationMode.
+fn geometry_of(sets: &[Setting<PlantFmu>]) -> Result<GeometryParams, Failure> {
+    let mut plant = PlantFmu::new_default();
+    for setting in sets {
+        setting.apply(&mut plant);
+    }
+    plant
+        .initialize(0.0)
+        .map_err(|e| Failure::usage(format!("--set: PneumaticPlatform refuses it: {e}")))?;
+    for setting in sets {
+        setting
+            .check_range()
+            .map_err(|e| Failure::usage(format!("--set: {e}")))?;
+    }
+    Ok(plant.params().geometry)
 }
 
 pub fn run(args: ViewArgs) -> Outcome {
+    let geometry = geometry_of(&args.sets)?;
     let name = args.csv.display().to_string();
     let text = std::fs::read_to_string(&args.csv)
         .map_err(|e| Failure::usage(format!("cannot read {name}: {e}")))?;
@@ -79,14 +126,12 @@ pub fn run(args: ViewArgs) -> Outcome {
             .file_stem()
             .map_or_else(|| name.clone(), |s| s.to_string_lossy().into_owned())
     });
-    let page = single_view(&title, &name, &csv);
+    let page = single_view(&title, &name, &csv, &geometry);
     Output::create(&args.output)?.write_text(&page)
 }
 
 /// The run's data as the page takes it, and the page.
-fn single_view(title: &str, source: &str, csv: &str) -> String {
-    let plant = PlantParams::default();
-    let g = plant.geometry;
+fn single_view(title: &str, source: &str, csv: &str, g: &GeometryParams) -> String {
     let cueing = CueingParams::default();
     let run = json!({
         "title": title,
