@@ -264,3 +264,14 @@ def test_play_runs_the_slider_at_the_chosen_speed(out, tmp_path):
     assert after_pause == after_play
     last = Trajectory.read_csv(out / "pulse_cascade.csv").time[-1]
     assert at_end == pytest.approx(last, abs=1e-9)
+
+
+def test_the_geometry_is_the_plants_as_the_run_set_it():
+    from platform_cosim.view.model_description import geometry
+
+    declared = geometry(PLANT_FMU)
+    assert declared["leg_length_offset"][0] != 0.0  # the as-built plant
+    changed = geometry(PLANT_FMU, parameters={"leg_length_offset[1]": 0.0, "payload": 1.5})
+    assert changed["leg_length_offset"] == [0.0] + declared["leg_length_offset"][1:]
+    with pytest.raises(PlatformError, match="leg_lenght_offset"):
+        geometry(PLANT_FMU, parameters={"leg_lenght_offset[1]": 0.0})

@@ -38,11 +38,19 @@ def start_values(root: ET.Element) -> dict[str, float]:
     return values
 
 
-def geometry(plant_fmu: str | Path, cueing_fmu: str | Path | None = None) -> dict:
+def geometry(plant_fmu: str | Path, cueing_fmu: str | Path | None = None, parameters=None) -> dict:
     """The geometry the view draws, as the FMUs declare it: the plant's (``PneumaticPlatform``
-    or ``MotionSystem``, as built, with its joint and leg-length deviations) and, when
+    or ``MotionSystem``, as built, with its joint and leg-length deviations), with
+    ``parameters`` (FMI name → value, those a run set) over the declared values, and, when
     ``cueing_fmu`` is given, ``MotionCueing``'s guard margin and head height."""
-    start = start_values(read_model_description(plant_fmu))
+    root = read_model_description(plant_fmu)
+    start = start_values(root)
+    declared = {v.get("name") for v in root.iter("ScalarVariable")}
+    for name, v in (parameters or {}).items():
+        if name not in declared:
+            raise PlatformError(f"{plant_fmu}: declares no parameter {name}")
+        if name in start:
+            start[name] = float(v)
 
     def value(name: str) -> float:
         if name not in start or not math.isfinite(start[name]):

@@ -91,14 +91,18 @@ def versions(fmus) -> dict[str, str]:
 
 
 def run_payload(run, *, title: str, plant_fmu, cueing_fmu=None, rate: float = DEFAULT_RATE,
-                source: str | None = None) -> dict:
+                source: str | None = None, parameters=None) -> dict:
     """The view's input for ``run`` (a Trajectory or a CSV path), its geometry declared by
-    ``plant_fmu`` (and ``cueing_fmu``'s guard margin and head height)."""
+    ``plant_fmu`` with the ``parameters`` the run set (by default a Trajectory's
+    ``meta["plant_parameters"]``, if it has them), and ``cueing_fmu``'s guard margin and head
+    height."""
     traj = as_trajectory(run)
+    if parameters is None:
+        parameters = traj.meta.get("plant_parameters")
     return {
         "title": title,
         "source": source if source is not None else str(traj.meta.get("source", "")),
         "csv": csv_text(traj, rate),
-        "geometry": model_description.geometry(plant_fmu, cueing_fmu),
+        "geometry": model_description.geometry(plant_fmu, cueing_fmu, parameters),
         "versions": versions([plant_fmu, cueing_fmu]),
     }

@@ -3,6 +3,7 @@
     from platform_cosim.view import view
     view("out/pulse_cascade.csv", "pulse_cascade.html", fmu_dir="dist")
     view(traj, "my_run.html", plant_fmu="dist/PneumaticPlatform.fmu")   # a simulate() result
+    view(traj, "mine.html", fmu_dir="dist", parameters={"leg_length_offset[1]": 0.0})
 
 The geometry is read from the plant FMU's declared parameters (so a run of the as-built plant
 shows its own leg-length and joint deviations); ``MotionCueing.fmu`` beside it adds the guard
@@ -35,10 +36,13 @@ def find_fmu_dir(fmu_dir=None) -> Path:
     )
 
 
-def view(run, path, *, title: str | None = None, plant_fmu=None, fmu_dir=None,
+def view(run, path, *, title: str | None = None, plant_fmu=None, fmu_dir=None, parameters=None,
          rate: float = DEFAULT_RATE) -> Path:
     """Writes the 3-D view of ``run`` (a :class:`~platform_cosim.master.Trajectory` or a run's
-    CSV path) to ``path`` and returns the path. Opens from disk, needs no network."""
+    CSV path) to ``path`` and returns the path. Opens from disk, needs no network.
+
+    ``parameters``: the plant parameters the run set (``simulate(..., plant_parameters=...)``),
+    when they change the geometry, e.g. ``{"leg_length_offset[1]": 0.0}``."""
     if plant_fmu is None:
         directory = find_fmu_dir(fmu_dir)
         plant_fmu, cueing_fmu = directory / PLANT_FILE, directory / CUEING_FILE
@@ -46,7 +50,8 @@ def view(run, path, *, title: str | None = None, plant_fmu=None, fmu_dir=None,
         cueing_fmu = Path(plant_fmu).parent / CUEING_FILE
     if title is None:
         title = Path(run).stem if isinstance(run, (str, Path)) else "run"
-    payload = run_payload(run, title=title, plant_fmu=plant_fmu, cueing_fmu=cueing_fmu, rate=rate)
+    payload = run_payload(run, title=title, plant_fmu=plant_fmu, cueing_fmu=cueing_fmu, rate=rate,
+                          parameters=parameters)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(template.single_view(payload), encoding="utf-8")
