@@ -24,6 +24,8 @@
     "heave_true", "q[1]", "q[2]", "q[3]"];
   var SPEEDS = [0.25, 0.5, 1, 2, 4];
   var DEG = 180 / Math.PI;
+  /** Drawn and CSV strokes further apart than this (m) are flagged. */
+  var MISMATCH = 0.5e-3;
 
   function fail(element, message) {
     var box = document.createElement("div");
@@ -436,6 +438,9 @@
       "  <div class=pv-side>" +
       "    <table class=pv-pose><thead><tr><th></th><th>true</th><th>reference</th><th>error</th></tr></thead><tbody></tbody></table>" +
       "    <table class=pv-legs><thead><tr><th>leg</th><th>stroke drawn</th><th>q (CSV)</th><th>use</th></tr></thead><tbody></tbody></table>" +
+      "    <div class=pv-warning hidden>The CSV's strokes q differ from the drawn pose's by more than 0.5 mm: " +
+      "the run's geometry is not the one drawn (a plant parameter of its own? platform view --set, " +
+      "platform_cosim.view(parameters=...)), or q is noisy.</div>" +
       "    <div class=pv-scale><span>0</span><div class=pv-bar></div><span>stroke</span></div>" +
       "    <label class=pv-opt><input type=checkbox class=pv-beside checked> ghost beside (else overlaid)</label>" +
       "    <output id=view-readout class=pv-readout></output>" +
@@ -503,6 +508,7 @@
     var plots = new Plots($(".pv-plots"), data, kin.g, function (tt) { seekTime(tt); pause(); });
     var index = 0, playing = false, playClock = 0, playStart = 0;
     var poseBody = $(".pv-pose tbody"), legBody = $(".pv-legs tbody"), readout = $("#view-readout");
+    var warning = $(".pv-warning");
 
     function resize() {
       var w = stage.clientWidth, h = stage.clientHeight;
@@ -527,14 +533,20 @@
         return "<tr><th>" + x[0] + " [" + x[3] + "]</th><td>" + fmt(x[1], x[4]) + "</td><td>" +
           fmt(x[2], x[4]) + "</td><td>" + fmt(x[2] - x[1], x[4]) + "</td></tr>";
       }).join("");
+      var mismatch = false;
       legBody.innerHTML = drawn.map(function (s, k) {
         var q = cols["q[" + (k + 1) + "]"][index];
         var use = s / kin.g.stroke;
         var colour = strokeColour(THREE, s, kin.g).getStyle();
+        // The strokes of the true pose against the measured ones: apart by more than the
+        // sensor's noise, the run's geometry is not the one drawn (or q is noisy).
+        var off = Math.abs(s - q) > MISMATCH;
+        mismatch = mismatch || off;
         return "<tr><th><span class=pv-swatch style='background:" + colour + "'></span>" + (k + 1) +
-          "</th><td>" + fmt(s * 1000, 2) + " mm</td><td>" + fmt(q * 1000, 2) + " mm</td><td>" +
-          (100 * use).toFixed(0) + " %</td></tr>";
+          "</th><td>" + fmt(s * 1000, 2) + " mm</td><td" + (off ? " class=pv-off" : "") + ">" +
+          fmt(q * 1000, 2) + " mm</td><td>" + (100 * use).toFixed(0) + " %</td></tr>";
       }).join("");
+      warning.hidden = !mismatch;
       readout.dataset.time = String(t[index]);
       readout.dataset.index = String(index);
       readout.dataset.strokes = JSON.stringify(drawn);
