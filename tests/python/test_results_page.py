@@ -148,7 +148,7 @@ def test_the_page_ties_the_runs_together_and_names_the_fmus_build(page, out):
     text = page.read_text(encoding="utf-8")
     for key in ("pulse_joint", "pulse_cascade", "pulse_cascade_motion_system"):
         assert f"id='run-{key}'" in text, f"the page holds no data of {key}"
-    assert "<section id='pulse_cascade'>" in text and "<section id='step_sizes'>" in text
+    assert "<section id='s-pulse_cascade'" in text and "<section id='s-step_sizes'" in text
     # A study this out/ lacks is said to be missing, not left out.
     assert "Not in " in text and "robustness.md" in text
     tool = generation(PLANT_FMU)["generationTool"]

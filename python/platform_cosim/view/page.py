@@ -300,7 +300,9 @@ class PageBuilder:
                 group = s.group
             badge = f"<span class='badge {s.badge[1]}'>{html.escape(s.badge[0])}</span>" if s.badge else ""
             nav.append(f"<a href='#{s.id}'><span>{html.escape(s.title)}</span>{badge}</a>")
-        sections = "\n".join(f"<section id='{s.id}'>{s.body}</section>" for s in self.sections)
+        # "s-" + the section's name: the address's #name is not an element's id, so the browser does
+        # not scroll to it (page.js shows the section instead).
+        sections = "\n".join(f"<section id='s-{s.id}' data-name='{s.id}'>{s.body}</section>" for s in self.sections)
         data = "\n".join(f"<script type='application/json' id='run-{html.escape(k)}'>{template.script_json(v)}</script>"
                          for k, v in self.data.items())
         values = template.viewer_values()

@@ -19,13 +19,14 @@
     window.platformViewRun = key;
   }
 
-  function showSection(id, runKey) {
+  function showSection(name, runKey) {
     var sections = document.querySelectorAll(".main section");
-    var target = document.getElementById(id) || sections[0];
+    var target = document.getElementById("s-" + name) || sections[0];
     sections.forEach(function (s) { s.classList.toggle("shown", s === target); });
     document.querySelectorAll(".nav a").forEach(function (a) {
-      a.classList.toggle("active", a.getAttribute("href") === "#" + target.id);
+      a.classList.toggle("active", a.getAttribute("href") === "#" + target.dataset.name);
     });
+    window.scrollTo(0, 0);
     var slot = target.querySelector(".view-slot");
     if (current && current.slot !== slot) { current.view.dispose(); current.slot.innerHTML = ""; current = null; }
     if (!slot) return;
@@ -51,7 +52,7 @@
   if (run) {
     var button = document.querySelector(".sources button[data-run='" + run + "']") ||
       document.querySelector(".view-slot[data-run='" + run + "']");
-    if (button) section = button.closest("section").id;
+    if (button) section = button.closest("section").dataset.name;
   }
   showSection(section, run);
 })();
