@@ -62,9 +62,9 @@ pub struct CueingParams {
 }
 
 /// The defaults are the literature's starting values (SPEC §9) tuned for SIMPRO's workspace
-/// on the four manoeuvres of the vehicle model by `platform cueing --tune` (see the README,
-/// "Motion cueing"), first for issue 11, then again for issue 18 once `cascade_ff` moved the
-/// platform's axes independently (a heave no longer pitches it), starting from issue 11's
+/// on the four manoeuvres of the vehicle model by `platform cueing --tune` (see
+/// `docs/motion-cueing.md`), first for issue 11, then again for issue 18 once `cascade_ff`
+/// moved the platform's axes independently (a heave no longer pitches it), starting from issue 11's
 /// values ([`CueingParams::issue_11`]) and rounded to four significant digits:
 /// `platform cueing --set gravity=9.81 --tune` with issue 11's values `--set` and the four
 /// manoeuvres, 1600 evaluations. A faster and larger tilt than the literature's 3°/s and

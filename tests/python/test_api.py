@@ -1,6 +1,6 @@
 """The Python API of issue 13: custom references, one exception type carrying the FMU's own
 messages, metrics of any run (overshoot and settling time per step), ``__all__``, and the
-README's example.
+example of `docs/python-api.md`.
 
 The metric tests build trajectories by hand with known overshoot and settling time; the FMU
 tests run at most a few seconds of simulated time each.
@@ -526,32 +526,32 @@ def test_a_csv_reference_through_python_and_the_rust_cli_gives_the_same_run(plan
     assert compared >= 6, cli_metrics  # RMS and max of the three axes at least
 
 
-# ---- the README's example --------------------------------------------------------------------
+# ---- the Python API guide's example ------------------------------------------------------------
 
-README_HEADING = "### Custom trajectory"
+GUIDE = "docs/python-api.md"
+GUIDE_HEADING = "## Custom trajectory"
 
 
-def readme_example(readme_text: str) -> str | None:
-    """The first ```python block after the heading ``### Custom trajectory``."""
-    start = readme_text.find(README_HEADING)
+def guide_example(guide_text: str) -> str | None:
+    """The first ```python block after the heading ``## Custom trajectory``."""
+    start = guide_text.find(GUIDE_HEADING)
     if start < 0:
         return None
-    match = re.search(r"```python\n(.*?)```", readme_text[start:], re.S)
+    match = re.search(r"```python\n(.*?)```", guide_text[start:], re.S)
     return match.group(1) if match else None
 
 
-def run_readme_example(code: str) -> subprocess.CompletedProcess:
+def run_guide_example(code: str) -> subprocess.CompletedProcess:
     env = dict(os.environ, PYTHONPATH=str(CHECKOUT_ROOT / "python"), MPLBACKEND="Agg")
     return subprocess.run([sys.executable, "-c", code], cwd=REPO_ROOT, env=env, capture_output=True, text=True, timeout=300)
 
 
-def test_the_readme_example_of_a_custom_trajectory_runs(plant_path, controller_path):
-    readme = CHECKOUT_ROOT / "README.md"
-    code = readme_example(readme.read_text())
-    if code is None:
-        pytest.skip(f"{readme} has no '{README_HEADING}' section with a ```python block yet")
-    proc = run_readme_example(code)
-    assert proc.returncode == 0, f"the README example failed:\n{proc.stdout}\n{proc.stderr}"
+def test_the_guide_example_of_a_custom_trajectory_runs(plant_path, controller_path):
+    guide = CHECKOUT_ROOT / GUIDE
+    code = guide_example(guide.read_text())
+    assert code is not None, f"{guide} has no '{GUIDE_HEADING}' section with a ```python block"
+    proc = run_guide_example(code)
+    assert proc.returncode == 0, f"the {GUIDE} example failed:\n{proc.stdout}\n{proc.stderr}"
     out = proc.stdout
     assert "overshoot" in out and "settling time" in out and "plateau error" in out, out
     assert "refused:" in out and "stroke" in out, out

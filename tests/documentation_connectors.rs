@@ -1,17 +1,20 @@
-//! The README's connector tables list exactly the FMUs' inputs and outputs, with their units.
+//! The connector tables of `docs/connectors.md` list exactly the FMUs' inputs and outputs, with
+//! their units.
 
 use pneumatic_platform::fmi2::{Causality, FmuModel, VariableKind};
 use pneumatic_platform::fmus::{ControllerFmu, PlantFmu};
 
-/// The rows of the table that follows the line `` `IDENTIFIER`: `` in the README.
-fn table_rows(readme: &str, identifier: &str) -> Vec<String> {
+/// The guide that documents the connectors, relative to the repository root.
+const PAGE: &str = "docs/connectors.md";
+
+/// The rows of the table that follows the line `` `IDENTIFIER`: `` in the page.
+fn table_rows(page: &str, identifier: &str) -> Vec<String> {
     let heading = format!("`{identifier}`:");
-    let start = readme
+    let start = page
         .lines()
         .position(|l| l.trim() == heading)
-        .unwrap_or_else(|| panic!("README has no connector table for {identifier}"));
-    readme
-        .lines()
+        .unwrap_or_else(|| panic!("{PAGE} has no connector table for {identifier}"));
+    page.lines()
         .skip(start + 1)
         .skip_while(|l| l.trim().is_empty())
         .take_while(|l| l.starts_with('|'))
@@ -21,9 +24,9 @@ fn table_rows(readme: &str, identifier: &str) -> Vec<String> {
 }
 
 fn check<M: FmuModel>() {
-    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"))
-        .expect("README.md");
-    let rows = table_rows(&readme, M::MODEL_IDENTIFIER);
+    let page = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(PAGE))
+        .unwrap_or_else(|e| panic!("{PAGE}: {e}"));
+    let rows = table_rows(&page, M::MODEL_IDENTIFIER);
     let expected: Vec<String> = M::variables()
         .iter()
         .filter(|v| matches!(v.causality, Causality::Input | Causality::Output))
@@ -46,7 +49,7 @@ fn check<M: FmuModel>() {
     assert_eq!(
         rows,
         expected,
-        "README connector table of {}",
+        "{PAGE}: connector table of {}",
         M::MODEL_IDENTIFIER
     );
 }
