@@ -5,7 +5,7 @@
 //! issue 11's washout on the same chain, and still meet issue 11's targets.
 //!
 //! The vehicle's cues are `tests/data/vehicle_cues/*.csv`, written by
-//! `python -m platform_cosim.vehicle_cues --dist dist --out tests/data/vehicle_cues` from
+//! `platform-cosim vehicle-cues --dist dist --out tests/data/vehicle_cues` from
 //! `dist/VehicleDynamics.fmu`; `tests/python/test_cueing_targets.py` checks that they are
 //! what the vehicle FMU gives today.
 

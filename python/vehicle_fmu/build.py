@@ -1,6 +1,6 @@
 """Builds ``dist/VehicleDynamics.fmu`` with pythonfmu 0.7.0.
 
-    PYTHONPATH=python .venv/bin/python -m vehicle_fmu.build --dist dist
+    .venv/bin/python -m vehicle_fmu.build --dist dist
 
 1. Runs the vehicle model once: the settled state at 80 km/h (cached in the FMU so that
    instantiation does not repeat the 4 s settling run) and the ISO 7401 step-steer amplitude
@@ -159,8 +159,8 @@ def build(dist: str | Path, calibration: dict | None = None, log=print) -> Path:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m vehicle_fmu.build", description=__doc__.split("\n\n")[0])
-    ap.add_argument("--dist", default="dist")
+    ap = argparse.ArgumentParser(prog="python -m vehicle_fmu.build", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--dist", default="dist", help="directory VehicleDynamics.fmu is written to (default: dist)")
     args = ap.parse_args(argv)
     build(args.dist)
     return 0

@@ -94,7 +94,7 @@ pub struct Chain {
     pub warmup: f64,
 }
 
-/// The warm-up of the FMU chain (`python/platform_cosim/cueing_chain.py`), s.
+/// The warm-up of the FMU chain (`python/platform_cosim/cueing/chain.py`), s.
 pub const WARMUP: f64 = 3.0;
 
 /// "No motion": the platform held at home by its controller (references 0) for `steps`

@@ -31,7 +31,7 @@ pub struct ControllerFmu {
 /// every SPEC §6 minimum result (fmpy, Gauss-Seidel): the joint loops close through the
 /// master, so they see measurements held for a whole step. At 4 ms the loop is still stable
 /// but joint control leaves 0.6 mm (SPEC §6: < 0.1 mm); at 5 ms it oscillates, from 10 ms a
-/// stroke hits its end stop. Measured by `python -m platform_cosim.step_sizes`;
+/// stroke hits its end stop. Measured by `platform-cosim step-sizes`;
 /// `tests/python/test_step_sizes.py` checks the claim.
 pub const LARGEST_STABLE_STEP: f64 = 0.003;
 

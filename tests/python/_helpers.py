@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from platform_cosim.master import COLUMNS
+from platform_cosim.masters.closed_loop import COLUMNS
 
 
 def assert_identical(actual, expected, what: str = "trajectories") -> None:
@@ -34,7 +34,7 @@ def max_abs_diff_by_column(a, b) -> dict[str, float]:
 
 def synthetic(n: int, h: float = 1e-3, **columns):
     """A trajectory of ``n`` rows at t_k = k·h, every column 0 but those given (name → values)."""
-    from platform_cosim.master import Trajectory
+    from platform_cosim.masters.closed_loop import Trajectory
 
     data = np.zeros((n, len(COLUMNS)))
     data[:, 0] = np.arange(n) * h

@@ -5,8 +5,8 @@ else the checkout this file is in. A missing FMU or CLI is a test FAILURE with a
 saying what to build, never a skip; and any skip is turned into a failure (hook below), so a
 green run always means every check ran.
 
-    PYTHONPATH=python python -m pytest tests/python
-    PLATFORM_REPO_ROOT=/work/main python -m pytest tests/python --durations=0
+    .venv/bin/python -m pytest tests/python
+    PLATFORM_REPO_ROOT=/work/main .venv/bin/python -m pytest tests/python --durations=0
 """
 
 from __future__ import annotations
@@ -17,13 +17,22 @@ from pathlib import Path
 
 import pytest
 
-CHECKOUT_ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(CHECKOUT_ROOT / "python"))
+import platform_cosim
+from platform_cosim.experiments.metrics import compute_metrics
+from platform_cosim.masters.closed_loop import simulate
+from platform_cosim.masters.fmu import load_fmu
+from platform_cosim.masters.rust_cli import run_cli
 
-from platform_cosim.fmu import load_fmu  # noqa: E402
-from platform_cosim.master import simulate  # noqa: E402
-from platform_cosim.metrics import compute_metrics  # noqa: E402
-from platform_cosim.rust_cli import run_cli  # noqa: E402
+CHECKOUT_ROOT = Path(__file__).resolve().parents[2]
+#: The package under test: the one installed (scripts/setup-python installs this checkout's
+#: python/ editable), or python/ first on PYTHONPATH; either way it must be this checkout's.
+PACKAGE_DIR = Path(platform_cosim.__file__).resolve().parent
+if PACKAGE_DIR != CHECKOUT_ROOT / "python" / "platform_cosim":
+    pytest.exit(
+        f"the platform_cosim imported is {PACKAGE_DIR}, not this checkout's {CHECKOUT_ROOT / 'python'}: "
+        "run scripts/setup-python (it installs python/ editable into .venv) and pytest with .venv/bin/python",
+        returncode=4,
+    )
 
 REPO_ROOT = Path(os.environ.get("PLATFORM_REPO_ROOT", CHECKOUT_ROOT)).resolve()
 PLANT_FMU = REPO_ROOT / "dist" / "PneumaticPlatform.fmu"

@@ -23,14 +23,14 @@ from _helpers import synthetic
 import platform_cosim
 from platform_cosim import PlatformError, Run, compute_metrics, metric_windows, simulate, simulate_motion_system
 from platform_cosim.errors import FmuCallError, ParameterError, ReferenceInputError
-from platform_cosim.master import Trajectory
-from platform_cosim.metrics import PLATEAU_WINDOW, SETTLING_BAND, find_plateaus, step_responses
-from platform_cosim.references import read_reference_csv
+from platform_cosim.masters.closed_loop import Trajectory
+from platform_cosim.experiments.metrics import PLATEAU_WINDOW, SETTLING_BAND, find_plateaus, step_responses
+from platform_cosim.experiments.references import read_reference_csv
 from platform_cosim.errors import ArgumentError
-from platform_cosim.motion_system import communication_points
-from platform_cosim.rust_cli import parse_json_output
-from platform_cosim.timing import MAX_RECORDS, steps_to
-from platform_cosim.report import text_table
+from platform_cosim.masters.motion_system import communication_points
+from platform_cosim.masters.rust_cli import parse_json_output
+from platform_cosim.masters.timing import MAX_RECORDS, steps_to
+from platform_cosim.reports.tables import text_table
 
 
 from conftest import CHECKOUT_ROOT, REPO_ROOT
@@ -541,7 +541,7 @@ def readme_example(readme_text: str) -> str | None:
 
 
 def run_readme_example(code: str) -> subprocess.CompletedProcess:
-    env = dict(os.environ, PYTHONPATH=str(CHECKOUT_ROOT / "python"), MPLBACKEND="Agg")
+    env = dict(os.environ, MPLBACKEND="Agg")  # the installed package (conftest checks it is this checkout's)
     return subprocess.run([sys.executable, "-c", code], cwd=REPO_ROOT, env=env, capture_output=True, text=True, timeout=300)
 
 

@@ -8,10 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from platform_cosim.master import COLUMNS
-from platform_cosim.metrics import minimum_results
-from platform_cosim.references import RUNS
-from platform_cosim.report import text_table
+from platform_cosim.masters.closed_loop import COLUMNS
+from platform_cosim.experiments.metrics import minimum_results
+from platform_cosim.experiments.references import RUNS
+from platform_cosim.reports.tables import text_table
 
 PAIRS = [(run, mode) for run in ("pulse", "sine") for mode in ("joint", "cascade", "cascade_ff")]
 ASSERTED = [("pulse", "joint"), ("pulse", "cascade"), ("sine", "cascade_ff")]
@@ -113,10 +113,10 @@ def test_cli_json_metrics_match_ours(fmu_metrics, cli_run, run, mode):
 
 
 def test_runner_writes_its_outputs_and_passes(plant_path, controller_path, cli_path, tmp_path, capsys):
-    """``python -m platform_cosim`` end to end on the pulse run (the sine run is the same code)."""
+    """``platform-cosim run`` end to end on the pulse run (the sine run is the same code)."""
     import json
 
-    from platform_cosim.__main__ import main
+    from platform_cosim.experiments.paper import main
 
     assert plant_path.parent == controller_path.parent
     out = tmp_path / "out"

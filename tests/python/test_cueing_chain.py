@@ -1,11 +1,11 @@
 """The cueing chain vehicle dynamics → MotionCueing → MotionSystem (SPEC §1, §9; issue 11).
 
-* The chain through fmpy (Gauss-Seidel, 10 ms; :mod:`platform_cosim.cueing_chain`), each run in
+* The chain through fmpy (Gauss-Seidel, 10 ms; :mod:`platform_cosim.cueing.chain`), each run in
   a child python because the vehicle is a pythonfmu FMU: the signs of SPEC §9 on the platform
   itself (SPEC §2 frame: x backwards, actuator 1 at the front, actuator 2 on the right), the
   bump's return home, constant speed leaving the platform home, and 0 end-stop contacts; and
   issue 18's retuned washout against issue 11's on the four manoeuvres.
-* The Python metric layer (:mod:`platform_cosim.cueing_metrics`): the vestibular models against
+* The Python metric layer (:mod:`platform_cosim.cueing.metrics`): the vestibular models against
   their analytic step responses, the head kinematics against MotionCueing's own ``f_sim_*``.
 * ``dist/CueingChain.ssp`` in fmpy.ssp, libcosim and ECOS (child processes), each equal to the
   project's Jacobi master stepped as that master steps.
@@ -23,10 +23,10 @@ import pytest
 
 from _helpers import ISSUE_11_WASHOUT
 from conftest import REPO_ROOT
-from platform_cosim import cueing_chain as cc
-from platform_cosim import cueing_metrics as cm
-from platform_cosim import masters, ssp
-from platform_cosim.cueing import evaluate
+from platform_cosim.cueing import chain as cc
+from platform_cosim.cueing import metrics as cm
+from platform_cosim.masters import external as masters, ssp
+from platform_cosim.cueing.manoeuvres import evaluate
 
 DIST = REPO_ROOT / "dist"
 CHAIN_SSP = DIST / "CueingChain.ssp"
@@ -36,7 +36,7 @@ DEG = math.pi / 180.0
 #: Run lengths here: enough for each check.
 DURATION = {"constant": 4.0, "braking": 7.5, "lane_change": 8.0, "step_steer": 6.0, "bump": 6.0}
 BUILD = {
-    cc.VEHICLE_FILE: "PYTHONPATH=python .venv/bin/python -m vehicle_fmu.build --dist dist",
+    cc.VEHICLE_FILE: ".venv/bin/python -m vehicle_fmu.build --dist dist",
     cc.CUEING_FILE: "cargo run --release -p fmu-build",
     cc.MOTION_FILE: "cargo run --release -p fmu-build",
 }
@@ -60,7 +60,7 @@ def chains(chain_fmus):
 
 @pytest.fixture(scope="session")
 def head_height(chain_fmus) -> float:
-    from platform_cosim.cueing import cueing_parameter
+    from platform_cosim.cueing.manoeuvres import cueing_parameter
 
     return cueing_parameter(DIST / cc.CUEING_FILE, "head_height")
 
@@ -187,7 +187,7 @@ def _summed(result: dict, label: str) -> float:
 
 def test_the_chain_cues_no_manoeuvre_worse_than_issue_11s_washout(chain_fmus, head_height):
     """Issue 18, item 4, through the FMU chain: the retuned defaults against issue 11's
-    washout, on the four manoeuvres at their full length (as :mod:`platform_cosim.cueing`)."""
+    washout, on the four manoeuvres at their full length (as :mod:`platform_cosim.cueing.manoeuvres`)."""
     names = ["braking", "lane_change", "step_steer", "bump"]
     now = cc.run_chains_isolated(names, DIST, jobs=2)
     before = cc.run_chains_isolated(names, DIST, jobs=2, cueing_parameters=ISSUE_11_WASHOUT)
@@ -259,7 +259,7 @@ def test_metrics_of_identical_opposite_and_absent_cues():
 def test_head_kinematics_equal_the_cueing_fmus_own_at_its_sample_period(chain_fmus, head_height):
     """Stepped at its own 1 ms, MotionCueing's f_sim_*/omega_sim_* are the head kinematics of
     its references: the Python port gives the same numbers (signs and axes included)."""
-    from platform_cosim.fmu import load_fmu
+    from platform_cosim.masters.fmu import load_fmu
 
     arch = load_fmu(DIST / cc.CUEING_FILE)
     h = 1e-3
@@ -291,7 +291,7 @@ def test_cueing_chain_ssp_embeds_the_current_fmus_and_is_wired_as_documented(cha
     from fmpy.ssp.ssd import read_ssd
 
     if not CHAIN_SSP.is_file():
-        pytest.fail(f"missing {CHAIN_SSP}: run `PYTHONPATH=python .venv/bin/python -m platform_cosim.ssp "
+        pytest.fail(f"missing {CHAIN_SSP}: run `.venv/bin/platform-cosim ssp "
                     f"--dist dist --cueing-chain` after building the FMUs", pytrace=False)
     with zipfile.ZipFile(CHAIN_SSP) as z:
         for r in (n for n in z.namelist() if n.startswith("resources/")):

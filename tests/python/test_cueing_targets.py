@@ -29,7 +29,7 @@ import pytest
 
 from _helpers import ISSUE_11_WASHOUT
 from conftest import CHECKOUT_ROOT, PLATFORM_CLI, _require
-from platform_cosim.vehicle_cues import MANOEUVRES, write_vehicle_cues
+from platform_cosim.cueing.vehicle_cues import MANOEUVRES, write_vehicle_cues
 
 #: The vehicle model (commonroad-vehicle-models) uses g = 9.81.
 VEHICLE_GRAVITY = 9.81
@@ -119,4 +119,4 @@ def test_the_committed_vehicle_cues_are_the_vehicle_models(vehicle_csvs, name):
     committed = (COMMITTED_CUES / f"{name}.csv").read_text()
     assert committed == vehicle_csvs[name].read_text(), (
         f"{COMMITTED_CUES / name}.csv is stale: rewrite it with "
-        "`PYTHONPATH=python .venv/bin/python -m platform_cosim.vehicle_cues --dist dist --out tests/data/vehicle_cues`")
+        "`.venv/bin/platform-cosim vehicle-cues --dist dist --out tests/data/vehicle_cues`")

@@ -1,6 +1,6 @@
 """Issue 18 through the FMUs: in ``cascade_ff`` a reference on one task axis moves no other axis
 (0.05° roll and pitch, 0.5 mm heave), every axis tracks its reference as the response model M(z)
-(computed in numpy by ``platform_cosim.decoupling``, not taken from the controller), and the
+(computed in numpy by ``platform_cosim.experiments.decoupling``, not taken from the controller), and the
 checks that say so fail when the controller is broken.
 
 What runs here (about 25 s): every bump and step of every (design, payload) through the three
@@ -10,9 +10,9 @@ at 1 ms equals the two-FMU loop bit for bit, SPEC §8, tests/python/test_motion_
 paper's pulse run through MotionSystem at 1 and 10 ms and the two-FMU loop once; the chirps at
 1 and 10 ms; the same checks on broken controllers (no jerk feedforward, legs 2 and 3 unequal,
 the paper's ``cascade`` mode). The full matrix and its report: ``python -m
-platform_cosim.decoupling``.
+platform_cosim.experiments.decoupling``.
 
-    PYTHONPATH=python .venv/bin/python -m pytest tests/python/test_decoupling.py -q
+    .venv/bin/python -m pytest tests/python/test_decoupling.py -q
 """
 
 from __future__ import annotations
@@ -24,8 +24,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from platform_cosim import decoupling as dec
-from platform_cosim.metrics import AXES
+from platform_cosim.experiments import decoupling as dec
+from platform_cosim.experiments.metrics import AXES
 
 REPO = Path(__file__).resolve().parents[2]
 SYSTEM_IDS = {s: s.label.replace(" ", "") for s in dec.SYSTEMS}
@@ -302,7 +302,7 @@ def figure(case):
 
 
 def test_the_figure_shows_each_bump_with_its_reference_on_top_and_the_other_axes_magnified(figure):
-    from platform_cosim import plots
+    from platform_cosim.reports import plots
 
     fig, bumps = figure
     renderer = fig.canvas.get_renderer()
@@ -365,9 +365,9 @@ def test_the_study_exits_2_without_the_fmus(tmp_path, capsys):
 
 def test_run_experiments_runs_the_study_after_the_robustness_sweep():
     script = (REPO / "scripts" / "run-experiments").read_text()
-    robustness = script.index("-m platform_cosim.robustness")
-    study = script.index("-m platform_cosim.decoupling --dist dist --out out")
+    robustness = script.index("platform-cosim robustness")
+    study = script.index("platform-cosim decoupling --dist dist --out out")
     assert robustness < study
     # a failing requirement (exit 1) lets the cueing runs after it go on, then fails the script
-    assert "-m platform_cosim.decoupling --dist dist --out out || decoupling_status=$?" in script
+    assert "platform-cosim decoupling --dist dist --out out || decoupling_status=$?" in script
     assert script.rstrip().endswith('exit "$decoupling_status"\nfi')

@@ -11,9 +11,9 @@ import math
 import pytest
 from _helpers import assert_identical
 
-from platform_cosim.fmu import open_pair
-from platform_cosim.master import ClosedLoop, controller_parameters_for
-from platform_cosim.references import RUNS
+from platform_cosim.masters.fmu import open_pair
+from platform_cosim.masters.closed_loop import ClosedLoop, controller_parameters_for
+from platform_cosim.experiments.references import RUNS
 
 RUN, MODE = "pulse", "cascade"
 K_SAVE = 3000  # t = 3 s

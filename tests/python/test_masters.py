@@ -1,12 +1,12 @@
 """The FMUs in the external co-simulation masters: fmpy.ssp, the OSP libcosim (libcosimpy) and
 ECOS (ecospy), through the SSP packages ``dist/PlatformLoop.ssp`` and ``dist/MotionSystem.ssp``
-(written by ``python -m platform_cosim.ssp --dist dist``).
+(written by ``platform-cosim ssp --dist dist``).
 
 * ``mode`` (an FMI Integer) reaches the controller in libcosim and ECOS through the package's
   parameter set: mode 1 gives the joint-mode heave error of the pulse run (> 2 mm), mode 2
   the cascade's (< 0.2 mm), with the real SPEC §6 metric over the whole 26 s run.
 * Each master's result equals the project's own master stepped the same way
-  (:mod:`platform_cosim.jacobi`, Jacobi with the master's quirks) within 1e-12 on every
+  (:mod:`platform_cosim.masters.jacobi`, Jacobi with the master's quirks) within 1e-12 on every
   output column.
 
 libcosim and ECOS run in a child process (``masters.run_isolated``, with a timeout), so that
@@ -23,11 +23,11 @@ import numpy as np
 import pytest
 
 from conftest import REPO_ROOT, _require
-from platform_cosim import jacobi, masters, ssp
-from platform_cosim.fmu import load_fmu
-from platform_cosim.master import COLUMNS, Trajectory
-from platform_cosim.metrics import compute_metrics
-from platform_cosim.references import pulse_reference
+from platform_cosim.masters import external as masters, jacobi, ssp
+from platform_cosim.masters.fmu import load_fmu
+from platform_cosim.masters.closed_loop import COLUMNS, Trajectory
+from platform_cosim.experiments.metrics import compute_metrics
+from platform_cosim.experiments.references import pulse_reference
 
 DIST = REPO_ROOT / "dist"
 PLATFORM_LOOP = DIST / "PlatformLoop.ssp"
@@ -35,7 +35,7 @@ MOTION_SSP = DIST / "MotionSystem.ssp"
 TOLERANCE = 1e-12
 EXTERNAL = ("libcosim", "ecos")
 SCHEME = {"fmpy": jacobi.FMPY_SSP, "libcosim": jacobi.LIBCOSIM, "ecos": jacobi.ECOS}
-BUILD = "run `PYTHONPATH=python .venv/bin/python -m platform_cosim.ssp --dist dist` after fmu-build"
+BUILD = "run `.venv/bin/platform-cosim ssp --dist dist` after fmu-build"
 
 
 def _require_ssp(path: Path) -> Path:

@@ -25,8 +25,8 @@ import re
 import numpy as np
 import pytest
 
-from platform_cosim.master import simulate
-from platform_cosim.motion_system import (
+from platform_cosim.masters.closed_loop import simulate
+from platform_cosim.masters.motion_system import (
     compare_with_two_fmu,
     simulate_motion_system,
     simulate_two_fmu_held,
@@ -181,9 +181,9 @@ def _warnings(records):
 
 
 def test_controller_warns_once_at_two_milliseconds(plant_fmu, controller_fmu):
-    from platform_cosim.fmu import open_pair
-    from platform_cosim.master import ClosedLoop, controller_parameters_for
-    from platform_cosim.references import pulse_reference
+    from platform_cosim.masters.fmu import open_pair
+    from platform_cosim.masters.closed_loop import ClosedLoop, controller_parameters_for
+    from platform_cosim.experiments.references import pulse_reference
 
     for h, expected in ((2e-3, 1), (1e-3, 0)):
         p, c = open_pair(plant_fmu, controller_fmu, None, controller_parameters_for("cascade"), tag=f"_warn{h}")

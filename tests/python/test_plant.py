@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from platform_cosim.master import PLANT_OUTPUTS, simulate
+from platform_cosim.masters.closed_loop import PLANT_OUTPUTS, simulate
 
 STROKE = 0.5
 HOME = 0.25

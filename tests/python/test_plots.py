@@ -1,8 +1,8 @@
-"""The paper's Figs. 10–12 (platform_cosim.plots) read at a glance: legends outside the data,
+"""The paper's Figs. 10–12 (platform_cosim.reports.plots) read at a glance: legends outside the data,
 the reference on top, the metric windows shaded where the metrics look, a caption, the
 expected file names. Synthetic trajectories built by hand (no FMU runs), rendered with Agg.
 
-    PYTHONPATH=python .venv/bin/python -m pytest tests/python/test_plots.py -q
+    .venv/bin/python -m pytest tests/python/test_plots.py -q
 """
 
 from __future__ import annotations
@@ -15,9 +15,10 @@ from matplotlib.transforms import Bbox
 
 from _helpers import synthetic
 
-from platform_cosim import metrics, plots
-from platform_cosim.master import Trajectory
-from platform_cosim.references import pulse_reference, sine_reference
+from platform_cosim.experiments import metrics
+from platform_cosim.reports import plots
+from platform_cosim.masters.closed_loop import Trajectory
+from platform_cosim.experiments.references import pulse_reference, sine_reference
 
 H = 0.01  # s: a coarse grid keeps the test fast; the figures do not depend on the step
 
@@ -264,7 +265,7 @@ def test_a_legend_inside_the_data_is_detected(pulse):
 
 
 
-# ---- the cueing figure (platform_cosim.cueing_plots) ------------------------------------------
+# ---- the cueing figure (platform_cosim.cueing.plots) ------------------------------------------
 
 
 class _CueingRun:
@@ -285,7 +286,7 @@ class _CueingRun:
 
 
 def test_cueing_figure_legends_outside_references_on_top_caption_no_spec(tmp_path):
-    from platform_cosim.cueing_plots import build_manoeuvre_figure, manoeuvre_figure
+    from platform_cosim.cueing.plots import build_manoeuvre_figure, manoeuvre_figure
 
     run = _CueingRun()
     t = run.time

@@ -2,7 +2,7 @@
 the controller's ``design`` (1 paper, 2 robust), the bumpless start of the task-loop modes,
 ``cascade_ff`` without the overshoot, and the robustness sweep payload × mode × design.
 
-The sweep (``platform_cosim.robustness``, 48 runs at 1 ms, about 35 s) runs once per module.
+The sweep (``platform_cosim.experiments.robustness``, 48 runs at 1 ms, about 35 s) runs once per module.
 """
 
 from __future__ import annotations
@@ -10,14 +10,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from platform_cosim.master import ClosedLoop, controller_parameters_for
-from platform_cosim.metrics import compute_metrics, pulse_overshoot
-from platform_cosim.motion_system import (
+from platform_cosim.masters.closed_loop import ClosedLoop, controller_parameters_for
+from platform_cosim.experiments.metrics import compute_metrics, pulse_overshoot
+from platform_cosim.masters.motion_system import (
     compare_with_two_fmu,
     simulate_motion_system,
     simulate_two_fmu_held,
 )
-from platform_cosim import robustness
+from platform_cosim.experiments import robustness
 
 TASK_LOOP_MODES = ("cascade", "cascade_ff")
 

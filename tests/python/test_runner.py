@@ -1,4 +1,4 @@
-"""The runner's exit codes (``python -m platform_cosim``, issue 13 item 3): usage errors are
+"""The runner's exit codes (``platform-cosim run``, issue 13 item 3): usage errors are
 argparse errors (exit 2, naming the option), failures one line without a traceback (exit 1),
 and checking nothing is said and has its own code (3), never "pass".
 
@@ -14,13 +14,12 @@ import sys
 
 import pytest
 
-from platform_cosim import __main__ as runner
+from platform_cosim.experiments import paper as runner
 
-from conftest import CHECKOUT_ROOT
 
 
 def run_runner(*args: str, cwd=None) -> subprocess.CompletedProcess:
-    env = dict(os.environ, PYTHONPATH=str(CHECKOUT_ROOT / "python"), MPLBACKEND="Agg")
+    env = dict(os.environ, MPLBACKEND="Agg")  # the installed package (conftest checks it is this checkout's)
     return subprocess.run(
         [sys.executable, "-m", "platform_cosim", *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=300
     )
@@ -118,8 +117,8 @@ def test_help_documents_every_exit_code():
 def test_the_report_has_overshoot_and_settling_time_per_pulse_for_every_mode(fmu_run):
     """The table rows of the pulse run: per edge, overshoot and settling time, one column per
     mode (here from the full pulse runs of the session cache, no subprocess)."""
-    from platform_cosim.metrics import compute_metrics
-    from platform_cosim.report import markdown_table
+    from platform_cosim.experiments.metrics import compute_metrics
+    from platform_cosim.reports.tables import markdown_table
 
     modes = ("joint", "cascade", "cascade_ff")
     metrics = {("pulse", m): compute_metrics(fmu_run("pulse", m), "pulse") for m in modes}

@@ -15,8 +15,8 @@ import math
 import numpy as np
 import pytest
 
-from platform_cosim.master import COLUMNS, Trajectory
-from platform_cosim.metrics import (
+from platform_cosim.masters.closed_loop import COLUMNS, Trajectory
+from platform_cosim.experiments.metrics import (
     AXES,
     SETTLING_BAND,
     STEP_MAX_DURATION,
@@ -26,7 +26,7 @@ from platform_cosim.metrics import (
     find_steps,
     step_responses,
 )
-from platform_cosim.references import TableReference, pulse_reference, sine_reference
+from platform_cosim.experiments.references import TableReference, pulse_reference, sine_reference
 
 
 def trajectory(times, reference, response=None) -> Trajectory:

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from _helpers import assert_identical, max_abs_diff_by_column
 
-from platform_cosim.fmu import open_pair
-from platform_cosim.master import COLUMNS, ClosedLoop, controller_parameters_for, simulate
-from platform_cosim.references import RUNS
+from platform_cosim.masters.fmu import open_pair
+from platform_cosim.masters.closed_loop import COLUMNS, ClosedLoop, controller_parameters_for, simulate
+from platform_cosim.experiments.references import RUNS
 
 # Why ~1e-12 and not bit-identical: the controller samples at its own 1 ms instants whatever
 # the communication step, and holds its outputs in between, so the plant sees the same held

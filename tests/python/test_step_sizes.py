@@ -22,12 +22,12 @@ import re
 
 import pytest
 
-from platform_cosim.fmu import open_pair
-from platform_cosim.master import ClosedLoop, controller_parameters_for, simulate
-from platform_cosim.metrics import compute_metrics, minimum_results
-from platform_cosim.motion_system import simulate_motion_system
-from platform_cosim.references import pulse_reference
-from platform_cosim.step_sizes import hit_end_stop, oscillates
+from platform_cosim.masters.fmu import open_pair
+from platform_cosim.masters.closed_loop import ClosedLoop, controller_parameters_for, simulate
+from platform_cosim.experiments.metrics import compute_metrics, minimum_results
+from platform_cosim.masters.motion_system import simulate_motion_system
+from platform_cosim.experiments.references import pulse_reference
+from platform_cosim.experiments.step_sizes import hit_end_stop, oscillates
 
 TESTED_STEPS_MS = (1, 2, 4, 5, 10, 60)
 HEAVE_BOUND_MM = 0.2  # SPEC §6, pulse/cascade

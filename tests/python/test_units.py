@@ -13,19 +13,19 @@ import pytest
 
 from _helpers import synthetic
 
-from platform_cosim import __main__ as cli_main
-from platform_cosim import plots
-from platform_cosim.master import COLUMNS, CSV_HEADER, Trajectory
-from platform_cosim.metrics import (
+from platform_cosim.experiments import paper as cli_main
+from platform_cosim.reports import plots
+from platform_cosim.masters.closed_loop import COLUMNS, CSV_HEADER, Trajectory
+from platform_cosim.experiments.metrics import (
     PLATEAU_ENDS,
     compute_metrics,
     minimum_results,
     plateau_error,
     rms_and_max,
 )
-from platform_cosim.references import MODES, RUNS, SINE_AMPLITUDES, pulse_reference, sine_reference
-from platform_cosim.report import markdown_table, text_table
-from platform_cosim.rust_cli import parse_json_output
+from platform_cosim.experiments.references import MODES, RUNS, SINE_AMPLITUDES, pulse_reference, sine_reference
+from platform_cosim.reports.tables import markdown_table, text_table
+from platform_cosim.masters.rust_cli import parse_json_output
 
 H = 1e-3
 

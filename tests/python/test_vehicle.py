@@ -3,7 +3,7 @@ commonroad's multibody model ``mb`` with a scripted driver) and its model module
 
 The FMU is a pythonfmu 0.7.0 FMU (a leak per instance, a use-after-free at interpreter exit),
 so it never runs in this process: every FMU run is a child python with a timeout
-(:func:`platform_cosim.cueing_chain.run_vehicle_isolated`), and the last tests check that the
+(:func:`platform_cosim.cueing.chain.run_vehicle_isolated`), and the last tests check that the
 approach fails fast on a crashing or hanging child and that this process never loaded the
 FMU's library. The model's own checks (stability, the tyre-sign oscillation) run the model
 module directly, which is plain Python.
@@ -18,12 +18,12 @@ import numpy as np
 import pytest
 
 from conftest import REPO_ROOT
-from platform_cosim import cueing_chain as cc
+from platform_cosim.cueing import chain as cc
 from vehicle_fmu import model as vm
 
 DIST = REPO_ROOT / "dist"
 VEHICLE_FMU = DIST / cc.VEHICLE_FILE
-BUILD = "build it: PYTHONPATH=python .venv/bin/python -m vehicle_fmu.build --dist dist"
+BUILD = "build it: .venv/bin/python -m vehicle_fmu.build --dist dist"
 T0 = vm.MANOEUVRE_START  # s, the manoeuvres' start (the FMU's default manoeuvre_start)
 #: Run lengths here (shorter than the evaluation's: enough for each check).
 DURATION = {"constant": 4.0, "braking": 8.0, "lane_change": 8.0, "step_steer": 6.0, "bump": 3.0}
@@ -279,7 +279,7 @@ def test_the_child_leaves_without_interpreter_finalisation(tmp_path, vehicle_pat
 
     out = tmp_path / "run.npz"
     code = ("import atexit, sys; atexit.register(lambda: sys.stderr.write('FINALISED')); "
-            "from platform_cosim import cueing_chain as cc; sys.argv = ['x', '--vehicle-only', '--dist', "
+            "from platform_cosim.cueing import chain as cc; sys.argv = ['x', '--vehicle-only', '--dist', "
             f"{str(DIST)!r}, '--manoeuvre', 'constant', '--duration', '0.05', '--out', {str(out)!r}]; "
             "cc.finish_child(cc.main())")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60, env=cc.child_env())

@@ -14,7 +14,7 @@ with a warm-up of n_w steps (:data:`WARMUP`, 3 s) that is run but not recorded, 
 rebased to 0 at its end.
 
 (no feedback, so the order only decides whether a link adds one step of delay: here none; the
-SSP masters step Jacobi-style, with one step per link, see :mod:`platform_cosim.jacobi`).
+SSP masters step Jacobi-style, with one step per link, see :mod:`platform_cosim.masters.jacobi`).
 ``MotionSystem`` runs in mode 3 (``cascade_ff``); it is exact at any step (SPEC §8), and
 ``MotionCueing`` runs its own 1 ms clock.
 
@@ -24,7 +24,7 @@ runs the chain in a child python with a timeout, which writes its record and lea
 ``os._exit`` (no interpreter finalisation, so the exit cannot crash), and a child that crashes,
 hangs or writes nothing is an error with its stderr, never a hang of the caller.
 
-    PYTHONPATH=python python -m platform_cosim.cueing_chain --manoeuvre braking --out run.npz
+    platform-cosim cueing-chain --manoeuvre braking --out run.npz
 """
 
 from __future__ import annotations
@@ -41,6 +41,8 @@ from pathlib import Path
 from typing import Mapping, Sequence
 
 import numpy as np
+
+from ..fmu_files import FMU_DIR_HELP, runner_fmu_dir
 
 VEHICLE_FILE = "VehicleDynamics.fmu"
 CUEING_FILE = "MotionCueing.fmu"
@@ -121,7 +123,7 @@ def simulate_chain(
     motion_parameters: Mapping[str, object] | None = None,
     warmup: float = WARMUP,
 ) -> ChainRun:
-    """Runs the chain (archives from :func:`platform_cosim.fmu.load_fmu`) in this process.
+    """Runs the chain (archives from :func:`platform_cosim.masters.fmu.load_fmu`) in this process.
 
     The first ``warmup`` seconds (a whole number of steps) are run but not recorded, and the
     vehicle's ``manoeuvre_start`` is moved by as much: the recorded time starts at 0 with the
@@ -219,7 +221,7 @@ def simulate_vehicle(vehicle, manoeuvre: str | int, duration: float | None = Non
 
 def child_env() -> dict[str, str]:
     env = dict(os.environ)
-    here = str(Path(__file__).resolve().parents[1])  # python/
+    here = str(Path(__file__).resolve().parents[2])  # the directory holding platform_cosim/
     env["PYTHONPATH"] = here + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
     return env
 
@@ -245,7 +247,7 @@ def run_chain_isolated(manoeuvre: str | int, dist: str | Path = "dist", duration
     """:func:`simulate_chain` with the FMUs of ``dist`` in a child python (see the module doc)."""
     with tempfile.TemporaryDirectory(prefix="cueing_chain_") as tmp:
         out = Path(tmp) / "run.npz"
-        args = ["-m", "platform_cosim.cueing_chain", "--dist", str(Path(dist).resolve()),
+        args = ["-m", "platform_cosim.cueing.chain", "--dist", str(Path(dist).resolve()),
                 "--manoeuvre", manoeuvre_name(manoeuvre), "--step", repr(float(h)), "--warmup", repr(float(warmup)),
                 "--out", str(out)]
         if duration is not None:
@@ -264,7 +266,7 @@ def run_vehicle_isolated(manoeuvre: str | int, dist: str | Path = "dist", durati
     """:func:`simulate_vehicle` on ``dist/VehicleDynamics.fmu`` in a child python."""
     with tempfile.TemporaryDirectory(prefix="vehicle_") as tmp:
         out = Path(tmp) / "run.npz"
-        args = ["-m", "platform_cosim.cueing_chain", "--vehicle-only", "--dist", str(Path(dist).resolve()),
+        args = ["-m", "platform_cosim.cueing.chain", "--vehicle-only", "--dist", str(Path(dist).resolve()),
                 "--manoeuvre", manoeuvre_name(manoeuvre), "--step", repr(float(h)), "--out", str(out)]
         if duration is not None:
             args += ["--duration", repr(float(duration))]
@@ -292,7 +294,7 @@ def finish_child(code: int = 0) -> None:
     """Leaves a child process without interpreter finalisation (pythonfmu's exit bug), after
     removing the FMUs' extracted directories (the atexit hook that does it will not run)."""
     try:
-        from .fmu import _remove_extracted_archives
+        from ..masters.fmu import _remove_extracted_archives
 
         _remove_extracted_archives()
     except Exception:  # noqa: BLE001 - leaving anyway
@@ -303,11 +305,11 @@ def finish_child(code: int = 0) -> None:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m platform_cosim.cueing_chain", description=__doc__.splitlines()[0])
-    ap.add_argument("--dist", default="dist")
-    ap.add_argument("--manoeuvre", required=True, choices=sorted(MANOEUVRES))
+    ap = argparse.ArgumentParser(prog="platform-cosim cueing-chain", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--dist", default=None, help=FMU_DIR_HELP)
+    ap.add_argument("--manoeuvre", required=True, choices=sorted(MANOEUVRES), help="the scripted manoeuvre")
     ap.add_argument("--duration", type=float)
-    ap.add_argument("--step", type=float, default=STEP)
+    ap.add_argument("--step", type=float, default=STEP, help=f"communication step, s (default {STEP:g})")
     ap.add_argument("--warmup", type=float, default=WARMUP)
     ap.add_argument("--cueing-parameters", type=json.loads, default=None, help="JSON object")
     ap.add_argument("--vehicle-parameters", type=json.loads, default=None, help="JSON object")
@@ -315,9 +317,9 @@ def main(argv=None) -> int:
     ap.add_argument("--vehicle-only", action="store_true", help="run VehicleDynamics.fmu alone")
     ap.add_argument("--steps", type=json.loads, default=None, help="JSON list of step sizes (--vehicle-only)")
     args = ap.parse_args(argv)
-    from .fmu import load_fmu
+    from ..masters.fmu import load_fmu
 
-    dist = Path(args.dist)
+    dist = runner_fmu_dir(args.dist, [VEHICLE_FILE] if args.vehicle_only else [VEHICLE_FILE, CUEING_FILE, MOTION_FILE])
     if args.vehicle_only:
         run = simulate_vehicle(load_fmu(dist / VEHICLE_FILE), args.manoeuvre, args.duration, args.step,
                                args.vehicle_parameters, args.steps)

@@ -3,7 +3,7 @@ vehicle dynamics → MotionCueing → MotionSystem (fmpy, Gauss-Seidel, 10 ms), 
 and axis the driver's perceived cues against the vehicle's, beside "no motion" (the platform
 held at home).
 
-    PYTHONPATH=python .venv/bin/python -m platform_cosim.cueing --dist dist --out out
+    .venv/bin/platform-cosim cueing --dist dist --out out
 
 writes ``out/cueing_metrics.json``, ``out/cueing_metrics.md`` and one plot per manoeuvre
 ``out/cueing_<manoeuvre>.png``. Exit status 1 if a run touched an end stop (docs/specification.md §9: must be
@@ -11,10 +11,10 @@ writes ``out/cueing_metrics.json``, ``out/cueing_metrics.md`` and one plot per m
 
 The simulator's cues are those of the platform's *measured motion*: MotionSystem's
 ``roll_true``, ``pitch_true``, ``heave_true`` through the head kinematics of the crate
-(:func:`platform_cosim.cueing_metrics.head_cues`, head at MotionCueing's ``head_height`` above
+(:func:`platform_cosim.cueing.metrics.head_cues`, head at MotionCueing's ``head_height`` above
 the platform centre), so the platform's own tracking counts; the cueing FMU's ``f_sim_*``
 (the references' cues, the platform assumed perfect) are reported beside them. The metrics go
-through :data:`platform_cosim.cueing_metrics.PERCEIVED` (one call to swap).
+through :data:`platform_cosim.cueing.metrics.PERCEIVED` (one call to swap).
 """
 
 from __future__ import annotations
@@ -28,8 +28,9 @@ from pathlib import Path
 
 import numpy as np
 
-from . import cueing_metrics as cm
-from .cueing_chain import CUEING_FILE, DURATION, MOTION_FILE, STEP, VEHICLE_FILE, ChainRun, run_chains_isolated
+from ..fmu_files import FMU_DIR_HELP, runner_fmu_dir
+from . import metrics as cm
+from .chain import CUEING_FILE, DURATION, MOTION_FILE, STEP, VEHICLE_FILE, ChainRun, run_chains_isolated
 
 #: Reported manoeuvres: the four of SPEC §9 and constant speed (should leave the platform home).
 MANOEUVRES = ("braking", "lane_change", "step_steer", "bump", "constant")
@@ -152,14 +153,15 @@ def _jsonable(x):
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m platform_cosim.cueing", description=__doc__.splitlines()[0])
-    ap.add_argument("--dist", default="dist")
-    ap.add_argument("--out", default="out")
-    ap.add_argument("--step", type=float, default=STEP)
-    ap.add_argument("--manoeuvres", nargs="+", default=list(MANOEUVRES), choices=list(DURATION))
+    ap = argparse.ArgumentParser(prog="platform-cosim cueing", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--dist", default=None, help=FMU_DIR_HELP)
+    ap.add_argument("--out", default="out", help="directory of cueing_metrics.md/.json and the figures (default: out)")
+    ap.add_argument("--step", type=float, default=STEP, help=f"communication step of the chain, s (default {STEP:g})")
+    ap.add_argument("--manoeuvres", nargs="+", default=list(MANOEUVRES), choices=list(DURATION), help="manoeuvres to run (default: the four of docs/specification.md §9)")
     ap.add_argument("--jobs", type=int, default=None, help="chains run at once (default: CPU count)")
-    ap.add_argument("--no-plots", action="store_true")
+    ap.add_argument("--no-plots", action="store_true", help="write the metrics only")
     args = ap.parse_args(argv)
+    args.dist = runner_fmu_dir(args.dist, (VEHICLE_FILE, CUEING_FILE, MOTION_FILE))
     dist, out = Path(args.dist), Path(args.out)
     for f in (VEHICLE_FILE, CUEING_FILE, MOTION_FILE):
         if not (dist / f).is_file():
@@ -172,7 +174,7 @@ def main(argv=None) -> int:
     results = {name: evaluate(runs[name], head_height) for name in args.manoeuvres}
     meta = {
         "step": args.step, "warmup": runs[args.manoeuvres[0]].meta["warmup"], "head_height": head_height,
-        "command": "PYTHONPATH=python .venv/bin/python -m platform_cosim.cueing --dist dist --out out",
+        "command": ".venv/bin/platform-cosim cueing --dist dist --out out",
         "wall_time": time.perf_counter() - t0,
     }
     out.mkdir(parents=True, exist_ok=True)
@@ -183,7 +185,7 @@ def main(argv=None) -> int:
     (out / "cueing_metrics.md").write_text(md)
     print(md)
     if not args.no_plots:
-        from .cueing_plots import manoeuvre_figure
+        from .plots import manoeuvre_figure
 
         for name in args.manoeuvres:
             path = manoeuvre_figure(runs[name], results[name], out / f"cueing_{name}.png", TITLES.get(name, name))

@@ -2,7 +2,7 @@
 reads (``platform cueing``): the in-process chain and the tuning of the washout run on the same
 vehicle motion the FMU chain uses.
 
-``python -m platform_cosim.vehicle_cues --dist dist --out out/vehicle`` writes
+``platform-cosim vehicle-cues --dist dist --out out/vehicle`` writes
 ``<manoeuvre>.csv`` with the columns ``time,f_x,f_y,f_z,omega_x,omega_y,omega_z`` (SI, ISO 8855
 vehicle axes), sampled every 10 ms, the vehicle cruising for the chain's warm-up first so that
 t = 0 is where the recorded chain starts.
@@ -16,7 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .cueing_chain import DURATION, STEP, WARMUP, run_vehicle_isolated
+from ..fmu_files import FMU_DIR_HELP, runner_fmu_dir
+from .chain import DURATION, STEP, WARMUP, run_vehicle_isolated
 
 HEADER = "time,f_x,f_y,f_z,omega_x,omega_y,omega_z"
 CUES = ("f_x", "f_y", "f_z", "omega_x", "omega_y", "omega_z")
@@ -46,10 +47,11 @@ def write_vehicle_cues(dist: str | Path, out: str | Path, manoeuvres=MANOEUVRES,
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--dist", default="dist", help="directory with VehicleDynamics.fmu")
+    parser = argparse.ArgumentParser(prog="platform-cosim vehicle-cues", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--dist", default=None, help="directory with VehicleDynamics.fmu " + FMU_DIR_HELP[FMU_DIR_HELP.index("("):])
     parser.add_argument("--out", default="out/vehicle", help="directory for the CSV files")
     args = parser.parse_args(argv)
+    args.dist = runner_fmu_dir(args.dist, ["VehicleDynamics.fmu"])
     for path in write_vehicle_cues(args.dist, args.out):
         print(f"wrote {path}")
     return 0

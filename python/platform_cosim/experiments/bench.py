@@ -1,6 +1,6 @@
 """Times the fmpy co-simulation master on the 40 s sine run, and says where its time goes.
 
-    PYTHONPATH=python .venv/bin/python -m platform_cosim.bench [--fmu-dir dist] [--mode cascade_ff]
+    .venv/bin/platform-cosim bench [--fmu-dir dist] [--mode cascade_ff]
         [--runs 5] [--profile-seconds 5]
 
 The figure is seconds of wall time per simulated second of ``master.simulate`` (the loop
@@ -40,8 +40,9 @@ from time import perf_counter_ns
 
 from fmpy.fmi2 import fmi2Real, fmi2ValueReference
 
-from .fmu import load_fmu, open_pair
-from .master import (
+from ..fmu_files import FMU_DIR_HELP, runner_fmu_dir
+from ..masters.fmu import load_fmu, open_pair
+from ..masters.closed_loop import (
     CONTROLLER_INPUTS,
     CONTROLLER_OUTPUTS,
     PLANT_INPUTS,
@@ -50,7 +51,7 @@ from .master import (
     controller_parameters_for,
     simulate,
 )
-from .motion_system import MOTION_SYSTEM_FILE, simulate_motion_system
+from ..masters.motion_system import MOTION_SYSTEM_FILE, simulate_motion_system
 from .references import MODES, RUNS, sine_reference
 
 PLANT_FILE = "PneumaticPlatform.fmu"
@@ -197,16 +198,16 @@ def _table(breakdown: dict, step: float) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m platform_cosim.bench", description=__doc__.split("\n")[0])
-    default_dist = Path(__file__).resolve().parents[2] / "dist"
-    parser.add_argument("--fmu-dir", type=Path, default=default_dist, help="directory of the two .fmu files")
-    parser.add_argument("--mode", choices=sorted(MODES), default="cascade_ff")
+    parser = argparse.ArgumentParser(prog="platform-cosim bench", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--fmu-dir", type=Path, default=None, help=FMU_DIR_HELP)
+    parser.add_argument("--mode", choices=sorted(MODES), default="cascade_ff", help="controller mode (default: cascade_ff)")
     parser.add_argument("--runs", type=int, default=5, help="whole 40 s runs to time")
     parser.add_argument("--calls", type=int, default=20_000, help="calls per timed batch in the breakdown")
     parser.add_argument("--breakdown-seconds", type=float, default=10.0, help="length of the run whose calls are timed")
     parser.add_argument("--profile-seconds", type=float, default=5.0, help="length of the profiled run (0: none)")
     parser.add_argument("--motion-system-only", action="store_true", help="time MotionSystem only")
     args = parser.parse_args(argv)
+    args.fmu_dir = runner_fmu_dir(args.fmu_dir, [MOTION_SYSTEM_FILE] + ([] if args.motion_system_only else [PLANT_FILE, CONTROLLER_FILE]))
 
     ms_path = args.fmu_dir / MOTION_SYSTEM_FILE
     if not ms_path.is_file():

@@ -1,6 +1,6 @@
 """Decoupling and tracking of ``cascade_ff`` (issue 18), through the FMUs.
 
-    PYTHONPATH=python .venv/bin/python -m platform_cosim.decoupling [--dist dist] [--out out]
+    .venv/bin/platform-cosim decoupling [--dist dist] [--out out]
 
 ``cascade_ff`` passes the task-space reference through one speed/acceleration-limited shaper
 per task axis, gives each leg its set-point by the nominal inverse kinematics, and makes every
@@ -63,12 +63,13 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from .fmu import load_fmu
-from .master import Trajectory, simulate
+from ..fmu_files import FMU_DIR_HELP, runner_fmu_dir
+from ..masters.fmu import load_fmu
+from ..masters.closed_loop import Trajectory, simulate
 from .metrics import AXES, SINE_SETTLE, compute_metrics, pulse_overshoot, step_responses
-from .motion_system import MOTION_SYSTEM_FILE, TASK_COMMANDS, simulate_motion_system
+from ..masters.motion_system import MOTION_SYSTEM_FILE, TASK_COMMANDS, simulate_motion_system
 from .references import PULSE_FIRST_EDGE, PULSE_HEIGHT, SINE_AMPLITUDES
-from .report import print_verdict
+from ..reports.tables import print_verdict
 
 PLANT_FILE = "PneumaticPlatform.fmu"
 CONTROLLER_FILE = "CascadeController.fmu"
@@ -987,7 +988,7 @@ def build_figure(bumps: Mapping[str, Trajectory]):
     """One row per bump axis: reference (black, dashed, on top) and response of the commanded
     axis on the left; the motion of the two other axes, magnified (mdeg, µm), on the right,
     each on its own y axis."""
-    from .plots import DATA_ZORDER, GID_REFERENCE, REFERENCE_STYLE, _figure, _legend_right
+    from ..reports.plots import DATA_ZORDER, GID_REFERENCE, REFERENCE_STYLE, _figure, _legend_right
 
     first = next(iter(bumps.values()))
     system = first.meta.get("system", "")
@@ -1038,7 +1039,7 @@ def build_figure(bumps: Mapping[str, Trajectory]):
 
 
 def plot(bumps: Mapping[str, Trajectory], path: Path) -> Path:
-    from .plots import DPI
+    from ..reports.plots import DPI
 
     fig = build_figure(bumps)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -1115,11 +1116,13 @@ def write_report(out: Path, rows, chirp_rows, analysis_rows, checks, model, wall
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m platform_cosim.decoupling", description=__doc__.splitlines()[0])
-    parser.add_argument("--dist", "--fmu-dir", dest="dist", type=Path, default=Path("dist"),
-                        help="directory with PneumaticPlatform.fmu, CascadeController.fmu, MotionSystem.fmu")
-    parser.add_argument("--out", type=Path, default=Path("out"))
+    parser = argparse.ArgumentParser(prog="platform-cosim decoupling", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--dist", "--fmu-dir", dest="dist", type=Path, default=None,
+                        help="directory with PneumaticPlatform.fmu, CascadeController.fmu, MotionSystem.fmu "
+                             + FMU_DIR_HELP[FMU_DIR_HELP.index("("):])
+    parser.add_argument("--out", type=Path, default=Path("out"), help="output directory (default: out)")
     args = parser.parse_args(argv)
+    args.dist = runner_fmu_dir(args.dist, (PLANT_FILE, CONTROLLER_FILE, MOTION_SYSTEM_FILE))
     paths = [args.dist / PLANT_FILE, args.dist / CONTROLLER_FILE, args.dist / MOTION_SYSTEM_FILE]
     missing = [str(p) for p in paths if not p.is_file()]
     if missing:

@@ -302,7 +302,7 @@ def step_responses(traj, axis: str, threshold: float | None = None, band: float 
 def _run_of(traj, run) -> tuple[str, bool]:
     """(name, is a paper run) of ``run``: a :class:`Run` (a paper run only if it is
     ``RUNS[name]`` itself), a name (``"pulse"``, ``"sine"``: the paper's runs), or ``None``:
-    what :func:`~platform_cosim.master.simulate` recorded, ``meta["run"]`` and
+    what :func:`~platform_cosim.masters.closed_loop.simulate` recorded, ``meta["run"]`` and
     ``meta["paper_run"]`` (a trajectory without ``paper_run`` is not a paper run)."""
     if isinstance(run, Run):
         return run.name, run.is_paper_run
@@ -333,7 +333,7 @@ def compute_metrics(traj, run: str | Run | None = None, settle: float | None = N
 
     ``run``: ``"pulse"``, ``"sine"`` (the paper's runs, by the paper's definitions), any other
     name or :class:`Run` (a custom reference; a ``Run`` is a paper run only if it is
-    ``RUNS[name]`` itself), or ``None``: what :func:`~platform_cosim.master.simulate`
+    ``RUNS[name]`` itself), or ``None``: what :func:`~platform_cosim.masters.closed_loop.simulate`
     recorded, ``traj.meta["run"]`` and ``traj.meta["paper_run"]`` (a CSV reference, whatever
     its file is called, is never a paper run). ``paper_run`` in the result says which.
 

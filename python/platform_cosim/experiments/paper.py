@@ -1,6 +1,6 @@
 """Runs the paper's experiments through the FMUs and checks the minimum results of docs/specification.md §6.
 
-    PYTHONPATH=python python -m platform_cosim --fmu-dir dist --out out [--cli target/release/platform]
+    platform-cosim run [--fmu-dir dist] [--out out] [--cli target/release/platform]
         [--runs pulse sine] [--modes joint cascade cascade_ff]
         [--motion-system-step 0.01 | --no-motion-system] [--duration SECONDS]
 
@@ -30,15 +30,16 @@ import sys
 import time
 from pathlib import Path
 
-from . import plots
-from .errors import ArgumentError, PlatformError
-from .fmu import load_fmu
-from .master import simulate
+from ..reports import plots
+from ..errors import ArgumentError, FmuNotFoundError, PlatformError
+from ..fmu_files import FMU_DIR_HELP, find_fmu_dir
+from ..masters.fmu import load_fmu
+from ..masters.closed_loop import simulate
 from .metrics import compute_metrics, minimum_results
-from .motion_system import MOTION_SYSTEM_FILE, simulate_motion_system
+from ..masters.motion_system import MOTION_SYSTEM_FILE, simulate_motion_system
 from .references import MODES, RUNS
-from .report import MODE_ORDER, criteria_lines, markdown_table, text_table
-from .timing import positive_seconds, record_count
+from ..reports.tables import MODE_ORDER, criteria_lines, markdown_table, text_table
+from ..masters.timing import positive_seconds, record_count
 
 PLANT_FILE = "PneumaticPlatform.fmu"
 CONTROLLER_FILE = "CascadeController.fmu"
@@ -127,17 +128,18 @@ def _duration(text: str) -> float:
     return value
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(prog: str = "platform-cosim run") -> argparse.ArgumentParser:
     doc = __doc__.split("\n\n")
     epilog = next(part for part in doc if part.startswith("Exit status:"))
     parser = argparse.ArgumentParser(
-        prog="python -m platform_cosim",
+        prog=prog,
         description=doc[0] + "\n\n" + doc[2],
         epilog=epilog,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("--fmu-dir", type=Path, default=Path("dist"),
-                        help=f"directory with {PLANT_FILE}, {CONTROLLER_FILE} and {MOTION_SYSTEM_FILE} (default: dist)")
+    parser.add_argument("--fmu-dir", type=Path, default=None,
+                        help=f"directory with {PLANT_FILE}, {CONTROLLER_FILE} and {MOTION_SYSTEM_FILE}; "
+                             + FMU_DIR_HELP.replace("directory with the FMUs ", ""))
     parser.add_argument("--out", type=Path, default=Path("out"), help="output directory, created if missing (default: out)")
     parser.add_argument("--cli", type=Path, default=None,
                         help="the Rust CLI (target/release/platform) to compare every two-FMU run against (optional)")
@@ -156,9 +158,14 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _check_args(parser: argparse.ArgumentParser, args) -> None:
     """The checks argparse's types cannot make; each failure exits 2 naming the option."""
+    wanted = [PLANT_FILE, CONTROLLER_FILE] + ([] if args.no_motion_system else [MOTION_SYSTEM_FILE])
+    if args.fmu_dir is None:
+        try:
+            args.fmu_dir = find_fmu_dir(wanted)
+        except FmuNotFoundError as e:
+            parser.error(f"--fmu-dir not given and {e}")
     if not args.fmu_dir.is_dir():
         parser.error(f"--fmu-dir: {args.fmu_dir} is not a directory (build the FMUs into dist/ first)")
-    wanted = [PLANT_FILE, CONTROLLER_FILE] + ([] if args.no_motion_system else [MOTION_SYSTEM_FILE])
     missing = [name for name in wanted if not (args.fmu_dir / name).is_file()]
     if missing:
         parser.error(f"--fmu-dir: missing FMU(s) in {args.fmu_dir}: {', '.join(missing)}")
@@ -176,9 +183,9 @@ def _check_args(parser: argparse.ArgumentParser, args) -> None:
             parser.error(f"--motion-system-step {args.motion_system_step:g}: {e}")
 
 
-def main(argv=None) -> int:
+def main(argv=None, prog: str = "platform-cosim run") -> int:
     """The runner; returns the exit status (see the module doc), also for usage errors."""
-    parser = build_parser()
+    parser = build_parser(prog)
     try:
         args = parser.parse_args(argv)
         _check_args(parser, args)
@@ -225,7 +232,7 @@ def run_experiments(args) -> int:
             if warn:
                 line += f" ({warn} steps returned fmi2Warning)"
             if args.cli is not None:
-                from .rust_cli import run_cli
+                from ..masters.rust_cli import run_cli
 
                 cli_traj, cli_metrics = run_cli(args.cli, run, mode, out / "cli" / f"{run}_{mode}.csv")
                 diffs = traj.max_abs_diff(cli_traj) if len(cli_traj) == len(traj) else None

@@ -23,8 +23,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Union
 
-from .errors import ArgumentError, ReferenceInputError
-from .timing import steps_to
+from ..errors import ArgumentError, ReferenceInputError
+from ..masters.timing import steps_to
 
 Reference = Callable[[float], tuple[float, float, float]]
 
@@ -64,7 +64,7 @@ class Run:
 
     def steps(self, h: float = 1e-3) -> int:
         """Number of communication steps N (rows t_k = k·h, k = 0..N−1) covering the run:
-        :func:`~platform_cosim.timing.steps_to` (the Rust CLI's rule)."""
+        :func:`~platform_cosim.masters.timing.steps_to` (the Rust CLI's rule)."""
         if self.duration is None:
             raise ReferenceInputError(f"run {self.name!r} has no duration of its own: give a stop time")
         return steps_to(self.duration, h)

@@ -1,6 +1,6 @@
 """The robustness sweep (issue 14): payload × mode × joint-controller design, through the FMUs.
 
-    PYTHONPATH=python .venv/bin/python -m platform_cosim.robustness [--fmu-dir dist] [--out out]
+    .venv/bin/platform-cosim robustness [--fmu-dir dist] [--out out]
 
 For every joint-controller ``design`` (1 ``paper``: (7), (8); 2 ``robust``: ours), every plant
 ``payload`` (0.5, 1, 1.5, 2: the moving-mass ratio of SPEC §11) and every ``mode``, it runs the
@@ -32,11 +32,12 @@ import sys
 import time
 from pathlib import Path
 
-from .fmu import load_fmu
-from .master import simulate
+from ..fmu_files import FMU_DIR_HELP, runner_fmu_dir
+from ..masters.fmu import load_fmu
+from ..masters.closed_loop import simulate
 from .metrics import AXES, SINE_AMPLITUDES, compute_metrics
 from .references import MODES
-from .report import print_verdict
+from ..reports.tables import print_verdict
 from .step_sizes import hit_end_stop, oscillates
 
 PLANT_FILE = "PneumaticPlatform.fmu"
@@ -236,10 +237,11 @@ def plot(rows: list[dict], path: Path) -> Path:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m platform_cosim.robustness", description=__doc__.splitlines()[0])
-    parser.add_argument("--fmu-dir", type=Path, default=Path("dist"))
-    parser.add_argument("--out", type=Path, default=Path("out"))
+    parser = argparse.ArgumentParser(prog="platform-cosim robustness", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--fmu-dir", type=Path, default=None, help=FMU_DIR_HELP)
+    parser.add_argument("--out", type=Path, default=Path("out"), help="output directory (default: out)")
     args = parser.parse_args(argv)
+    args.fmu_dir = runner_fmu_dir(args.fmu_dir, (PLANT_FILE, CONTROLLER_FILE))
     paths = [args.fmu_dir / PLANT_FILE, args.fmu_dir / CONTROLLER_FILE]
     missing = [str(p) for p in paths if not p.is_file()]
     if missing:

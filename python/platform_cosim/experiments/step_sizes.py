@@ -1,6 +1,6 @@
 """The communication-step study: the two-FMU loop against MotionSystem at 1 … 60 ms.
 
-    PYTHONPATH=python .venv/bin/python -m platform_cosim.step_sizes [--fmu-dir dist] [--out out]
+    .venv/bin/platform-cosim step-sizes [--fmu-dir dist] [--out out]
         [--steps 1 2 3 4 5 10 60]
 
 For each step h (ms) it runs, through fmpy:
@@ -32,10 +32,11 @@ from pathlib import Path
 
 import numpy as np
 
-from .fmu import load_fmu
-from .master import simulate
+from ..fmu_files import FMU_DIR_HELP, runner_fmu_dir
+from ..masters.fmu import load_fmu
+from ..masters.closed_loop import simulate
 from .metrics import PLATEAU_ENDS, SINE_AMPLITUDES, compute_metrics, minimum_results
-from .motion_system import MOTION_SYSTEM_FILE, simulate_motion_system
+from ..masters.motion_system import MOTION_SYSTEM_FILE, simulate_motion_system
 
 PLANT_FILE = "PneumaticPlatform.fmu"
 CONTROLLER_FILE = "CascadeController.fmu"
@@ -185,11 +186,12 @@ def largest_stable(rows: list[dict], system: str = "two FMUs", require_spec6: bo
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m platform_cosim.step_sizes", description=__doc__.splitlines()[0])
-    parser.add_argument("--fmu-dir", type=Path, default=Path("dist"))
-    parser.add_argument("--out", type=Path, default=Path("out"))
+    parser = argparse.ArgumentParser(prog="platform-cosim step-sizes", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--fmu-dir", type=Path, default=None, help=FMU_DIR_HELP)
+    parser.add_argument("--out", type=Path, default=Path("out"), help="output directory (default: out)")
     parser.add_argument("--steps", type=float, nargs="+", default=list(DEFAULT_STEPS_MS), help="steps in ms")
     args = parser.parse_args(argv)
+    args.fmu_dir = runner_fmu_dir(args.fmu_dir, (PLANT_FILE, CONTROLLER_FILE, MOTION_SYSTEM_FILE))
     paths = [args.fmu_dir / f for f in (PLANT_FILE, CONTROLLER_FILE, MOTION_SYSTEM_FILE)]
     missing = [str(p) for p in paths if not p.is_file()]
     if missing:
@@ -214,7 +216,7 @@ def main(argv=None) -> int:
     md = [
         "# Communication step: the two-FMU loop against MotionSystem",
         "",
-        "`PYTHONPATH=python .venv/bin/python -m platform_cosim.step_sizes` (fmpy). Pulse: heave plateau "
+        "`.venv/bin/platform-cosim step-sizes` (fmpy). Pulse: heave plateau "
         "error in `cascade` (largest over the six plateaus of the mean |reference − true heave| over "
         "the last 0.5 s); worst joint plateau error in `joint`. Sine: heave RMS error over t ≥ 10 s in "
         "`cascade_ff`, in brackets the worst axis's RMS / amplitude. Verdict: `end stop` (a stroke "

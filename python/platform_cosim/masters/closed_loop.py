@@ -21,9 +21,9 @@ from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
-from .errors import ArgumentError, CsvFormatError
+from ..errors import ArgumentError, CsvFormatError
 from .fmu import FmuArchive, FmuInstance, open_pair
-from .references import MODES, RUNS, CheckedReference, Reference, ReferenceLike, Run, TableReference, as_run, mode_value
+from ..experiments.references import MODES, RUNS, CheckedReference, Reference, ReferenceLike, Run, TableReference, as_run, mode_value
 from .timing import positive_seconds, record_count
 
 #: The CSV columns, in the order of the Rust CLI's header.
@@ -270,18 +270,18 @@ def simulate(
     - a callable ``t -> (roll, pitch, heave)`` in rad, rad, m (needs ``stop_time``);
     - the path of a CSV file with the header ``time,roll,pitch,heave`` (s, rad, rad, m),
       interpolated linearly between rows and held after the last one
-      (:func:`~platform_cosim.references.read_reference_csv`).
+      (:func:`~platform_cosim.experiments.references.read_reference_csv`).
 
     ``mode``: ``"joint"``, ``"cascade"``, ``"cascade_ff"`` (or 1, 2, 3; ``None``: the FMU's
     default, ``"cascade"``); ``meta["mode"]`` is the name of the mode used. ``meta["run"]``
     names the reference (``"pulse"``, ``"sine"``, ``"reference:<file name>"``, a callable's
     name) and ``meta["paper_run"]`` says whether it is one of the paper's runs, which
-    :func:`~platform_cosim.metrics.compute_metrics` measures by the paper's definitions.
+    :func:`~platform_cosim.experiments.metrics.compute_metrics` measures by the paper's definitions.
     ``h``: the communication step (s). ``stop_time`` (or its older name
     ``duration``) defaults to the run's (26 s pulse, 40 s sine) or the CSV's last time;
     N rows at t_k = k·h, k = 0 … N−1, with N = stop_time / h when that is whole (to 1e-9),
     else rounded up, at least 1, at most 2 000 000 (the Rust CLI's rule and limit:
-    :func:`~platform_cosim.timing.steps_to`). ``plant_parameters`` and
+    :func:`~platform_cosim.masters.timing.steps_to`). ``plant_parameters`` and
     ``controller_parameters``: FMU parameters by their FMI names.
 
     Every failure raises :class:`~platform_cosim.errors.PlatformError`: an FMU that refuses a

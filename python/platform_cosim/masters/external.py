@@ -1,8 +1,8 @@
 """Runs an SSP in the external co-simulation masters: fmpy.ssp, libcosim (libcosimpy), ECOS (ecospy).
 
-Each runner returns a :class:`platform_cosim.jacobi.Record`: every component's outputs after
+Each runner returns a :class:`platform_cosim.masters.jacobi.Record`: every component's outputs after
 every step, columns "component.variable", so it compares column by column with
-:func:`platform_cosim.jacobi.simulate_jacobi` run with the master's :class:`Scheme`.
+:func:`platform_cosim.masters.jacobi.simulate_jacobi` run with the master's :class:`Scheme`.
 
 How each master applies the SSP's parameter set (measured with fmpy 0.3.32, libcosimpy 0.0.6,
 ecospy 0.7.2):
@@ -173,7 +173,7 @@ def _element_order(ssp) -> list[str]:
 
 
 def pulse_heave(component: str = "controller") -> External:
-    from .references import pulse_reference
+    from ..experiments.references import pulse_reference
 
     def ext(t: float):
         roll, pitch, heave = pulse_reference(t)
@@ -183,7 +183,7 @@ def pulse_heave(component: str = "controller") -> External:
 
 
 def run_jacobi_ssp(ssp: str | Path, scheme: str, stop_time: float | None = None) -> Record:
-    """The project's Jacobi master (:func:`platform_cosim.jacobi.simulate_jacobi`) on the
+    """The project's Jacobi master (:func:`platform_cosim.masters.jacobi.simulate_jacobi`) on the
     package's own components, connections and parameter set, stepped as the master ``scheme``
     ("fmpy.ssp", "libcosim", "ecos") steps: what that master must give."""
     import zipfile
@@ -223,7 +223,7 @@ def run_isolated(master: str, ssp: str | Path, stop_time: float | None = None, p
     use-after-free at interpreter exit)."""
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "record.npz"
-        cmd = [sys.executable, "-m", "platform_cosim.masters", "--master", master, "--ssp", str(ssp), "--out", str(out)]
+        cmd = [sys.executable, "-m", "platform_cosim.masters.external", "--master", master, "--ssp", str(ssp), "--out", str(out)]
         if stop_time is not None:
             cmd += ["--stop-time", repr(float(stop_time))]
         if pulse_component is not None:
@@ -231,7 +231,7 @@ def run_isolated(master: str, ssp: str | Path, stop_time: float | None = None, p
         if hard_exit:
             cmd += ["--hard-exit"]
         env = dict(os.environ)
-        env["PYTHONPATH"] = str(Path(__file__).resolve().parents[1]) + os.pathsep + env.get("PYTHONPATH", "")
+        env["PYTHONPATH"] = str(Path(__file__).resolve().parents[2]) + os.pathsep + env.get("PYTHONPATH", "")
         try:
             proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=env)
         except subprocess.TimeoutExpired as e:
@@ -254,11 +254,12 @@ def _hard_exit() -> None:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m platform_cosim.masters")
-    ap.add_argument("--master", choices=sorted(RUNNERS) + sorted(JACOBI_RUNNERS), required=True)
-    ap.add_argument("--ssp", required=True)
+    ap = argparse.ArgumentParser(prog="platform-cosim external-master", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--master", choices=sorted(RUNNERS) + sorted(JACOBI_RUNNERS), required=True,
+                    help="the master; jacobi:M is the project's Jacobi master stepping as M does")
+    ap.add_argument("--ssp", required=True, help="the SSP package to run")
     ap.add_argument("--out", required=True, help=".npz with time, columns (JSON), data")
-    ap.add_argument("--stop-time", type=float)
+    ap.add_argument("--stop-time", type=float, help="stop time, s (default: the SSP's DefaultExperiment)")
     ap.add_argument("--pulse", metavar="COMPONENT", help="drive the pulse run's references on COMPONENT")
     ap.add_argument("--hard-exit", action="store_true",
                     help="leave by os._exit(0) after writing the record (no interpreter finalisation)")

@@ -42,7 +42,7 @@ from fmpy.fmi2 import (
 from fmpy import calloc, free
 from fmpy.fmi1 import FMICallException
 
-from .errors import FmuCallError, FmuNotFoundError, ParameterError, UnknownVariableError
+from ..errors import FmuCallError, FmuNotFoundError, ParameterError, UnknownVariableError
 
 STATUS_LABELS = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
 

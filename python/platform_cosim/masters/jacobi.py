@@ -1,7 +1,7 @@
 """The project's own master stepping Jacobi-style, to compare external masters with.
 
 fmpy.ssp, libcosim and ECOS all step a loop Jacobi-style, not in the SPEC §6 Gauss-Seidel
-order of :mod:`platform_cosim.master`: at every communication point t_k, every FMU gets its
+order of :mod:`platform_cosim.masters.closed_loop`: at every communication point t_k, every FMU gets its
 inputs from the outputs the others had at t_k (before anyone steps), then all step over
 [t_k, t_k + h]. So the plant integrates over [t_k, t_k + h] with the ``u`` the controller
 computed at t_{k−1}: one step more delay than the Gauss-Seidel loop.
@@ -205,7 +205,7 @@ def simulate_jacobi(
 
 def platform_loop_components(plant: FmuArchive, controller: FmuArchive, controller_parameters: Mapping[str, object],
                              plant_parameters: Mapping[str, object] | None = None):
-    """The components and connections of PlatformLoop.ssp (names as in :mod:`platform_cosim.ssp`)."""
+    """The components and connections of PlatformLoop.ssp (names as in :mod:`platform_cosim.masters.ssp`)."""
     comps = [Component("controller", controller, dict(controller_parameters)), Component("plant", plant, dict(plant_parameters or {}))]
     ctrl_inputs = set(controller.names("input"))
     plant_inputs = set(plant.names("input"))

@@ -36,9 +36,9 @@ import numpy as np
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2ValueReference
 
-from .errors import ArgumentError
+from ..errors import ArgumentError
 from .fmu import FmuArchive, open_pair
-from .master import (
+from .closed_loop import (
     COLUMNS,
     CONTROLLER_INPUTS,
     PLANT_INPUTS,
@@ -49,7 +49,7 @@ from .master import (
     resolve_run,
     resolve_stop_time,
 )
-from .references import Reference, ReferenceLike
+from ..experiments.references import Reference, ReferenceLike
 from .timing import MAX_RECORDS, positive_seconds, record_count
 
 MOTION_SYSTEM_FILE = "MotionSystem.fmu"
@@ -77,10 +77,10 @@ def communication_points(
     """The communication points t_0 = 0 < t_1 < … < t_n of a run.
 
     Exactly one of: ``h`` (a fixed step, t_j = j·h, never accumulated; n steps with the Rust
-    CLI's rule :func:`~platform_cosim.timing.steps_to`: duration / h when whole, else rounded
+    CLI's rule :func:`~platform_cosim.masters.timing.steps_to`: duration / h when whole, else rounded
     up, so t_n ≥ duration), ``steps`` (explicit step sizes, accumulated with ``math.fsum``),
     or ``points`` (given as they are; pass ``m_j * 1e-3`` with integers m_j for points
-    bit-identical to the 1 ms grid). At most :data:`~platform_cosim.timing.MAX_RECORDS`
+    bit-identical to the 1 ms grid). At most :data:`~platform_cosim.masters.timing.MAX_RECORDS`
     steps (:class:`ArgumentError` beyond, before anything is allocated).
     """
     given = [x is not None for x in (h, steps, points)]
@@ -193,7 +193,7 @@ def simulate_motion_system(
 
     The reference, as ``run`` or ``reference``: a run name or :class:`Run`, a callable
     ``t -> (roll, pitch, heave)`` (rad, rad, m) or a CSV path, exactly as
-    :func:`platform_cosim.master.simulate` takes it. The communication points: a fixed step
+    :func:`platform_cosim.masters.closed_loop.simulate` takes it. The communication points: a fixed step
     ``h`` (default 10 ms) up to ``stop_time`` (or ``duration``; default: the run's or the
     CSV's last time), or explicit ``steps`` or ``points`` (then ``h`` is ignored). Rows
     j = 0 … n-1 at the points t_0 … t_{n-1} (see the module doc for what a row holds); the

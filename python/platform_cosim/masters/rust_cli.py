@@ -6,8 +6,8 @@ import json
 import subprocess
 from pathlib import Path
 
-from .errors import PlatformError
-from .master import Trajectory
+from ..errors import PlatformError
+from .closed_loop import Trajectory
 
 
 class CliError(PlatformError):
@@ -24,7 +24,7 @@ def run_cli(cli: str | Path, run: str, mode: str, csv_path: str | Path, timeout:
 
     The metrics are the CLI's JSON object without its ``"units"`` (the same for every run:
     rad for roll and pitch, m for heave and the joints, s for times), so the dict has the
-    layout of :func:`platform_cosim.metrics.compute_metrics`' result."""
+    layout of :func:`platform_cosim.experiments.metrics.compute_metrics`' result."""
     cli = Path(cli)
     if not cli.is_file():
         raise CliNotFoundError(

@@ -20,8 +20,8 @@ connectors: fmpy.ssp would overwrite an unconnected input connector with 0.0 at 
 and the OSP annotation ``osp:FixedStepAlgorithm baseStepSize`` in the DefaultExperiment
 (libcosim segfaults without it).
 
-    python -m platform_cosim.ssp --dist dist            # writes dist/PlatformLoop.ssp, dist/MotionSystem.ssp
-    python -m platform_cosim.ssp --dist dist --cueing-chain   # writes dist/CueingChain.ssp
+    platform-cosim ssp --dist dist            # writes dist/PlatformLoop.ssp, dist/MotionSystem.ssp
+    platform-cosim ssp --dist dist --cueing-chain   # writes dist/CueingChain.ssp
 
 ``CueingChain.ssp`` (:func:`write_cueing_chain`): ``vehicle`` (VehicleDynamics, the pythonfmu
 FMU), ``cueing`` (MotionCueing), ``motion`` (MotionSystem); the six vehicle cues connected to
@@ -300,9 +300,9 @@ def read_experiment(ssp: str | Path) -> tuple[float, float, float]:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m platform_cosim.ssp", description=__doc__.split("\n\n")[0])
+    ap = argparse.ArgumentParser(prog="platform-cosim ssp", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--dist", default="dist", help="directory with the FMUs; the .ssp files go there too")
-    ap.add_argument("--mode", type=int, default=DEFAULT_MODE, choices=(1, 2, 3))
+    ap.add_argument("--mode", type=int, default=DEFAULT_MODE, choices=(1, 2, 3), help=f"the controller mode of the parameter set (default {DEFAULT_MODE})")
     ap.add_argument("--cueing-chain", action="store_true",
                     help="write only dist/CueingChain.ssp (needs VehicleDynamics.fmu, MotionCueing.fmu, MotionSystem.fmu)")
     args = ap.parse_args(argv)

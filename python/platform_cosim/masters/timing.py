@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 
-from .errors import ArgumentError
+from ..errors import ArgumentError
 
 #: The most communication points a run may record, as the Rust CLI (``MAX_RECORDS`` in
 #: src/bin/platform/simulate.rs): a mistyped stop time or step is refused at once instead of

@@ -1,6 +1,6 @@
 """The figures of ``docs/controller-design.md``, recomputed.
 
-    PYTHONPATH=python .venv/bin/python -m platform_cosim.design_figures [--fmu-dir dist] [--out docs/figures]
+    .venv/bin/platform-cosim design-figures [--fmu-dir dist] [--out docs/figures]
 
 * ``loop_gain.png``: the digital joint loops' open-loop frequency response (plant by exact
   ZOH, controller by Tustin, 1 ms), both designs, payloads 0.5, 1, 1.5, 2: computed here with
@@ -8,7 +8,7 @@
   (``platform analyze`` prints the margins of the same loops);
 * ``pulse_responses.png``: the first heave pulse through the FMUs (two-FMU loop, 1 ms): the
   paper's design in joint and cascade_ff mode at payload 1, and both designs at payload 2;
-* ``robustness.png``: the sweep of ``platform_cosim.robustness`` (copied from ``--sweep``
+* ``robustness.png``: the sweep of ``platform_cosim.experiments.robustness`` (copied from ``--sweep``
   if given, else not written).
 """
 
@@ -19,6 +19,8 @@ import shutil
 from pathlib import Path
 
 import numpy as np
+
+from ..fmu_files import FMU_DIR_HELP, runner_fmu_dir
 
 T = 1e-3
 ACTUATORS = {"actuator 1": (246.0, 7.73, 253.0), "actuators 2, 3": (2008.0, 7.28, 1349.0)}
@@ -108,8 +110,8 @@ def pulse_figure(fmu_dir: Path, path: Path) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .fmu import load_fmu
-    from .master import simulate
+    from ..masters.fmu import load_fmu
+    from ..masters.closed_loop import simulate
 
     plant = load_fmu(fmu_dir / "PneumaticPlatform.fmu")
     controller = load_fmu(fmu_dir / "CascadeController.fmu")
@@ -141,11 +143,12 @@ def pulse_figure(fmu_dir: Path, path: Path) -> Path:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m platform_cosim.design_figures")
-    parser.add_argument("--fmu-dir", type=Path, default=Path("dist"))
-    parser.add_argument("--out", type=Path, default=Path("docs/figures"))
+    parser = argparse.ArgumentParser(prog="platform-cosim design-figures", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--fmu-dir", type=Path, default=None, help=FMU_DIR_HELP)
+    parser.add_argument("--out", type=Path, default=Path("docs/figures"), help="output directory (default: docs/figures)")
     parser.add_argument("--sweep", type=Path, default=None, help="robustness.png of a sweep to copy")
     args = parser.parse_args(argv)
+    args.fmu_dir = runner_fmu_dir(args.fmu_dir, ("PneumaticPlatform.fmu", "CascadeController.fmu"))
     print(loop_gain_figure(args.out / "loop_gain.png"))
     print(pulse_figure(args.fmu_dir, args.out / "pulse_responses.png"))
     if args.sweep is not None:

@@ -9,9 +9,9 @@ takes it in at a glance:
 * a reference (set-point, reference pose) is drawn on top of the curves, black, thin and
   dashed, so a curve that tracks it still shows through the gaps;
 * the windows the metrics are computed over are shaded light grey, labelled once per legend;
-  they come from :func:`platform_cosim.metrics.metric_windows` (through
+  they come from :func:`platform_cosim.experiments.metrics.metric_windows` (through
   :func:`plateau_windows` and :func:`rms_window`), the function that says which samples
-  :func:`~platform_cosim.metrics.compute_metrics` uses, so shading and metric cannot drift
+  :func:`~platform_cosim.experiments.metrics.compute_metrics` uses, so shading and metric cannot drift
   apart;
 * a one-line caption under the axes says what the figure shows.
 """
@@ -28,8 +28,8 @@ import numpy as np  # noqa: E402
 from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from . import metrics  # noqa: E402
-from .references import PULSE_HEIGHT, SINE_AMPLITUDES, SINE_OMEGA  # noqa: E402
+from ..experiments import metrics  # noqa: E402
+from ..experiments.references import PULSE_HEIGHT, SINE_AMPLITUDES, SINE_OMEGA  # noqa: E402
 
 MODE_STYLE = {
     "joint": dict(color="tab:red", label="joint control"),

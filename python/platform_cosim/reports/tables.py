@@ -10,8 +10,8 @@ from __future__ import annotations
 import math
 from typing import Callable, Mapping, Sequence
 
-from .metrics import AXES, PULSE_EDGES, SETTLING_BAND, Criterion
-from .references import SINE_AMPLITUDES
+from ..experiments.metrics import AXES, PULSE_EDGES, SETTLING_BAND, Criterion
+from ..experiments.references import SINE_AMPLITUDES
 
 MODE_ORDER = ("joint", "cascade", "cascade_ff")
 

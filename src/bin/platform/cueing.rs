@@ -27,7 +27,7 @@ const SUSTAINED: [&str; 2] = ["braking", "step_steer"];
 
 const AFTER_HELP: &str = "\
 FILE.csv (--vehicle): columns time,f_x,f_y,f_z,omega_x,omega_y,omega_z (s, m/s2, rad/s; ISO
-8855 vehicle axes at the driver's head), e.g. from `python -m platform_cosim.vehicle_cues`.
+8855 vehicle axes at the driver's head), e.g. from `platform-cosim vehicle-cues`.
 --set: any parameter of MotionCueing.fmu by its FMI name (gravity=9.81 for a vehicle model
 with g = 9.81).
 
