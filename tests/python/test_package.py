@@ -192,6 +192,24 @@ def test_every_command_explains_itself(command, capsys):
     assert len(out.splitlines()) >= 8, f"platform-cosim {command} --help says too little:\n{out}"
 
 
+@pytest.mark.parametrize("command", sorted(cli.COMMANDS))
+def test_every_command_also_runs_as_python_dash_m_its_module(command):
+    """``python -m MODULE`` is the equivalent of ``platform-cosim COMMAND`` (the old
+    ``python -m platform_cosim.X`` entry points moved with their modules)."""
+    module = cli.COMMANDS[command][0]
+    proc = subprocess.run([sys.executable, "-m", module, "--help"], capture_output=True, text=True, timeout=120,
+                          env=dict(os.environ, MPLBACKEND="Agg"))
+    assert proc.returncode == 0 and proc.stdout.startswith("usage: "), proc.stdout + proc.stderr
+
+
+def test_the_scripts_use_the_installed_package_not_pythonpath():
+    for script in sorted((CHECKOUT_ROOT / "scripts").iterdir()):
+        text = script.read_text()
+        assert "PYTHONPATH" not in text, f"{script} sets PYTHONPATH; call .venv/bin/platform-cosim or .venv/bin/python -m"
+    setup = (CHECKOUT_ROOT / "scripts" / "setup-python").read_text()
+    assert "-e ./python" in setup and "python/pyproject.toml" in setup  # installed editable, re-run on a change
+
+
 def test_the_command_lists_its_commands_and_refuses_a_wrong_one(capsys):
     assert cli.main(["--help"]) == 0
     out = capsys.readouterr().out
