@@ -7,8 +7,8 @@
 Each subcommand is a module with ``main(argv) -> int`` (its own argparse parser, its options,
 ``--help`` and exit status, unchanged); this module only picks the module from the first
 argument and imports it then, so ``platform-cosim --help`` needs none of the runners' imports.
-To add a subcommand, add one line to :data:`COMMANDS`. The names ``campaign`` and ``view``
-are reserved for the Dask campaigns and the results viewer (issue 21).
+To add a subcommand, add one line to :data:`COMMANDS`. The name ``campaign`` is reserved
+for the Dask campaigns (issue 21).
 """
 
 from __future__ import annotations
@@ -35,6 +35,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "external-master": ("platform_cosim.masters.external", "runs an SSP in fmpy.ssp, libcosim or ECOS (a record .npz)"),
     "design-figures": ("platform_cosim.reports.design_figures", "the controller-design figures of docs/controller-design.md"),
     "build-vehicle-fmu": ("vehicle_fmu.build", "builds VehicleDynamics.fmu with pythonfmu (extra [vehicle])"),
+    "page": ("platform_cosim.view.page", "the results page out/index.html: every run and study, each in 3-D"),
+    "view": ("platform_cosim.view.command", "the 3-D view of one run's CSV, one HTML file (as `platform view`)"),
 }  # fmt: skip
 
 

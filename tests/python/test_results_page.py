@@ -33,9 +33,9 @@ import pytest
 
 from conftest import REPO_ROOT, _require, PLANT_FMU
 from platform_cosim.errors import PlatformError
-from platform_cosim.master import Trajectory
+from platform_cosim.masters.closed_loop import Trajectory
+from platform_cosim.version import generation_tool
 from platform_cosim.view import view
-from platform_cosim.view.model_description import generation
 from platform_cosim.view.page import write_page
 
 DIST = REPO_ROOT / "dist"
@@ -151,7 +151,7 @@ def test_the_page_ties_the_runs_together_and_names_the_fmus_build(page, out):
     assert "<section id='s-pulse_cascade'" in text and "<section id='s-step_sizes'" in text
     # A study this out/ lacks is said to be missing, not left out.
     assert "Not in " in text and "robustness.md" in text
-    tool = generation(PLANT_FMU)["generationTool"]
+    tool = generation_tool(PLANT_FMU)
     assert tool.startswith("pneumatic-platform ") and tool in text
     # Everything is inside: no address on the network, no file but the PNGs and CSVs beside it.
     assert not re.search(r"""(src|href)\s*=\s*['"]?(https?:)?//""", text)

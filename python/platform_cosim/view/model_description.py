@@ -1,6 +1,6 @@
 """What the 3-D view needs from an FMU's modelDescription.xml, read without loading the FMU's
-binary: the declared geometry (parameter start values), the guard margin and head height of
-``MotionCueing``, and which version of the crate generated the FMU (``generationTool``)."""
+binary: the declared geometry (parameter start values) and the guard margin and head height of
+``MotionCueing``. (Which build an FMU is: :func:`platform_cosim.version.generation_tool`.)"""
 
 from __future__ import annotations
 
@@ -69,13 +69,3 @@ def geometry(plant_fmu: str | Path, cueing_fmu: str | Path | None = None, parame
             if name in cueing:
                 g[name] = cueing[name]
     return g
-
-
-def generation(fmu: str | Path) -> dict[str, str]:
-    """Which build an FMU is: ``{"model", "generationTool", "guid"}`` from its modelDescription."""
-    root = read_model_description(fmu)
-    return {
-        "model": root.get("modelName", Path(fmu).stem),
-        "generationTool": root.get("generationTool", "unknown"),
-        "guid": root.get("guid", ""),
-    }

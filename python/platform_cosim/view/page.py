@@ -2,7 +2,7 @@
 one page that opens from disk with no network, each with its metrics table, its figures and a
 3-D view of the platform moving (viewer.js, three.js inline; the PNGs are the files beside it).
 
-    python -m platform_cosim.view.page --out out [--dist dist]
+    platform-cosim page --out out [--dist dist]      (= python -m platform_cosim.view.page)
 
 It reads what the experiments wrote into ``out/`` (nothing is simulated here): the paper's
 runs (``{run}_{mode}.csv``, ``..._motion_system.csv``, ``metrics.md``/``.json``, fig10-12),
@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import PlatformError
+from ..fmu_files import runner_fmu_dir
 from . import markdown, template
 from .run_data import DEFAULT_RATE, run_payload, versions
 from .run_view import CUEING_FILE, PLANT_FILE
@@ -347,13 +348,15 @@ def write_page(out: Path, dist: Path, rate: float = DEFAULT_RATE) -> Path:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m platform_cosim.view.page", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="platform-cosim page", description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", type=Path, default=Path("out"), help="the experiments' output directory")
-    parser.add_argument("--dist", type=Path, default=Path("dist"), help="the FMUs (geometry, versions)")
+    parser.add_argument("--dist", type=Path, default=None,
+                        help="the FMUs (geometry, versions); default: as platform_cosim.find_fmu finds them")
     parser.add_argument("--rate", type=float, default=DEFAULT_RATE, help="rows per second kept of each run")
     args = parser.parse_args(argv)
+    dist = runner_fmu_dir(args.dist, [PLANT_FILE])
     try:
-        path = write_page(args.out, args.dist, args.rate)
+        path = write_page(args.out, dist, args.rate)
     except PlatformError as error:
         print(f"error: {error}", file=sys.stderr)
         return 2

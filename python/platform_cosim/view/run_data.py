@@ -12,7 +12,8 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import PlatformError
-from ..master import Trajectory
+from ..masters.closed_loop import Trajectory
+from ..version import generation_tool
 from . import model_description
 
 #: Rows per second kept in a page: 100 Hz shows the paper's fastest motion (a 30 mm heave
@@ -75,6 +76,12 @@ def as_trajectory(run) -> Trajectory:
         path = Path(run)
         if not path.is_file():
             raise PlatformError(f"{path}: no such run CSV")
+        with path.open(newline="") as f:
+            header = [c.strip() for c in f.readline().rstrip("\r\n").split(",")]
+        missing = [c for c in REQUIRED_COLUMNS if c not in header]
+        if missing:
+            raise PlatformError(f"{path}: the header has no column {', '.join(missing)} (a run's CSV has "
+                                f"the master's columns: {', '.join(REQUIRED_COLUMNS)}, ...)")
         return Trajectory.read_csv(path, expected_header=None)
     raise PlatformError(f"expected a Trajectory or the path of a run's CSV, got {type(run).__name__}")
 
@@ -85,8 +92,7 @@ def versions(fmus) -> dict[str, str]:
     out = {}
     for fmu in fmus:
         if fmu is not None and Path(fmu).is_file():
-            info = model_description.generation(fmu)
-            out[Path(fmu).name] = info["generationTool"]
+            out[Path(fmu).name] = generation_tool(fmu) or "no generationTool"
     return out
 
 

@@ -7,44 +7,30 @@
 
 The geometry is read from the plant FMU's declared parameters (so a run of the as-built plant
 shows its own leg-length and joint deviations); ``MotionCueing.fmu`` beside it adds the guard
-margin (legs drawn red within it) and the driver's head height."""
+margin (legs drawn red within it) and the driver's head height. The FMUs are found as
+:func:`platform_cosim.find_fmu` finds them."""
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
-from ..errors import PlatformError
+from ..fmu_files import find_fmu_dir
 from . import template
 from .run_data import DEFAULT_RATE, run_payload
 
 PLANT_FILE = "PneumaticPlatform.fmu"
 CUEING_FILE = "MotionCueing.fmu"
-#: Where the FMUs are when neither ``plant_fmu`` nor ``fmu_dir`` says.
-FMU_DIR_VARIABLE = "PLATFORM_FMU_DIR"
-
-
-def find_fmu_dir(fmu_dir=None) -> Path:
-    """``fmu_dir``, else ``$PLATFORM_FMU_DIR``, else ``./dist``: the first that holds the plant FMU."""
-    candidates = [fmu_dir] if fmu_dir is not None else [os.environ.get(FMU_DIR_VARIABLE), "dist"]
-    for c in candidates:
-        if c and (Path(c) / PLANT_FILE).is_file():
-            return Path(c)
-    raise PlatformError(
-        f"no {PLANT_FILE} found (looked in {', '.join(str(c) for c in candidates if c)}): pass "
-        f"plant_fmu= or fmu_dir=, or set {FMU_DIR_VARIABLE}"
-    )
 
 
 def view(run, path, *, title: str | None = None, plant_fmu=None, fmu_dir=None, parameters=None,
          rate: float = DEFAULT_RATE) -> Path:
-    """Writes the 3-D view of ``run`` (a :class:`~platform_cosim.master.Trajectory` or a run's
-    CSV path) to ``path`` and returns the path. Opens from disk, needs no network.
+    """Writes the 3-D view of ``run`` (a :class:`~platform_cosim.masters.closed_loop.Trajectory`
+    or a run's CSV path) to ``path`` and returns the path. Opens from disk, needs no network.
 
     ``parameters``: the plant parameters the run set (``simulate(..., plant_parameters=...)``),
     when they change the geometry, e.g. ``{"leg_length_offset[1]": 0.0}``."""
     if plant_fmu is None:
-        directory = find_fmu_dir(fmu_dir)
+        directory = find_fmu_dir([PLANT_FILE], fmu_dir)
         plant_fmu, cueing_fmu = directory / PLANT_FILE, directory / CUEING_FILE
     else:
         cueing_fmu = Path(plant_fmu).parent / CUEING_FILE

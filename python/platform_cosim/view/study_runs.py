@@ -14,8 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..master import COLUMNS, Trajectory, simulate
-from ..motion_system import simulate_motion_system
+from ..masters.closed_loop import COLUMNS, Trajectory, simulate
+from ..masters.motion_system import simulate_motion_system
 
 REPRESENTATIVE = ("pulse", "cascade")
 
