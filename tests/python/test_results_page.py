@@ -275,3 +275,20 @@ def test_the_geometry_is_the_plants_as_the_run_set_it():
     assert changed["leg_length_offset"] == [0.0] + declared["leg_length_offset"][1:]
     with pytest.raises(PlatformError, match="leg_lenght_offset"):
         geometry(PLANT_FMU, parameters={"leg_lenght_offset[1]": 0.0})
+
+
+def test_the_wheel_carries_the_pages_assets():
+    """Every file of platform_cosim/view/assets is package data of python/pyproject.toml, so an
+    installed package writes the page (scripts/build-wheel lists them in the wheel)."""
+    import tomllib
+    from pathlib import PurePosixPath
+
+    root = Path(__file__).resolve().parents[2] / "python"
+    patterns = tomllib.loads((root / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"]["platform_cosim"]
+    package = root / "platform_cosim"
+    assets = [p for p in (package / "view" / "assets").rglob("*") if p.is_file()]
+    assert len(assets) >= 8
+    for path in assets:
+        relative = PurePosixPath(path.relative_to(package).as_posix())
+        assert any(relative.match(p) and len(relative.parts) == len(PurePosixPath(p).parts) for p in patterns), (
+            f"{relative} is not package data of pyproject.toml")
