@@ -17,8 +17,9 @@ package's own FMUs, else ``./dist`` (:mod:`platform_cosim.fmu_files`). Every fai
 The modules, by job: :mod:`platform_cosim.masters` (FMU access, the two-FMU loop, MotionSystem,
 SSP and the external masters), :mod:`platform_cosim.experiments` (references, metrics, the
 paper's runner and the studies), :mod:`platform_cosim.cueing` (the motion-cueing chain),
-:mod:`platform_cosim.reports` (tables and figures); :mod:`platform_cosim.cli` is the
-``platform-cosim`` command.
+:mod:`platform_cosim.reports` (tables and figures), :mod:`platform_cosim.viewer` (the results
+page and the 3-D view of a run, :func:`view`); :mod:`platform_cosim.cli` is the ``platform-cosim``
+command.
 """
 
 from .errors import (
@@ -46,6 +47,7 @@ from .masters.closed_loop import COLUMNS, CSV_HEADER, ClosedLoop, Trajectory, si
 from .masters.fmu import FmuArchive, FmuInstance, load_fmu, open_pair
 from .masters.motion_system import simulate_motion_system
 from .version import __version__, fmu_versions
+from .viewer import view
 
 __all__ = [
     "PlatformError", "ArgumentError", "CsvFormatError", "FmuCallError", "FmuNotFoundError", "ParameterError",
@@ -53,7 +55,7 @@ __all__ = [
     "find_fmu", "FMU_DIR_ENV", "fmu_versions",
     "FmuArchive", "FmuInstance", "load_fmu", "open_pair",
     "COLUMNS", "CSV_HEADER", "ClosedLoop", "Trajectory", "simulate",
-    "simulate_motion_system",
+    "simulate_motion_system", "view",
     "compute_metrics", "metric_windows", "minimum_results", "step_responses",
     "MODES", "RUNS", "Run", "TableReference", "pulse_reference", "read_reference_csv", "sine_reference",
 ]  # fmt: skip

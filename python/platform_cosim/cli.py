@@ -35,8 +35,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "external-master": ("platform_cosim.masters.external", "runs an SSP in fmpy.ssp, libcosim or ECOS (a record .npz)"),
     "design-figures": ("platform_cosim.reports.design_figures", "the controller-design figures of docs/controller-design.md"),
     "build-vehicle-fmu": ("vehicle_fmu.build", "builds VehicleDynamics.fmu with pythonfmu (extra [vehicle])"),
-    "page": ("platform_cosim.view.page", "the results page out/index.html: every run and study, each in 3-D"),
-    "view": ("platform_cosim.view.command", "the 3-D view of one run's CSV, one HTML file (as `platform view`)"),
+    "page": ("platform_cosim.viewer.page", "the results page out/index.html: every run and study, each in 3-D"),
+    "view": ("platform_cosim.viewer.command", "the 3-D view of one run's CSV, one HTML file (as `platform view`)"),
 }  # fmt: skip
 
 

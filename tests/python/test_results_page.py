@@ -35,8 +35,8 @@ from conftest import REPO_ROOT, _require, PLANT_FMU
 from platform_cosim.errors import PlatformError
 from platform_cosim.masters.closed_loop import Trajectory
 from platform_cosim.version import generation_tool
-from platform_cosim.view import view
-from platform_cosim.view.page import write_page
+from platform_cosim.viewer import view
+from platform_cosim.viewer.page import write_page
 
 DIST = REPO_ROOT / "dist"
 #: Three slider times of the 5 s pulse run: at home before the pulse, on the rising edge
@@ -267,7 +267,7 @@ def test_play_runs_the_slider_at_the_chosen_speed(out, tmp_path):
 
 
 def test_the_geometry_is_the_plants_as_the_run_set_it():
-    from platform_cosim.view.model_description import geometry
+    from platform_cosim.viewer.model_description import geometry
 
     declared = geometry(PLANT_FMU)
     assert declared["leg_length_offset"][0] != 0.0  # the as-built plant
@@ -278,7 +278,7 @@ def test_the_geometry_is_the_plants_as_the_run_set_it():
 
 
 def test_the_wheel_carries_the_pages_assets():
-    """Every file of platform_cosim/view/assets is package data of python/pyproject.toml, so an
+    """Every file of platform_cosim/viewer/assets is package data of python/pyproject.toml, so an
     installed package writes the page (scripts/build-wheel lists them in the wheel)."""
     import tomllib
     from pathlib import PurePosixPath
@@ -286,7 +286,7 @@ def test_the_wheel_carries_the_pages_assets():
     root = Path(__file__).resolve().parents[2] / "python"
     patterns = tomllib.loads((root / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"]["platform_cosim"]
     package = root / "platform_cosim"
-    assets = [p for p in (package / "view" / "assets").rglob("*") if p.is_file()]
+    assets = [p for p in (package / "viewer" / "assets").rglob("*") if p.is_file()]
     assert len(assets) >= 8
     for path in assets:
         relative = PurePosixPath(path.relative_to(package).as_posix())

@@ -1,7 +1,7 @@
 //! `platform view RUN.csv -o view.html`: the self-contained 3-D page of a run's CSV (the
 //! master's columns: `platform simulate --csv`, the fmpy runner's, your own).
 //!
-//! The page is the Python package's (python/platform_cosim/view/assets/: the template, the
+//! The page is the Python package's (python/platform_cosim/viewer/assets/: the template, the
 //! viewer, the vendored three.js), included here as it is and filled the same way: `@NAME@`
 //! markers replaced in one pass, the run's data as JSON in the page. One page, two front doors
 //! (`platform_cosim.view()` is the other). The geometry is the plant's (its defaults, the
@@ -21,13 +21,13 @@ use crate::failure::{Failure, Outcome};
 use crate::output::Output;
 use crate::parameters::{self, Assignment, Setting};
 
-const TEMPLATE: &str = include_str!("../../../python/platform_cosim/view/assets/view.html");
-const VIEWER_JS: &str = include_str!("../../../python/platform_cosim/view/assets/viewer.js");
-const VIEWER_CSS: &str = include_str!("../../../python/platform_cosim/view/assets/viewer.css");
+const TEMPLATE: &str = include_str!("../../../python/platform_cosim/viewer/assets/view.html");
+const VIEWER_JS: &str = include_str!("../../../python/platform_cosim/viewer/assets/viewer.js");
+const VIEWER_CSS: &str = include_str!("../../../python/platform_cosim/viewer/assets/viewer.css");
 const THREE_JS: &str =
-    include_str!("../../../python/platform_cosim/view/assets/vendor/three.min.js");
+    include_str!("../../../python/platform_cosim/viewer/assets/vendor/three.min.js");
 
-/// The columns the page draws, in its order (python/platform_cosim/view/run_data.py).
+/// The columns the page draws, in its order (python/platform_cosim/viewer/run_data.py).
 const VIEW_COLUMNS: [&str; 16] = [
     "time",
     "roll_ref",
@@ -203,7 +203,7 @@ fn escape_html(text: &str) -> String {
 
 /// The CSV's view columns, every row checked (finite numbers, time increasing), thinned to
 /// `rate` rows per second (the first row, each row at least 1/rate after the last kept,
-/// the last row) and rounded to 1e-6: what python/platform_cosim/view/run_data.py writes.
+/// the last row) and rounded to 1e-6: what python/platform_cosim/viewer/run_data.py writes.
 fn thinned_csv(text: &str, rate: f64) -> Result<String, String> {
     let mut lines = text
         .lines()

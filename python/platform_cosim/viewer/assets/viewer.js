@@ -440,7 +440,7 @@
       "    <table class=pv-legs><thead><tr><th>leg</th><th>stroke drawn</th><th>q (CSV)</th><th>use</th></tr></thead><tbody></tbody></table>" +
       "    <div class=pv-warning hidden>The CSV's strokes q differ from the drawn pose's by more than 0.5 mm: " +
       "the run's geometry is not the one drawn (a plant parameter of its own? platform view --set, " +
-      "platform_cosim.view(parameters=...)), or q is noisy.</div>" +
+      "platform_cosim.viewer(parameters=...)), or q is noisy.</div>" +
       "    <div class=pv-scale><span>0</span><div class=pv-bar></div><span>stroke</span></div>" +
       "    <label class=pv-opt><input type=checkbox class=pv-beside checked> ghost beside (else overlaid)</label>" +
       "    <output id=view-readout class=pv-readout></output>" +

@@ -2,7 +2,7 @@
 one page that opens from disk with no network, each with its metrics table, its figures and a
 3-D view of the platform moving (viewer.js, three.js inline; the PNGs are the files beside it).
 
-    platform-cosim page --out out [--dist dist]      (= python -m platform_cosim.view.page)
+    platform-cosim page --out out [--dist dist]      (= python -m platform_cosim.viewer.page)
 
 It reads what the experiments wrote into ``out/`` (nothing is simulated here): the paper's
 runs (``{run}_{mode}.csv``, ``..._motion_system.csv``, ``metrics.md``/``.json``, fig10-12),

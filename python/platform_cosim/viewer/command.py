@@ -1,4 +1,4 @@
-"""``platform-cosim view RUN.csv -o view.html``: :func:`platform_cosim.view.view` from the
+"""``platform-cosim view RUN.csv -o view.html``: :func:`platform_cosim.viewer` from the
 command line, the Python twin of the Rust CLI's ``platform view`` (the same page).
 
     platform-cosim view RUN.csv -o view.html [--fmu-dir DIR] [--title TEXT] [--rate N]

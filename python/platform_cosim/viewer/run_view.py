@@ -1,6 +1,6 @@
 """``view(run, path)``: the self-contained 3-D page of one run, yours or the experiments'.
 
-    from platform_cosim.view import view
+    from platform_cosim.viewer import view
     view("out/pulse_cascade.csv", "pulse_cascade.html", fmu_dir="dist")
     view(traj, "my_run.html", plant_fmu="dist/PneumaticPlatform.fmu")   # a simulate() result
     view(traj, "mine.html", fmu_dir="dist", parameters={"leg_length_offset[1]": 0.0})
