@@ -2,23 +2,34 @@
 //! own declarations, so nothing a part declares is declared again.
 //!
 //! A composed model `M` holds each part `P` as a field and says how to reach it
-//! ([`PartOf`]). Its variable table is built once from the parts' tables:
+//! ([`PartOf`]). Its variable table is computed from the parts' tables:
 //! - every variable of every part appears once, under its own name, with its own
 //!   description, unit and limits, read and written through the part's own getter and setter;
-//! - a part's input that the composed model feeds itself is hidden; [`Composition::builder`]
+//! - a part's input that the composed model feeds itself is hidden; [`Builder::part`]
 //!   connects it by name to the output of another part with the same name, type and unit (the
 //!   SPEC's "same name, same unit, same meaning on both sides");
 //! - a parameter declared by several parts with the same type, unit, variability and default
 //!   (the nominal geometry both plant and controller use) appears once and writes every part;
-//! - any other clash of names is a bug in the composition, reported when the table is built.
+//! - any other clash of names is a bug in the composition.
 //!
-//! The table is a constant that Rust cannot write as one (it is computed from other tables),
-//! so each composed model builds it lazily, once per process, and never changes it.
+//! The parts' tables are constants ([`FmuModel::VARIABLES`]), so the composed table is one
+//! too: [`Builder`] is a `const fn` pipeline that the composed model evaluates into a `static`
+//! at compile time. Nothing is built at run time, so nothing outlives the library when a
+//! master unloads it (a table built lazily into a static was never freed: ~20 KB per
+//! load/unload cycle), and a composition that breaks the rules above does not compile (the
+//! compiler's message names the rule). The one rule a constant cannot check, equal defaults
+//! of a shared parameter (they come from the parts' `new_default`), is
+//! [`Composition::check_shared`] on the default model, which the composed model's tests run.
 
 use std::any::TypeId;
 
 use super::model::EnumerationType;
 use super::{Causality, FmuModel, Getter, Setter, Variability, Variable, VariableKind};
+
+/// The most parts a composition has, and so the most parts that share one parameter.
+pub const MAX_PARTS: usize = 4;
+/// The most enumeration types all parts of a composition declare together.
+pub const MAX_ENUMERATION_TYPES: usize = 8;
 
 /// How a composed model reaches its part `P`. Each part type appears once in a model.
 pub trait PartOf<P: FmuModel> {
@@ -26,23 +37,43 @@ pub trait PartOf<P: FmuModel> {
     fn part_mut(&mut self) -> &mut P;
 }
 
-/// A composed model: its table, computed once (see the module's documentation).
+/// A composed model: its table, a constant (see the module's documentation).
 pub trait Composed: FmuModel {
     fn composition() -> &'static Composition<Self>;
 }
 
-/// The variable table of a composed model `M`, and the connections between its parts.
-pub struct Composition<M> {
-    variables: Box<[Variable<M>]>,
-    enumeration_types: Box<[EnumerationType]>,
-    /// For each shared parameter, the setters of every part that declares it, by type.
-    shared_real: Vec<Vec<Setter<M, f64>>>,
-    shared_integer: Vec<Vec<Setter<M, i32>>>,
-    shared_boolean: Vec<Vec<Setter<M, bool>>>,
-    /// Each shared parameter's name and the lifted getter of every part that declares it.
-    shared_values: Vec<(&'static str, Vec<SharedValue<M>>)>,
-    /// The connections, grouped by the part they feed (its type).
-    connections: Vec<(TypeId, Box<[Connection<M>]>)>,
+/// The variable table of a composed model `M`, and the connections between its parts: views
+/// of the [`Tables`] a [`Builder`] computed at compile time.
+pub struct Composition<M: 'static> {
+    variables: &'static [Variable<M>],
+    enumeration_types: &'static [EnumerationType],
+    /// Each shared parameter: its name and every part's getter and setter of it.
+    shared: &'static [Shared<M>],
+    /// The connections, grouped by the part they feed, in the order of its inputs.
+    connections: &'static [Connection<M>],
+    /// For each part, the range of `connections` that feeds it.
+    receivers: &'static [Receiver],
+}
+
+/// The connections into one part: `connections[start..end]`.
+#[derive(Clone, Copy)]
+pub struct Receiver {
+    part_type: TypeId,
+    start: usize,
+    end: usize,
+}
+
+/// One shared parameter: the parts that declare it, each with its getter and setter.
+pub struct Shared<M> {
+    name: &'static str,
+    members: [Member<M>; MAX_PARTS],
+    count: usize,
+}
+
+/// A shared parameter in one part.
+struct Member<M> {
+    value: SharedValue<M>,
+    set: LiftedSetter<M>,
 }
 
 /// A shared parameter's value in one part, read as bits so that any type compares.
@@ -53,7 +84,7 @@ enum SharedValue<M> {
 }
 
 impl<M> SharedValue<M> {
-    fn of(kind: &VariableKind<M>) -> Self {
+    const fn of(kind: &VariableKind<M>) -> Self {
         match *kind {
             VariableKind::Real { get, .. } => SharedValue::Real(get),
             VariableKind::Integer { get, .. } | VariableKind::Enumeration { get, .. } => {
@@ -76,7 +107,6 @@ impl<M> SharedValue<M> {
 /// written, before the receiving part steps.
 pub struct Connection<M> {
     pub name: &'static str,
-    to_type: TypeId,
     pub from_part: &'static str,
     pub to_part: &'static str,
     pub from: Getter<M, f64>,
@@ -84,29 +114,28 @@ pub struct Connection<M> {
 }
 
 impl<M> Composition<M> {
-    pub fn builder() -> Builder<M> {
-        Builder {
-            entries: Vec::new(),
-            hidden: Vec::new(),
-        }
+    pub const fn variables(&self) -> &'static [Variable<M>] {
+        self.variables
     }
 
-    pub fn variables(&self) -> &[Variable<M>] {
-        &self.variables
-    }
-
-    pub fn enumeration_types(&self) -> &[EnumerationType] {
-        &self.enumeration_types
+    pub const fn enumeration_types(&self) -> &'static [EnumerationType] {
+        self.enumeration_types
     }
 
     /// Checks that every shared parameter holds one value in all its parts, as its setter
-    /// leaves it: a model decoded from serialized bytes may not.
+    /// leaves it: a model decoded from serialized bytes may not, and the parts' defaults
+    /// must (the composed model's tests check its default model).
     pub fn check_shared(&self, model: &M) -> Result<(), String> {
-        for (name, values) in &self.shared_values {
-            let first = values[0].bits(model);
-            if values.iter().any(|value| value.bits(model) != first) {
+        for shared in self.shared {
+            let values = &shared.members[..shared.count];
+            let first = values[0].value.bits(model);
+            if values
+                .iter()
+                .any(|member| member.value.bits(model) != first)
+            {
                 return Err(format!(
-                    "the shared parameter {name} differs between the parts"
+                    "the shared parameter {} differs between the parts",
+                    shared.name
                 ));
             }
         }
@@ -115,17 +144,19 @@ impl<M> Composition<M> {
 
     /// The connections into part `P`, in the order of its inputs.
     #[inline]
-    pub fn connections_into<P: FmuModel>(&self) -> &[Connection<M>] {
+    pub fn connections_into<P: FmuModel>(&self) -> &'static [Connection<M>] {
         let part = TypeId::of::<P>();
-        self.connections
+        self.receivers
             .iter()
-            .find(|(of, _)| *of == part)
-            .map_or(&[], |(_, connections)| connections)
+            .find(|receiver| receiver.part_type == part)
+            .map_or(&[], |receiver| {
+                &self.connections[receiver.start..receiver.end]
+            })
     }
 
     /// Every connection, for tests and documentation.
     pub fn connections(&self) -> impl Iterator<Item = &Connection<M>> {
-        self.connections.iter().flat_map(|(_, c)| c.iter())
+        self.connections.iter()
     }
 }
 
@@ -141,13 +172,14 @@ pub fn feed<M>(model: &mut M, connections: &[Connection<M>]) {
 /// One variable of one part, lifted onto `M`, with what the merge rules need to know.
 struct Entry<M> {
     part: &'static str,
-    part_type: TypeId,
+    /// The part's position in the builder.
+    part_index: usize,
+    /// Whether the composed model feeds this input itself (it is then no variable of `M`).
+    hidden: bool,
     variable: Variable<M>,
     /// The part's setter, lifted: the one a shared parameter's group writes.
     lifted_setter: LiftedSetter<M>,
-    /// The start value as text, so that a shared parameter's defaults can be compared.
-    default: String,
-    /// Whether the part's own default model reads the value (the Real value, for connections).
+    /// The lifted Real getter, for connections.
     real_getter: Option<Getter<M, f64>>,
 }
 
@@ -158,276 +190,339 @@ enum LiftedSetter<M> {
     None,
 }
 
-/// Collects the parts of a composed model, in the order their variables are listed.
-pub struct Builder<M> {
-    entries: Vec<Entry<M>>,
-    /// `(part, input name)` of the inputs the composed model feeds itself.
-    hidden: Vec<(&'static str, &'static str)>,
+/// Collects the parts of a composed model, in the order their variables are listed, at
+/// compile time; `CAP` is at least the number of the parts' variables together.
+pub struct Builder<M: 'static, const CAP: usize> {
+    entries: [Entry<M>; CAP],
+    len: usize,
+    parts: [(&'static str, TypeId); MAX_PARTS],
+    n_parts: usize,
+    enumeration_types: [EnumerationType; MAX_ENUMERATION_TYPES],
+    n_enumeration_types: usize,
 }
 
-impl<M: Composed> Builder<M> {
+/// What a [`Builder`] computed, for a `static`; [`Tables::composition`] views it.
+pub struct Tables<M: 'static, const CAP: usize> {
+    variables: [Variable<M>; CAP],
+    n_variables: usize,
+    enumeration_types: [EnumerationType; MAX_ENUMERATION_TYPES],
+    n_enumeration_types: usize,
+    shared: [Shared<M>; CAP],
+    n_shared: usize,
+    connections: [Connection<M>; CAP],
+    n_connections: usize,
+    receivers: [Receiver; MAX_PARTS],
+    n_receivers: usize,
+}
+
+impl<M: Composed, const CAP: usize> Default for Builder<M, CAP> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<M: Composed, const CAP: usize> Builder<M, CAP> {
+    pub const fn new() -> Self {
+        Builder {
+            entries: [const { Entry::EMPTY }; CAP],
+            len: 0,
+            parts: [("", TypeId::of::<()>()); MAX_PARTS],
+            n_parts: 0,
+            enumeration_types: [NO_ENUMERATION_TYPE; MAX_ENUMERATION_TYPES],
+            n_enumeration_types: 0,
+        }
+    }
+
     /// Adds part `P`. `fed_inputs` are its inputs that the composed model connects to other
     /// parts' outputs of the same name; they are not variables of the composed model.
-    pub fn part<P: FmuModel>(mut self, fed_inputs: &[&'static str]) -> Self
+    pub const fn part<P: FmuModel>(mut self, fed_inputs: &[&'static str]) -> Self
     where
         M: PartOf<P>,
     {
-        let defaults = P::new_default();
-        for name in fed_inputs {
-            let found = P::variables()
-                .iter()
-                .any(|v| v.name == *name && v.causality == Causality::Input);
+        assert!(
+            self.n_parts < MAX_PARTS,
+            "composition: more than MAX_PARTS parts"
+        );
+        let part_index = self.n_parts;
+        self.parts[part_index] = (P::MODEL_IDENTIFIER, TypeId::of::<P>());
+        self.n_parts += 1;
+        let variables = P::VARIABLES;
+        let mut f = 0;
+        while f < fed_inputs.len() {
+            let mut found = false;
+            let mut vr = 0;
+            while vr < variables.len() {
+                found |= str_eq(variables[vr].name, fed_inputs[f])
+                    && matches!(variables[vr].causality, Causality::Input);
+                vr += 1;
+            }
             assert!(
                 found,
-                "{}: {name} is not an input of the part",
-                P::MODEL_IDENTIFIER
+                "composition: a fed input is not an input of its part"
             );
-            self.hidden.push((P::MODEL_IDENTIFIER, name));
+            f += 1;
         }
-        for (vr, variable) in P::variables().iter().enumerate() {
-            self.entries
-                .push(lift::<M, P>(variable, vr, &defaults, P::MODEL_IDENTIFIER));
+        assert!(
+            self.len + variables.len() <= CAP,
+            "composition: CAP is less than the parts' variables"
+        );
+        let mut vr = 0;
+        while vr < variables.len() {
+            let variable = &variables[vr];
+            let mut hidden = false;
+            let mut f = 0;
+            while f < fed_inputs.len() {
+                hidden |= str_eq(variable.name, fed_inputs[f]);
+                f += 1;
+            }
+            self.entries[self.len] =
+                lift::<M, P>(variable, vr, P::MODEL_IDENTIFIER, part_index, hidden);
+            self.len += 1;
+            vr += 1;
+        }
+        let types = P::ENUMERATION_TYPES;
+        assert!(
+            self.n_enumeration_types + types.len() <= MAX_ENUMERATION_TYPES,
+            "composition: more than MAX_ENUMERATION_TYPES enumeration types"
+        );
+        let mut t = 0;
+        while t < types.len() {
+            self.enumeration_types[self.n_enumeration_types] = types[t];
+            self.n_enumeration_types += 1;
+            t += 1;
         }
         self
     }
 
-    /// The table; panics on a composition that breaks the rules of the module's
-    /// documentation (a programming error, caught by the composed model's tests).
-    pub fn build(self, enumeration_types: &[&'static [EnumerationType]]) -> Composition<M> {
-        let Builder { entries, hidden } = self;
-        let is_hidden = |entry: &Entry<M>| {
-            hidden
-                .iter()
-                .any(|&(part, name)| part == entry.part && name == entry.variable.name)
+    /// The tables; a composition that breaks the rules of the module's documentation does
+    /// not compile (a programming error, with the rule as the compiler's message).
+    pub const fn build(self) -> Tables<M, CAP> {
+        let mut tables = Tables {
+            variables: [const { Variable::EMPTY }; CAP],
+            n_variables: 0,
+            enumeration_types: self.enumeration_types,
+            n_enumeration_types: self.n_enumeration_types,
+            shared: [const { Shared::EMPTY }; CAP],
+            n_shared: 0,
+            connections: [const { Connection::EMPTY }; CAP],
+            n_connections: 0,
+            receivers: [Receiver::EMPTY; MAX_PARTS],
+            n_receivers: 0,
         };
-        let mut connections = Vec::new();
-        for entry in entries.iter().filter(|e| is_hidden(e)) {
-            let source = entries
-                .iter()
-                .find(|e| {
-                    e.part != entry.part
-                        && e.variable.name == entry.variable.name
-                        && e.variable.causality == Causality::Output
-                })
-                .unwrap_or_else(|| {
-                    panic!(
-                        "{}: no other part has an output {} to feed it",
-                        entry.part, entry.variable.name
-                    )
-                });
-            assert_eq!(
-                unit_of(&source.variable),
-                unit_of(&entry.variable),
-                "{} from {} to {}: the units differ",
-                entry.variable.name,
-                source.part,
-                entry.part
-            );
-            let (Some(from), LiftedSetter::Real(to)) = (source.real_getter, &entry.lifted_setter)
-            else {
-                panic!("{}: only Real inputs can be fed", entry.variable.name);
-            };
-            connections.push(Connection {
-                name: entry.variable.name,
-                to_type: entry.part_type,
-                from_part: source.part,
-                to_part: entry.part,
-                from,
-                to: *to,
-            });
-        }
+        self.connect(&mut tables);
+        self.merge(&mut tables);
+        tables
+    }
 
-        let mut composition = Composition {
-            variables: Box::new([]),
-            enumeration_types: enumeration_types
-                .iter()
-                .flat_map(|types| types.iter().copied())
-                .collect(),
-            shared_real: Vec::new(),
-            shared_integer: Vec::new(),
-            shared_boolean: Vec::new(),
-            shared_values: Vec::new(),
-            connections: group_by_receiver(connections),
-        };
-        let mut variables: Vec<Variable<M>> = Vec::new();
-        let mut origins: Vec<&Entry<M>> = Vec::new();
-        let mut groups: Vec<Option<usize>> = Vec::new();
-        for entry in entries.iter().filter(|e| !is_hidden(e)) {
-            let Some(position) = variables.iter().position(|v| v.name == entry.variable.name)
-            else {
-                variables.push(entry.variable.clone());
-                origins.push(entry);
-                groups.push(None);
-                continue;
-            };
-            let first = origins[position];
-            check_shareable(first, entry);
-            let name = entry.variable.name;
-            match composition
-                .shared_values
-                .iter_mut()
-                .find(|(n, _)| *n == name)
-            {
-                Some((_, values)) => values.push(SharedValue::of(&entry.variable.kind)),
-                None => composition.shared_values.push((
-                    name,
-                    vec![
-                        SharedValue::of(&first.variable.kind),
-                        SharedValue::of(&entry.variable.kind),
-                    ],
-                )),
+    /// Each hidden input's connection from the other part's output of the same name,
+    /// grouped by the part fed, in the order of its inputs.
+    const fn connect(&self, tables: &mut Tables<M, CAP>) {
+        let entries = self.entries.split_at(self.len).0;
+        let mut part = 0;
+        while part < self.n_parts {
+            let start = tables.n_connections;
+            let mut e = 0;
+            while e < entries.len() {
+                let entry = &entries[e];
+                if entry.part_index == part && entry.hidden {
+                    let source = source_of(entries, entry);
+                    assert!(
+                        opt_str_eq(unit_of(&source.variable), unit_of(&entry.variable)),
+                        "composition: a fed input and its output differ in unit"
+                    );
+                    let (Some(from), LiftedSetter::Real(to)) =
+                        (source.real_getter, entry.lifted_setter)
+                    else {
+                        panic!("composition: only Real inputs can be fed");
+                    };
+                    tables.connections[tables.n_connections] = Connection {
+                        name: entry.variable.name,
+                        from_part: source.part,
+                        to_part: entry.part,
+                        from,
+                        to,
+                    };
+                    tables.n_connections += 1;
+                }
+                e += 1;
             }
-            share(
-                &mut composition,
-                &mut variables[position],
-                first,
-                entry,
-                &mut groups[position],
-            );
+            if tables.n_connections > start {
+                tables.receivers[tables.n_receivers] = Receiver {
+                    part_type: self.parts[part].1,
+                    start,
+                    end: tables.n_connections,
+                };
+                tables.n_receivers += 1;
+            }
+            part += 1;
         }
-        composition.variables = variables.into_boxed_slice();
-        composition
+    }
+
+    /// The visible entries, each name once; a name declared again makes the first
+    /// declaration a shared parameter that writes every part declaring it.
+    const fn merge(&self, tables: &mut Tables<M, CAP>) {
+        let entries = self.entries.split_at(self.len).0;
+        // For each variable of the table, the entry that declared it first and its group.
+        let mut origin = [0usize; CAP];
+        let mut group = [usize::MAX; CAP];
+        let mut e = 0;
+        while e < entries.len() {
+            let entry = &entries[e];
+            e += 1;
+            if entry.hidden {
+                continue;
+            }
+            let mut position = 0;
+            while position < tables.n_variables
+                && !str_eq(tables.variables[position].name, entry.variable.name)
+            {
+                position += 1;
+            }
+            if position == tables.n_variables {
+                tables.variables[position] = entry.variable;
+                origin[position] = e - 1;
+                tables.n_variables += 1;
+                continue;
+            }
+            let first = &entries[origin[position]];
+            check_shareable(first, entry);
+            let member = Member {
+                value: SharedValue::of(&entry.variable.kind),
+                set: entry.lifted_setter,
+            };
+            if group[position] == usize::MAX {
+                let g = tables.n_shared;
+                group[position] = g;
+                let mut members = [const { Member::EMPTY }; MAX_PARTS];
+                members[0] = Member {
+                    value: SharedValue::of(&first.variable.kind),
+                    set: first.lifted_setter,
+                };
+                members[1] = member;
+                tables.shared[g] = Shared {
+                    name: entry.variable.name,
+                    members,
+                    count: 2,
+                };
+                tables.n_shared += 1;
+                write_group(&mut tables.variables[position].kind, g);
+            } else {
+                let shared = &mut tables.shared[group[position]];
+                shared.members[shared.count] = member;
+                shared.count += 1;
+            }
+        }
     }
 }
 
-fn group_by_receiver<M>(connections: Vec<Connection<M>>) -> Vec<(TypeId, Box<[Connection<M>]>)> {
-    let mut groups: Vec<(TypeId, Vec<Connection<M>>)> = Vec::new();
-    for connection in connections {
-        match groups.iter_mut().find(|(of, _)| *of == connection.to_type) {
-            Some((_, group)) => group.push(connection),
-            None => groups.push((connection.to_type, vec![connection])),
+impl<M, const CAP: usize> Tables<M, CAP> {
+    /// The composition, a view of these tables (for a `static` of its own).
+    pub const fn composition(&'static self) -> Composition<M> {
+        Composition {
+            variables: self.variables.split_at(self.n_variables).0,
+            enumeration_types: self.enumeration_types.split_at(self.n_enumeration_types).0,
+            shared: self.shared.split_at(self.n_shared).0,
+            connections: self.connections.split_at(self.n_connections).0,
+            receivers: self.receivers.split_at(self.n_receivers).0,
         }
     }
-    groups
-        .into_iter()
-        .map(|(part, group)| (part, group.into_boxed_slice()))
-        .collect()
+}
+
+/// The output of another part of the same name that feeds `input`.
+const fn source_of<'a, M>(entries: &'a [Entry<M>], input: &Entry<M>) -> &'a Entry<M> {
+    let mut s = 0;
+    while s < entries.len() {
+        let source = &entries[s];
+        if source.part_index != input.part_index
+            && str_eq(source.variable.name, input.variable.name)
+            && matches!(source.variable.causality, Causality::Output)
+        {
+            return source;
+        }
+        s += 1;
+    }
+    panic!("composition: a fed input has no output of the same name in another part")
+}
+
+/// Makes the variable's setter write shared parameter group `g` (every part declaring it).
+const fn write_group<M: Composed>(kind: &mut VariableKind<M>, g: usize) {
+    match kind {
+        VariableKind::Real { set, .. } => {
+            *set = Some(Setter::Indexed(write_shared_real::<M>, g));
+        }
+        VariableKind::Integer { set, .. } | VariableKind::Enumeration { set, .. } => {
+            *set = Some(Setter::Indexed(write_shared_integer::<M>, g));
+        }
+        VariableKind::Boolean { set, .. } => {
+            *set = Some(Setter::Indexed(write_shared_boolean::<M>, g));
+        }
+    }
 }
 
 /// Panics unless `first` and `other` may be one shared parameter.
-fn check_shareable<M>(first: &Entry<M>, other: &Entry<M>) {
-    let name = other.variable.name;
+const fn check_shareable<M>(first: &Entry<M>, other: &Entry<M>) {
     let (a, b) = (&first.variable, &other.variable);
     assert!(
-        a.causality == Causality::Parameter && b.causality == Causality::Parameter,
-        "{name} is declared by {} and {}, and is not a parameter of both",
-        first.part,
-        other.part
+        matches!(a.causality, Causality::Parameter) && matches!(b.causality, Causality::Parameter),
+        "composition: a name is declared by two parts and is not a parameter of both"
     );
     assert!(
-        a.variability == b.variability && type_of(a) == type_of(b) && unit_of(a) == unit_of(b),
-        "parameter {name} of {} and {} differs in variability, type or unit",
-        first.part,
-        other.part
-    );
-    assert_eq!(
-        first.default, other.default,
-        "parameter {name} has different defaults in {} and {}",
-        first.part, other.part
+        a.variability as u8 == b.variability as u8
+            && str_eq(type_of(a), type_of(b))
+            && opt_str_eq(unit_of(a), unit_of(b)),
+        "composition: a parameter shared by two parts differs in variability, type or unit"
     );
     assert!(
-        a.variability != Variability::Tunable,
-        "tunable parameter {name} cannot be shared: the parts would be told one by one"
+        !matches!(a.variability, Variability::Tunable),
+        "composition: a tunable parameter cannot be shared (the parts would be told one by one)"
     );
-}
-
-/// Makes `variable` (first declared by `first`) write `other`'s part too.
-fn share<M: Composed>(
-    composition: &mut Composition<M>,
-    variable: &mut Variable<M>,
-    first: &Entry<M>,
-    other: &Entry<M>,
-    group: &mut Option<usize>,
-) {
-    let name = variable.name;
-    match (
-        &mut variable.kind,
-        &first.lifted_setter,
-        &other.lifted_setter,
-    ) {
-        (VariableKind::Real { set, .. }, LiftedSetter::Real(a), LiftedSetter::Real(b)) => {
-            add_to_group(
-                &mut composition.shared_real,
-                set,
-                *a,
-                *b,
-                write_shared_real::<M>,
-                group,
-            )
-        }
-        (VariableKind::Integer { set, .. }, LiftedSetter::Integer(a), LiftedSetter::Integer(b))
-        | (
-            VariableKind::Enumeration { set, .. },
-            LiftedSetter::Integer(a),
-            LiftedSetter::Integer(b),
-        ) => add_to_group(
-            &mut composition.shared_integer,
-            set,
-            *a,
-            *b,
-            write_shared_integer::<M>,
-            group,
+    assert!(
+        matches!(
+            (&first.lifted_setter, &other.lifted_setter),
+            (LiftedSetter::Real(_), LiftedSetter::Real(_))
+                | (LiftedSetter::Integer(_), LiftedSetter::Integer(_))
+                | (LiftedSetter::Boolean(_), LiftedSetter::Boolean(_))
         ),
-        (VariableKind::Boolean { set, .. }, LiftedSetter::Boolean(a), LiftedSetter::Boolean(b)) => {
-            add_to_group(
-                &mut composition.shared_boolean,
-                set,
-                *a,
-                *b,
-                write_shared_boolean::<M>,
-                group,
-            )
-        }
-        _ => panic!("parameter {name} cannot be shared: it has no setter in every part"),
-    }
-}
-
-/// Adds `other` to the variable's `group` of setters, creating it (with `first`) on the
-/// variable's first share and making `set` write the group.
-fn add_to_group<M, T>(
-    groups: &mut Vec<Vec<Setter<M, T>>>,
-    set: &mut Option<Setter<M, T>>,
-    first: Setter<M, T>,
-    other: Setter<M, T>,
-    write_group: fn(&mut M, usize, T),
-    group: &mut Option<usize>,
-) {
-    match group {
-        Some(index) => groups[*index].push(other),
-        None => {
-            groups.push(vec![first, other]);
-            *group = Some(groups.len() - 1);
-            *set = Some(Setter::Indexed(write_group, groups.len() - 1));
-        }
-    }
+        "composition: a shared parameter has no setter in every part"
+    );
 }
 
 fn write_shared_real<M: Composed>(model: &mut M, group: usize, value: f64) {
-    for set in &M::composition().shared_real[group] {
-        set.write(model, value);
+    let shared = &M::composition().shared[group];
+    for member in &shared.members[..shared.count] {
+        if let LiftedSetter::Real(set) = member.set {
+            set.write(model, value);
+        }
     }
 }
 
 fn write_shared_integer<M: Composed>(model: &mut M, group: usize, value: i32) {
-    for set in &M::composition().shared_integer[group] {
-        set.write(model, value);
+    let shared = &M::composition().shared[group];
+    for member in &shared.members[..shared.count] {
+        if let LiftedSetter::Integer(set) = member.set {
+            set.write(model, value);
+        }
     }
 }
 
 fn write_shared_boolean<M: Composed>(model: &mut M, group: usize, value: bool) {
-    for set in &M::composition().shared_boolean[group] {
-        set.write(model, value);
+    let shared = &M::composition().shared[group];
+    for member in &shared.members[..shared.count] {
+        if let LiftedSetter::Boolean(set) = member.set {
+            set.write(model, value);
+        }
     }
 }
 
 /// Variable `vr` of part `P`, read and written on `M` through `P`'s declaration.
-fn lift<M: PartOf<P>, P: FmuModel>(
+const fn lift<M: PartOf<P>, P: FmuModel>(
     variable: &Variable<P>,
     vr: usize,
-    defaults: &P,
     part: &'static str,
+    part_index: usize,
+    hidden: bool,
 ) -> Entry<M> {
-    let (kind, lifted_setter, default, real_getter) = match &variable.kind {
+    let (kind, lifted_setter, real_getter) = match variable.kind {
         VariableKind::Real {
             unit,
             display_unit,
@@ -442,79 +537,85 @@ fn lift<M: PartOf<P>, P: FmuModel>(
             // connections feed the controller's measurements this way every sample.
             let (get, set) = match slot {
                 Some(slot) => (
-                    Getter::Indexed(read_slot::<M, P>, *slot),
-                    set.map(|_| Setter::Indexed(write_slot::<M, P>, *slot)),
+                    Getter::Indexed(read_slot::<M, P>, slot),
+                    match set {
+                        Some(_) => Some(Setter::Indexed(write_slot::<M, P>, slot)),
+                        None => None,
+                    },
                 ),
                 None => (
                     Getter::Indexed(read_real::<M, P>, vr),
-                    set.map(|_| Setter::Indexed(write_real::<M, P>, vr)),
+                    match set {
+                        Some(_) => Some(Setter::Indexed(write_real::<M, P>, vr)),
+                        None => None,
+                    },
                 ),
             };
             let kind = VariableKind::Real {
-                unit: *unit,
-                display_unit: *display_unit,
-                min: *min,
-                max: *max,
-                min_exclusive: *min_exclusive,
+                unit,
+                display_unit,
+                min,
+                max,
+                min_exclusive,
                 get,
                 set,
                 slot: None,
             };
-            let setter = set.map_or(LiftedSetter::None, LiftedSetter::Real);
-            (
-                kind,
-                setter,
-                get_default(variable, defaults).to_string(),
-                Some(get),
-            )
-        }
-        VariableKind::Integer {
-            min,
-            max,
-            get: own,
-            set,
-        } => {
-            let get = Getter::Indexed(read_integer::<M, P>, vr);
-            let set = set.map(|_| Setter::Indexed(write_integer::<M, P>, vr));
-            let kind = VariableKind::Integer {
-                min: *min,
-                max: *max,
-                get,
-                set,
+            let setter = match set {
+                Some(set) => LiftedSetter::Real(set),
+                None => LiftedSetter::None,
             };
-            let setter = set.map_or(LiftedSetter::None, LiftedSetter::Integer);
-            (kind, setter, own.read(defaults).to_string(), None)
+            (kind, setter, Some(get))
         }
-        VariableKind::Enumeration {
-            type_name,
-            get: own,
-            set,
-        } => {
+        VariableKind::Integer { min, max, set, .. } => {
             let get = Getter::Indexed(read_integer::<M, P>, vr);
-            let set = set.map(|_| Setter::Indexed(write_integer::<M, P>, vr));
-            let kind = VariableKind::Enumeration {
-                type_name,
-                get,
-                set,
+            let set = match set {
+                Some(_) => Some(Setter::Indexed(write_integer::<M, P>, vr)),
+                None => None,
             };
-            let setter = set.map_or(LiftedSetter::None, LiftedSetter::Integer);
-            (kind, setter, own.read(defaults).to_string(), None)
+            let setter = match set {
+                Some(set) => LiftedSetter::Integer(set),
+                None => LiftedSetter::None,
+            };
+            (VariableKind::Integer { min, max, get, set }, setter, None)
         }
-        VariableKind::Boolean { get: own, set } => {
-            let get = Getter::Indexed(read_boolean::<M, P>, vr);
-            let set = set.map(|_| Setter::Indexed(write_boolean::<M, P>, vr));
-            let setter = set.map_or(LiftedSetter::None, LiftedSetter::Boolean);
+        VariableKind::Enumeration { type_name, set, .. } => {
+            let get = Getter::Indexed(read_integer::<M, P>, vr);
+            let set = match set {
+                Some(_) => Some(Setter::Indexed(write_integer::<M, P>, vr)),
+                None => None,
+            };
+            let setter = match set {
+                Some(set) => LiftedSetter::Integer(set),
+                None => LiftedSetter::None,
+            };
             (
-                VariableKind::Boolean { get, set },
+                VariableKind::Enumeration {
+                    type_name,
+                    get,
+                    set,
+                },
                 setter,
-                own.read(defaults).to_string(),
                 None,
             )
+        }
+        VariableKind::Boolean { set, .. } => {
+            let get = Getter::Indexed(read_boolean::<M, P>, vr);
+            let set = match set {
+                Some(_) => Some(Setter::Indexed(write_boolean::<M, P>, vr)),
+                None => None,
+            };
+            let setter = match set {
+                Some(set) => LiftedSetter::Boolean(set),
+                None => LiftedSetter::None,
+            };
+            (VariableKind::Boolean { get, set }, setter, None)
         }
     };
     Entry {
         part,
-        part_type: TypeId::of::<P>(),
+        part_index,
+        hidden,
         variable: Variable {
             name: variable.name,
             description: variable.description,
@@ -524,19 +625,150 @@ fn lift<M: PartOf<P>, P: FmuModel>(
             kind,
         },
         lifted_setter,
-        default,
         real_getter,
     }
 }
 
-/// A lifted getter's value on the part's default model, with bits (so that -0.0 and 0.0,
-/// or two NaNs, compare as what they are).
-fn get_default<P: FmuModel>(variable: &Variable<P>, defaults: &P) -> u64 {
-    match &variable.kind {
-        VariableKind::Real { get, .. } => get.read(defaults).to_bits(),
-        _ => 0,
+const fn type_of<M>(variable: &Variable<M>) -> &'static str {
+    match variable.kind {
+        VariableKind::Real { .. } => "Real",
+        VariableKind::Integer { .. } => "Integer",
+        VariableKind::Enumeration { type_name, .. } => type_name,
+        VariableKind::Boolean { .. } => "Boolean",
     }
 }
+
+const fn unit_of<M>(variable: &Variable<M>) -> Option<&'static str> {
+    match variable.kind {
+        VariableKind::Real { unit, .. } => unit,
+        _ => None,
+    }
+}
+
+/// `a == b`, for a `const fn`.
+const fn str_eq(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
+const fn opt_str_eq(a: Option<&str>, b: Option<&str>) -> bool {
+    match (a, b) {
+        (Some(a), Some(b)) => str_eq(a, b),
+        (None, None) => true,
+        _ => false,
+    }
+}
+
+// The placeholders that fill the fixed-size arrays beyond their lengths (never read).
+fn no_real<M>(_: &M) -> f64 {
+    0.0
+}
+
+fn no_write<M>(_: &mut M, _: f64) {}
+
+const NO_ENUMERATION_TYPE: EnumerationType = EnumerationType {
+    name: "",
+    description: "",
+    items: &[],
+};
+
+impl<M> Variable<M> {
+    const EMPTY: Self = Variable {
+        name: "",
+        description: "",
+        causality: Causality::Local,
+        variability: Variability::Constant,
+        initial: None,
+        kind: VariableKind::Boolean {
+            get: Getter::Fn(no_boolean::<M>),
+            set: None,
+        },
+    };
+}
+
+fn no_boolean<M>(_: &M) -> bool {
+    false
+}
+
+impl<M> Entry<M> {
+    const EMPTY: Self = Entry {
+        part: "",
+        part_index: usize::MAX,
+        hidden: false,
+        variable: Variable::EMPTY,
+        lifted_setter: LiftedSetter::None,
+        real_getter: None,
+    };
+}
+
+impl<M> Member<M> {
+    const EMPTY: Self = Member {
+        value: SharedValue::Boolean(Getter::Fn(no_boolean::<M>)),
+        set: LiftedSetter::None,
+    };
+}
+
+impl<M> Shared<M> {
+    const EMPTY: Self = Shared {
+        name: "",
+        members: [const { Member::EMPTY }; MAX_PARTS],
+        count: 0,
+    };
+}
+
+impl<M> Connection<M> {
+    const EMPTY: Self = Connection {
+        name: "",
+        from_part: "",
+        to_part: "",
+        from: Getter::Fn(no_real::<M>),
+        to: Setter::Fn(no_write::<M>),
+    };
+}
+
+impl Receiver {
+    const EMPTY: Self = Receiver {
+        part_type: TypeId::of::<()>(),
+        start: 0,
+        end: 0,
+    };
+}
+
+// Copy by hand: a derive would require `M: Copy`, yet only accessors of `M` are copied.
+impl<M> Clone for Entry<M> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<M> Copy for Entry<M> {}
+impl<M> Clone for LiftedSetter<M> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<M> Copy for LiftedSetter<M> {}
+impl<M> Clone for SharedValue<M> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<M> Copy for SharedValue<M> {}
+impl<M> Clone for Member<M> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<M> Copy for Member<M> {}
 
 #[inline]
 fn read_slot<M: PartOf<P>, P: FmuModel>(model: &M, slot: usize) -> f64 {
@@ -557,7 +789,7 @@ fn write_slot<M: PartOf<P>, P: FmuModel>(model: &mut M, slot: usize, value: f64)
 
 #[inline]
 fn read_real<M: PartOf<P>, P: FmuModel>(model: &M, vr: usize) -> f64 {
-    match &P::variables()[vr].kind {
+    match &P::VARIABLES[vr].kind {
         VariableKind::Real { get, .. } => get.read(model.part()),
         _ => 0.0,
     }
@@ -565,13 +797,13 @@ fn read_real<M: PartOf<P>, P: FmuModel>(model: &M, vr: usize) -> f64 {
 
 #[inline]
 fn write_real<M: PartOf<P>, P: FmuModel>(model: &mut M, vr: usize, value: f64) {
-    if let VariableKind::Real { set: Some(set), .. } = &P::variables()[vr].kind {
+    if let VariableKind::Real { set: Some(set), .. } = &P::VARIABLES[vr].kind {
         set.write(model.part_mut(), value);
     }
 }
 
 fn read_integer<M: PartOf<P>, P: FmuModel>(model: &M, vr: usize) -> i32 {
-    match &P::variables()[vr].kind {
+    match &P::VARIABLES[vr].kind {
         VariableKind::Integer { get, .. } | VariableKind::Enumeration { get, .. } => {
             get.read(model.part())
         }
@@ -580,7 +812,7 @@ fn read_integer<M: PartOf<P>, P: FmuModel>(model: &M, vr: usize) -> i32 {
 }
 
 fn write_integer<M: PartOf<P>, P: FmuModel>(model: &mut M, vr: usize, value: i32) {
-    match &P::variables()[vr].kind {
+    match &P::VARIABLES[vr].kind {
         VariableKind::Integer { set: Some(set), .. }
         | VariableKind::Enumeration { set: Some(set), .. } => set.write(model.part_mut(), value),
         _ => {}
@@ -588,30 +820,14 @@ fn write_integer<M: PartOf<P>, P: FmuModel>(model: &mut M, vr: usize, value: i32
 }
 
 fn read_boolean<M: PartOf<P>, P: FmuModel>(model: &M, vr: usize) -> bool {
-    match &P::variables()[vr].kind {
+    match &P::VARIABLES[vr].kind {
         VariableKind::Boolean { get, .. } => get.read(model.part()),
         _ => false,
     }
 }
 
 fn write_boolean<M: PartOf<P>, P: FmuModel>(model: &mut M, vr: usize, value: bool) {
-    if let VariableKind::Boolean { set: Some(set), .. } = &P::variables()[vr].kind {
+    if let VariableKind::Boolean { set: Some(set), .. } = &P::VARIABLES[vr].kind {
         set.write(model.part_mut(), value);
-    }
-}
-
-fn type_of<M>(variable: &Variable<M>) -> &'static str {
-    match variable.kind {
-        VariableKind::Real { .. } => "Real",
-        VariableKind::Integer { .. } => "Integer",
-        VariableKind::Enumeration { type_name, .. } => type_name,
-        VariableKind::Boolean { .. } => "Boolean",
-    }
-}
-
-fn unit_of<M>(variable: &Variable<M>) -> Option<&'static str> {
-    match variable.kind {
-        VariableKind::Real { unit, .. } => unit,
-        _ => None,
     }
 }

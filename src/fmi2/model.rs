@@ -83,8 +83,15 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// it, so defaults are written down only once.
     fn new_default() -> Self;
 
-    /// The variable table; a variable's value reference is its index here.
-    fn variables() -> &'static [Variable<Self>];
+    /// The variable table; a variable's value reference is its index here. A constant, so
+    /// that a composed model can compute its own table from its parts' at compile time
+    /// ([`crate::fmi2::compose`]) and nothing built at run time outlives the library.
+    const VARIABLES: &'static [Variable<Self>];
+
+    /// [`FmuModel::VARIABLES`]; not to be overridden (a composition reads the constant).
+    fn variables() -> &'static [Variable<Self>] {
+        Self::VARIABLES
+    }
 
     /// The Real values the FMI layer reads and writes in place, for the variables declared
     /// with a `slot` (see [`crate::fmi2::VariableKind::Real`]): no call per value. Empty by
@@ -98,9 +105,14 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
         &mut []
     }
 
-    /// Enumeration types referenced by the variable table.
+    /// Enumeration types referenced by the variable table (a constant, as
+    /// [`FmuModel::VARIABLES`]).
+    const ENUMERATION_TYPES: &'static [EnumerationType] = &[];
+
+    /// [`FmuModel::ENUMERATION_TYPES`]; not to be overridden (a composition reads the
+    /// constant).
     fn enumeration_types() -> &'static [EnumerationType] {
-        &[]
+        Self::ENUMERATION_TYPES
     }
 
     fn default_experiment() -> DefaultExperiment;

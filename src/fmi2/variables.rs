@@ -143,55 +143,20 @@ pub struct Variable<M> {
     pub kind: VariableKind<M>,
 }
 
-// By hand: a derive would require `M: Clone`, yet only accessors of `M` are copied.
+// By hand: a derive would require `M: Copy`, yet only accessors of `M` are copied. Copy so
+// that a composed model's table can be computed by a `const fn` (see [`crate::fmi2::compose`]).
 impl<M> Clone for VariableKind<M> {
     fn clone(&self) -> Self {
-        match *self {
-            VariableKind::Real {
-                unit,
-                display_unit,
-                min,
-                max,
-                min_exclusive,
-                get,
-                set,
-                slot,
-            } => VariableKind::Real {
-                unit,
-                display_unit,
-                min,
-                max,
-                min_exclusive,
-                get,
-                set,
-                slot,
-            },
-            VariableKind::Integer { min, max, get, set } => {
-                VariableKind::Integer { min, max, get, set }
-            }
-            VariableKind::Enumeration {
-                type_name,
-                get,
-                set,
-            } => VariableKind::Enumeration {
-                type_name,
-                get,
-                set,
-            },
-            VariableKind::Boolean { get, set } => VariableKind::Boolean { get, set },
-        }
+        *self
     }
 }
 
+impl<M> Copy for VariableKind<M> {}
+
 impl<M> Clone for Variable<M> {
     fn clone(&self) -> Self {
-        Variable {
-            name: self.name,
-            description: self.description,
-            causality: self.causality,
-            variability: self.variability,
-            initial: self.initial,
-            kind: self.kind.clone(),
-        }
+        *self
     }
 }
+
+impl<M> Copy for Variable<M> {}

@@ -190,9 +190,7 @@ impl FmuModel for ControllerFmu {
         }
     }
 
-    fn variables() -> &'static [Variable<Self>] {
-        CONTROLLER_VARIABLES
-    }
+    const VARIABLES: &'static [Variable<Self>] = CONTROLLER_VARIABLES;
 
     fn real_slots(&self) -> &[f64] {
         &self.inputs

@@ -87,9 +87,7 @@ impl FmuModel for CueingFmu {
         }
     }
 
-    fn variables() -> &'static [Variable<Self>] {
-        CUEING_VARIABLES
-    }
+    const VARIABLES: &'static [Variable<Self>] = CUEING_VARIABLES;
 
     fn real_slots(&self) -> &[f64] {
         &self.inputs

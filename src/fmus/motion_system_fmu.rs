@@ -15,7 +15,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::{ControllerFmu, PlantFmu};
-use crate::fmi2::compose::{feed, Composed, Composition, PartOf};
+use crate::fmi2::compose::{feed, Builder, Composed, Composition, PartOf, Tables};
 use crate::fmi2::{DefaultExperiment, EnumerationType, FmuModel, StepLog, StepOutcome, Variable};
 
 /// How far (in inner samples) a master's communication point may drift off a sample instant
@@ -57,20 +57,22 @@ impl PartOf<ControllerFmu> for MotionSystemFmu {
     }
 }
 
+/// Room for the parts' variables together.
+const CAPACITY: usize = ControllerFmu::VARIABLES.len() + PlantFmu::VARIABLES.len();
+
+/// The closed loop's tables, computed at compile time from the parts' declarations (the
+/// controller first: its reference inputs lead the table).
+static TABLES: Tables<MotionSystemFmu, CAPACITY> = Builder::new()
+    .part::<ControllerFmu>(&CONTROLLER_FED_INPUTS)
+    .part::<PlantFmu>(&PLANT_FED_INPUTS)
+    .build();
+
+static COMPOSITION: Composition<MotionSystemFmu> = TABLES.composition();
+
 impl Composed for MotionSystemFmu {
+    #[inline]
     fn composition() -> &'static Composition<Self> {
-        static COMPOSITION: std::sync::OnceLock<Composition<MotionSystemFmu>> =
-            std::sync::OnceLock::new();
-        COMPOSITION.get_or_init(|| {
-            // The controller first: its reference inputs lead the table.
-            Composition::builder()
-                .part::<ControllerFmu>(&CONTROLLER_FED_INPUTS)
-                .part::<PlantFmu>(&PLANT_FED_INPUTS)
-                .build(&[
-                    ControllerFmu::enumeration_types(),
-                    PlantFmu::enumeration_types(),
-                ])
-        })
+        &COMPOSITION
     }
 }
 
@@ -209,13 +211,8 @@ impl FmuModel for MotionSystemFmu {
         }
     }
 
-    fn variables() -> &'static [Variable<Self>] {
-        Self::composition().variables()
-    }
-
-    fn enumeration_types() -> &'static [EnumerationType] {
-        Self::composition().enumeration_types()
-    }
+    const VARIABLES: &'static [Variable<Self>] = COMPOSITION.variables();
+    const ENUMERATION_TYPES: &'static [EnumerationType] = COMPOSITION.enumeration_types();
 
     fn default_experiment() -> DefaultExperiment {
         DefaultExperiment {
@@ -382,6 +379,35 @@ mod tests {
             connections,
             [&into_controller[..], &into_plant[..]].concat()
         );
+    }
+
+    /// The one composition rule a constant cannot check: a shared parameter's parts agree
+    /// on its default.
+    #[test]
+    fn the_parts_agree_on_the_default_of_every_shared_parameter() {
+        let composition = MotionSystemFmu::composition();
+        assert_eq!(
+            composition.check_shared(&MotionSystemFmu::new_default()),
+            Ok(())
+        );
+        let mut apart = MotionSystemFmu::new_default();
+        apart.plant = {
+            let mut plant = PlantFmu::new_default();
+            set_part_real(&mut plant, "stroke", 0.45);
+            plant
+        };
+        assert!(composition.check_shared(&apart).is_err());
+    }
+
+    fn set_part_real<M: FmuModel>(model: &mut M, name: &str, value: f64) {
+        match M::variables()
+            .iter()
+            .find(|v| v.name == name)
+            .map(|v| v.kind)
+        {
+            Some(VariableKind::Real { set: Some(set), .. }) => set.write(model, value),
+            _ => panic!("{name} is not a settable Real"),
+        }
     }
 
     #[test]

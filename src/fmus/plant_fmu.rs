@@ -113,9 +113,7 @@ impl FmuModel for PlantFmu {
         }
     }
 
-    fn variables() -> &'static [Variable<Self>] {
-        PLANT_VARIABLES
-    }
+    const VARIABLES: &'static [Variable<Self>] = PLANT_VARIABLES;
 
     fn real_slots(&self) -> &[f64] {
         &self.u

@@ -260,9 +260,7 @@ impl FmuModel for Toy {
         }
     }
 
-    fn variables() -> &'static [Variable<Toy>] {
-        &TOY_VARIABLES
-    }
+    const VARIABLES: &'static [Variable<Toy>] = &TOY_VARIABLES;
 
     fn enumeration_types() -> &'static [EnumerationType] {
         &DIRECTION
@@ -339,9 +337,7 @@ impl FmuModel for ToyV2 {
         ToyV2(Toy::new_default())
     }
 
-    fn variables() -> &'static [Variable<ToyV2>] {
-        &TOY_V2_VARIABLES
-    }
+    const VARIABLES: &'static [Variable<ToyV2>] = &TOY_V2_VARIABLES;
 
     fn default_experiment() -> DefaultExperiment {
         Toy::default_experiment()
@@ -383,9 +379,7 @@ impl FmuModel for Other {
         Other { y: 0.0 }
     }
 
-    fn variables() -> &'static [Variable<Other>] {
-        &OTHER_VARIABLES
-    }
+    const VARIABLES: &'static [Variable<Other>] = &OTHER_VARIABLES;
 
     fn default_experiment() -> DefaultExperiment {
         DefaultExperiment {
