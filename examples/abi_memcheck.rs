@@ -26,7 +26,7 @@ use fmi_host::{
     Library, LogSink, Row, SystemRun, DISCARD, ERROR, OK, WARNING,
 };
 use pneumatic_platform::closed_loop::Run;
-use pneumatic_platform::fmi2::fnv1a64;
+use pneumatic_platform::fmi::fnv1a64;
 use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
 
 fn reference(t: f64) -> [f64; 3] {

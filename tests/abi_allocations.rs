@@ -4,7 +4,7 @@
 //!
 //! A dlopened FMU library allocates through its own copy of the Rust allocator, which the
 //! counting allocator of this test binary cannot see. So the steps call the generic
-//! functions of `pneumatic_platform::fmi2::abi` in process (`abi::fmi2_set_real::<PlantFmu>`
+//! functions of `pneumatic_platform::fmi::fmi2::abi` in process (`abi::fmi2_set_real::<PlantFmu>`
 //! and so on): that is the exact code behind the exported symbols, since `export_fmi2!` makes
 //! each `fmi2Xxx` symbol a one-line call of its generic function. Counts are kept per
 //! thread, so tests running in parallel threads do not see each other's allocations.
@@ -19,9 +19,9 @@ use std::cell::Cell;
 use fmi2_support::Session;
 use pneumatic_platform::closed_loop::{ClosedLoop, Run};
 use pneumatic_platform::control::{CascadeParams, ControlMode, FineInterpolator};
-use pneumatic_platform::fmi2::abi;
-use pneumatic_platform::fmi2::types::{Fmi2Status, FMI2_TRUE};
-use pneumatic_platform::fmi2::FmuModel;
+use pneumatic_platform::fmi::fmi2::abi;
+use pneumatic_platform::fmi::fmi2::types::{Fmi2Status, FMI2_TRUE};
+use pneumatic_platform::fmi::FmuModel;
 use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
 use pneumatic_platform::plant::PlantParams;
 
@@ -318,7 +318,7 @@ fn motion_cueing_steps_allocate_nothing() {
     let inputs = value_references::<M>(&["f_x", "f_y", "f_z", "omega_x", "omega_y", "omega_z"]);
     let outputs: Vec<u32> = (0..M::variables().len() as u32)
         .filter(|&vr| {
-            M::variables()[vr as usize].causality == pneumatic_platform::fmi2::Causality::Output
+            M::variables()[vr as usize].causality == pneumatic_platform::fmi::Causality::Output
         })
         .collect();
     let scale_at = value_references::<M>(&["guard_scale"])[0];

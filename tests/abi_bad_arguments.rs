@@ -41,8 +41,8 @@ use fmi_host::{
     TERMINATED, WARNING,
 };
 use pneumatic_platform::closed_loop::Run;
-use pneumatic_platform::fmi2::model_description::model_guid;
-use pneumatic_platform::fmi2::{fnv1a64, Causality, FmuModel, Variability, VariableKind};
+use pneumatic_platform::fmi::fmi2::model_description::model_guid;
+use pneumatic_platform::fmi::{fnv1a64, Causality, FmuModel, Variability, VariableKind};
 use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
 
 const H: f64 = 0.001;

@@ -56,8 +56,8 @@ use fmi_host::{
     Status, CONTROLLER_INPUTS, CUEING_INPUTS, CUEING_OUTPUTS, DISCARD, DO_STEP_STATUS, ERROR,
     LAST_SUCCESSFUL_TIME, OK, PENDING_STATUS, TERMINATED,
 };
-use pneumatic_platform::fmi2::model_description::model_guid;
-use pneumatic_platform::fmi2::FmuModel;
+use pneumatic_platform::fmi::fmi2::model_description::model_guid;
+use pneumatic_platform::fmi::FmuModel;
 use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
 
 /// The communication step size.

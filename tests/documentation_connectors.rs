@@ -1,7 +1,7 @@
 //! The connector tables of `docs/connectors.md` list exactly the FMUs' inputs and outputs, with
 //! their units.
 
-use pneumatic_platform::fmi2::{Causality, FmuModel, VariableKind};
+use pneumatic_platform::fmi::{Causality, FmuModel, VariableKind};
 use pneumatic_platform::fmus::{ControllerFmu, PlantFmu};
 
 /// The guide that documents the connectors, relative to the repository root.

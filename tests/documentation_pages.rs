@@ -6,8 +6,8 @@
 use quick_xml::events::Event;
 use quick_xml::Reader;
 
-use pneumatic_platform::fmi2::model_description::documentation_html;
-use pneumatic_platform::fmi2::{Causality, FmuModel, VariableKind};
+use pneumatic_platform::fmi::documentation_html;
+use pneumatic_platform::fmi::{Causality, FmuModel, VariableKind};
 use pneumatic_platform::fmus::{
     ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu, LARGEST_STABLE_STEP,
 };

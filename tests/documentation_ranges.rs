@@ -13,7 +13,7 @@
 //! excused as a rule's only when its message is that rule's, so a parameter with a rule
 //! still needs its own range declared.
 
-use pneumatic_platform::fmi2::{Causality, FmuModel, VariableKind};
+use pneumatic_platform::fmi::{Causality, FmuModel, VariableKind};
 use pneumatic_platform::fmus::{
     ControllerFmu, CueingFmu, MotionSystemFmu, ParameterRules, PlantFmu,
 };

@@ -12,7 +12,7 @@ use std::ptr;
 
 use fmi2_support::toy::vr;
 use fmi2_support::*;
-use pneumatic_platform::fmi2::types::*;
+use pneumatic_platform::fmi::fmi2::types::*;
 
 // ----- the exported symbols ----------------------------------------------------------------
 

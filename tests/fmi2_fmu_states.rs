@@ -9,8 +9,8 @@ mod fmi2_support;
 
 use fmi2_support::toy::{vr, Other, Toy, ToyV2};
 use fmi2_support::*;
-use pneumatic_platform::fmi2::abi;
-use pneumatic_platform::fmi2::types::*;
+use pneumatic_platform::fmi::fmi2::abi;
+use pneumatic_platform::fmi::fmi2::types::*;
 
 // ----- FMU states --------------------------------------------------------------------------
 

@@ -12,8 +12,8 @@ use std::cell::Cell;
 
 use fmi2_support::toy::{vr, Toy};
 use fmi2_support::Session;
-use pneumatic_platform::fmi2::abi;
-use pneumatic_platform::fmi2::types::*;
+use pneumatic_platform::fmi::fmi2::abi;
+use pneumatic_platform::fmi::fmi2::types::*;
 
 struct Counting;
 

@@ -12,9 +12,9 @@ use std::ptr;
 
 use fmi2_support::toy::{Other, Toy};
 use fmi2_support::*;
-use pneumatic_platform::fmi2::abi;
-use pneumatic_platform::fmi2::model_description::model_guid;
-use pneumatic_platform::fmi2::types::*;
+use pneumatic_platform::fmi::fmi2::abi;
+use pneumatic_platform::fmi::fmi2::model_description::model_guid;
+use pneumatic_platform::fmi::fmi2::types::*;
 
 // ----- instantiation ---------------------------------------------------------------------
 

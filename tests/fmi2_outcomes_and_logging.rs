@@ -11,8 +11,8 @@ use std::ffi::c_int;
 
 use fmi2_support::toy::{vr, Toy, PANIC_K};
 use fmi2_support::*;
-use pneumatic_platform::fmi2::types::*;
-use pneumatic_platform::fmi2::{LogCategory, LOG_CATEGORIES};
+use pneumatic_platform::fmi::fmi2::types::*;
+use pneumatic_platform::fmi::{LogCategory, LOG_CATEGORIES};
 
 // ----- discard, panic ---------------------------------------------------------------------
 

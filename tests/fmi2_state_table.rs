@@ -13,8 +13,8 @@ use std::ptr;
 
 use fmi2_support::toy::{vr, Toy};
 use fmi2_support::*;
-use pneumatic_platform::fmi2::abi;
-use pneumatic_platform::fmi2::types::*;
+use pneumatic_platform::fmi::fmi2::abi;
+use pneumatic_platform::fmi::fmi2::types::*;
 
 // ----- the state table -------------------------------------------------------------------
 

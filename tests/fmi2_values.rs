@@ -12,8 +12,8 @@ use std::ptr;
 
 use fmi2_support::toy::{vr, Other, Toy};
 use fmi2_support::*;
-use pneumatic_platform::fmi2::abi;
-use pneumatic_platform::fmi2::types::*;
+use pneumatic_platform::fmi::fmi2::abi;
+use pneumatic_platform::fmi::fmi2::types::*;
 
 // ----- refusals change nothing -----------------------------------------------------------
 

@@ -9,12 +9,12 @@ use std::collections::BTreeSet;
 use fmi2_toy_models::{
     ToyCombinations, ToyMinimal, ToyPlant, ToyPlantRedescribed, ToyPlantRetuned,
 };
-use pneumatic_platform::fmi2::model_description::{
-    documentation_html, generate, model_description_xml, model_guid, DescriptionError,
+use pneumatic_platform::fmi::fmi2::model_description::{
+    generate, model_description_xml, model_guid, DescriptionError,
 };
-use pneumatic_platform::fmi2::{
-    Causality, EnumerationType, FmuModel, Getter, Initial, Setter, Variability, Variable,
-    VariableKind,
+use pneumatic_platform::fmi::{
+    documentation_html, Causality, EnumerationType, FmuModel, Getter, Initial, Setter, Variability,
+    Variable, VariableKind,
 };
 use serde::Deserialize;
 

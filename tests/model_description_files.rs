@@ -4,8 +4,8 @@
 
 use std::path::PathBuf;
 
-use pneumatic_platform::fmi2::model_description::{generate, model_guid};
-use pneumatic_platform::fmi2::FmuModel;
+use pneumatic_platform::fmi::fmi2::model_description::{generate, model_guid};
+use pneumatic_platform::fmi::FmuModel;
 use pneumatic_platform::fmus::{ControllerFmu, PlantFmu};
 
 fn check<M: FmuModel>() {
@@ -48,7 +48,7 @@ fn the_two_fmus_have_different_guids() {
 /// Every output of both FMUs changes only in fmi2DoStep, so each `<Outputs>` entry declares
 /// `dependencies=""` (no direct feedthrough), while initial unknowns keep FMI's default.
 fn outputs_declare_no_direct_feedthrough<M: FmuModel>() {
-    use pneumatic_platform::fmi2::Causality;
+    use pneumatic_platform::fmi::Causality;
     let xml = generate::<M>().unwrap().xml;
     let block = |tag: &str| {
         let start = xml.find(&format!("<{tag}>")).expect(tag);

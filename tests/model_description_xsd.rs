@@ -16,8 +16,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use fmi2_toy_models::{ToyCombinations, ToyMinimal, ToyPlant};
-use pneumatic_platform::fmi2::model_description::model_description_xml;
-use pneumatic_platform::fmi2::FmuModel;
+use pneumatic_platform::fmi::fmi2::model_description::model_description_xml;
+use pneumatic_platform::fmi::FmuModel;
 use pneumatic_platform::fmus::{ControllerFmu, PlantFmu};
 
 /// Validates each file given on the command line and prints one verdict line per file:

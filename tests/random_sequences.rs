@@ -27,7 +27,7 @@ use std::ffi::{c_char, c_int, c_uint, CString};
 use std::ptr;
 
 use fmi_host::{Component, FmuState, Instance, Library, FATAL, OK, WARNING};
-use pneumatic_platform::fmi2::{fnv1a64, FmuModel, VariableKind};
+use pneumatic_platform::fmi::{fnv1a64, FmuModel, VariableKind};
 use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
 
 /// Sequences found by this test that once failed, run first on every run.

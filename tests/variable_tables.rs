@@ -4,7 +4,7 @@
 //! leg's field) makes two variables share or swap values and fails here. Variables kept in
 //! slots must be that same storage when the FMI layer accesses the slot directly.
 
-use pneumatic_platform::fmi2::{FmuModel, VariableKind};
+use pneumatic_platform::fmi::{FmuModel, VariableKind};
 use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
 
 fn each_variable_has_its_own_storage<M: FmuModel>() {

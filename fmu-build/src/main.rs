@@ -19,8 +19,9 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use platforms::{Crate, Platform, Toolchain};
-use pneumatic_platform::fmi2::model_description::{documentation_html, model_description_xml};
-use pneumatic_platform::fmi2::FmuModel;
+use pneumatic_platform::fmi::documentation_html;
+use pneumatic_platform::fmi::fmi2::model_description::model_description_xml;
+use pneumatic_platform::fmi::FmuModel;
 use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
 use zip::write::SimpleFileOptions;
 

@@ -7,7 +7,7 @@ use crate::control::{
     CascadeController, CascadeParams, ControlMode, ControllerInputs, ControllerMotion,
     ControllerOutputs, JointDesign, FF_GAIN, REFERENCE_BANDWIDTH_RANGE, REFERENCE_LIMIT,
 };
-use crate::fmi2::{DefaultExperiment, FmuModel, StepLog, StepOutcome, Variable};
+use crate::fmi::{DefaultExperiment, FmuModel, StepLog, StepOutcome, Variable};
 use crate::kinematics::Pose;
 use crate::params::Range;
 use crate::plant::{PAYLOAD, PAYLOAD_DESCRIPTION};
@@ -497,7 +497,7 @@ static CONTROLLER_VARIABLES: &[Variable<M>] = &[
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmi2::VariableKind;
+    use crate::fmi::VariableKind;
 
     fn variable(name: &str) -> &'static Variable<ControllerFmu> {
         CONTROLLER_VARIABLES

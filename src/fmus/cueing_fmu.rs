@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use super::declare::{output, parameter, slot_input, within};
 use crate::cueing::{CueingOutputs, CueingParams, MotionCueing, VehicleCues, G};
-use crate::fmi2::{DefaultExperiment, FmuModel, StepLog, StepOutcome, Variable};
+use crate::fmi::{DefaultExperiment, FmuModel, StepLog, StepOutcome, Variable};
 use crate::params::Range;
 
 /// The FMU state: parameters as set, the six inputs (the FMI layer's slots, in the order of

@@ -1,7 +1,7 @@
 //! Short constructors for variable declarations, so each adapter's table reads as a list of
 //! variables rather than a wall of struct literals.
 
-use crate::fmi2::{
+use crate::fmi::{
     Causality, FmuModel, Getter, Initial, Setter, Variability, Variable, VariableKind,
 };
 use crate::params::Range;
@@ -68,7 +68,7 @@ pub const fn input<M>(
 }
 
 /// A continuous Real input kept in element `I` of the model's
-/// [`FmuModel::real_slots`](crate::fmi2::FmuModel::real_slots), which the FMI layer writes in
+/// [`FmuModel::real_slots`](crate::fmi::FmuModel::real_slots), which the FMI layer writes in
 /// place; its getter and setter access the same element.
 pub const fn slot_input<M: FmuModel, const I: usize>(
     name: &'static str,

@@ -1,7 +1,7 @@
 //! `MotionSystem`: plant and controller closed inside one FMU (SPEC §8).
 //!
 //! Its parts are the two FMUs' own adapters, and its variables their declarations
-//! ([`crate::fmi2::compose`]): the controller's measurement inputs are fed from the plant's
+//! ([`crate::fmi::compose`]): the controller's measurement inputs are fed from the plant's
 //! outputs of the same name and the plant's valve commands from the controller's `u[i]`; the
 //! nominal geometry (and `u_max`), declared by both, is one parameter that sets both.
 //!
@@ -15,8 +15,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::{ControllerFmu, PlantFmu};
-use crate::fmi2::compose::{feed, Builder, Composed, Composition, PartOf, Tables};
-use crate::fmi2::{DefaultExperiment, EnumerationType, FmuModel, StepLog, StepOutcome, Variable};
+use crate::fmi::compose::{feed, Builder, Composed, Composition, PartOf, Tables};
+use crate::fmi::{DefaultExperiment, EnumerationType, FmuModel, StepLog, StepOutcome, Variable};
 
 /// How far (in inner samples) a master's communication point may drift off a sample instant
 /// and still be taken as that instant: 1 µs at 1 ms, more than a million accumulated
@@ -285,7 +285,7 @@ mod tests {
     use super::*;
     use crate::closed_loop::{ClosedLoop, Run};
     use crate::control::{CascadeParams, ControlMode, FineInterpolator};
-    use crate::fmi2::{Causality, VariableKind};
+    use crate::fmi::{Causality, VariableKind};
     use crate::plant::PlantParams;
 
     struct Silent;

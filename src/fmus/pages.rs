@@ -22,7 +22,7 @@ use super::cueing_fmu::MAX_SAMPLES_PER_STEP;
 use super::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
 use crate::control::CascadeParams;
 use crate::cueing::CueingParams;
-use crate::fmi2::{FmuModel, VariableKind};
+use crate::fmi::{FmuModel, VariableKind};
 use crate::kinematics::GeometryParams;
 use crate::plant::PAYLOAD;
 

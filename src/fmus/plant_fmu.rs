@@ -6,7 +6,7 @@ use super::declare::{
     calculated_parameter, integer_parameter, output, parameter, slot_input, tunable, within,
 };
 use super::pages;
-use crate::fmi2::{DefaultExperiment, FmuModel, StepLog, StepOutcome, Variable};
+use crate::fmi::{DefaultExperiment, FmuModel, StepLog, StepOutcome, Variable};
 use crate::params::Range;
 use crate::plant::{
     Plant, PlantMotion, PlantOutputs, PlantParams, PAYLOAD, PAYLOAD_DESCRIPTION, STROKE_POSITION,

@@ -3,7 +3,7 @@
 //! formatted on a step without events.
 
 use crate::control::StepEvents;
-use crate::fmi2::{StepLog, StepOutcome};
+use crate::fmi::{StepLog, StepOutcome};
 
 #[inline]
 pub fn report(events: &StepEvents, log: &mut dyn StepLog) -> StepOutcome {

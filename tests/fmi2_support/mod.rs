@@ -17,10 +17,10 @@ use std::marker::PhantomData;
 use std::ptr;
 use std::sync::Mutex;
 
-use pneumatic_platform::fmi2::abi;
-use pneumatic_platform::fmi2::model_description::model_guid;
-use pneumatic_platform::fmi2::types::*;
-use pneumatic_platform::fmi2::FmuModel;
+use pneumatic_platform::fmi::fmi2::abi;
+use pneumatic_platform::fmi::fmi2::model_description::model_guid;
+use pneumatic_platform::fmi::fmi2::types::*;
+use pneumatic_platform::fmi::FmuModel;
 
 use toy::Toy;
 

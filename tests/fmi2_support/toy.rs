@@ -1,7 +1,7 @@
 //! Toy models for the FMI runtime tests: small enough to predict by hand, with every kind of
 //! variable the layer handles and switches for the failure paths.
 
-use pneumatic_platform::fmi2::{
+use pneumatic_platform::fmi::{
     Causality, DefaultExperiment, EnumerationType, FmuModel, Getter, Initial, Setter, StepLog,
     StepOutcome, Variability, Variable, VariableKind,
 };

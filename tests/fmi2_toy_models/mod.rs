@@ -2,7 +2,7 @@
 //! the generic FMI layer supports. Not physics; `do_step` only moves values around.
 #![allow(dead_code)]
 
-use pneumatic_platform::fmi2::{
+use pneumatic_platform::fmi::{
     Causality, DefaultExperiment, EnumerationType, FmuModel, Getter, Initial, Setter, StepLog,
     StepOutcome, Variability, Variable, VariableKind,
 };
@@ -335,7 +335,7 @@ macro_rules! toy_model {
             pub b: bool,
         }
 
-        impl ::pneumatic_platform::fmi2::FmuModel for $name {
+        impl ::pneumatic_platform::fmi::FmuModel for $name {
             const MODEL_IDENTIFIER: &'static str = $identifier;
             const DESCRIPTION: &'static str = "toy";
             const STATE_VERSION: u32 = 1;
@@ -344,14 +344,14 @@ macro_rules! toy_model {
                 Self { x: 0.5, n: 2, b: true }
             }
 
-            const VARIABLES: &'static [::pneumatic_platform::fmi2::Variable<Self>] = &[$($variable),*];
+            const VARIABLES: &'static [::pneumatic_platform::fmi::Variable<Self>] = &[$($variable),*];
 
-            fn enumeration_types() -> &'static [::pneumatic_platform::fmi2::EnumerationType] {
+            fn enumeration_types() -> &'static [::pneumatic_platform::fmi::EnumerationType] {
                 $types
             }
 
-            fn default_experiment() -> ::pneumatic_platform::fmi2::DefaultExperiment {
-                ::pneumatic_platform::fmi2::DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.01 }
+            fn default_experiment() -> ::pneumatic_platform::fmi::DefaultExperiment {
+                ::pneumatic_platform::fmi::DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.01 }
             }
 
             fn initialize(&mut self, _start_time: f64) -> Result<(), String> {
@@ -362,8 +362,8 @@ macro_rules! toy_model {
                 Ok(())
             }
 
-            fn do_step(&mut self, _t: f64, _h: f64, _log: &mut dyn ::pneumatic_platform::fmi2::StepLog) -> ::pneumatic_platform::fmi2::StepOutcome {
-                ::pneumatic_platform::fmi2::StepOutcome::Completed
+            fn do_step(&mut self, _t: f64, _h: f64, _log: &mut dyn ::pneumatic_platform::fmi::StepLog) -> ::pneumatic_platform::fmi::StepOutcome {
+                ::pneumatic_platform::fmi::StepOutcome::Completed
             }
         }
     };
@@ -385,13 +385,13 @@ macro_rules! real {
     };
     ($name:expr, $causality:ident, $variability:ident, $initial:expr,
      $unit:expr, $display:expr, $min:expr, $max:expr) => {
-        ::pneumatic_platform::fmi2::Variable {
+        ::pneumatic_platform::fmi::Variable {
             name: $name,
             description: "",
-            causality: ::pneumatic_platform::fmi2::Causality::$causality,
-            variability: ::pneumatic_platform::fmi2::Variability::$variability,
+            causality: ::pneumatic_platform::fmi::Causality::$causality,
+            variability: ::pneumatic_platform::fmi::Variability::$variability,
             initial: $initial,
-            kind: ::pneumatic_platform::fmi2::VariableKind::Real {
+            kind: ::pneumatic_platform::fmi::VariableKind::Real {
                 unit: $unit,
                 display_unit: $display,
                 min: $min,

@@ -11,8 +11,8 @@ use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use pneumatic_platform::fmi2::model_description::model_guid;
-use pneumatic_platform::fmi2::{FmuModel, Variable};
+use pneumatic_platform::fmi::fmi2::model_description::model_guid;
+use pneumatic_platform::fmi::{FmuModel, Variable};
 
 pub type Component = *mut c_void;
 pub type FmuState = *mut c_void;

@@ -12,8 +12,8 @@
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::path::{Path, PathBuf};
 
-use pneumatic_platform::fmi2::model_description::model_guid;
-use pneumatic_platform::fmi2::FmuModel;
+use pneumatic_platform::fmi::fmi2::model_description::model_guid;
+use pneumatic_platform::fmi::FmuModel;
 use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
 
 use super::fmi_host::{capturing_callbacks, library_path, status_name, LogSink, OK};

@@ -18,7 +18,7 @@ use crate::fmi_host::{
     OK, PLANT_OUTPUTS,
 };
 use pneumatic_platform::closed_loop::Run;
-use pneumatic_platform::fmi2::{Causality, FmuModel};
+use pneumatic_platform::fmi::{Causality, FmuModel};
 use pneumatic_platform::fmus::{CueingFmu, MotionSystemFmu, PlantFmu};
 
 /// The FMUs a case runs.

@@ -14,7 +14,7 @@ use pneumatic_platform::cueing::evaluation::{
 use pneumatic_platform::cueing::metrics::AXES;
 use pneumatic_platform::cueing::tuning::{dominant_axis, dominant_ratio, tune, KNOBS};
 use pneumatic_platform::cueing::CueingParams;
-use pneumatic_platform::fmi2::FmuModel;
+use pneumatic_platform::fmi::FmuModel;
 use pneumatic_platform::fmus::CueingFmu;
 use pneumatic_platform::plant::PlantParams;
 

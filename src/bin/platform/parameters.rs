@@ -4,7 +4,7 @@
 
 use std::marker::PhantomData;
 
-use pneumatic_platform::fmi2::{Causality, FmuModel, Variable, VariableKind};
+use pneumatic_platform::fmi::{Causality, FmuModel, Variable, VariableKind};
 
 /// `NAME=VALUE` as given, split at the first `=`.
 #[derive(Clone, Debug)]

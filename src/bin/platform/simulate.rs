@@ -10,7 +10,7 @@ use pneumatic_platform::closed_loop::{
     simulate_reference, steps_to, write_csv, Record, ReferenceTable, Run, RunMetrics,
 };
 use pneumatic_platform::control::ControlMode;
-use pneumatic_platform::fmi2::FmuModel;
+use pneumatic_platform::fmi::FmuModel;
 use pneumatic_platform::fmus::{ControllerFmu, PlantFmu, LARGEST_STABLE_STEP};
 use pneumatic_platform::kinematics::Pose;
 

@@ -85,7 +85,7 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
 
     /// The variable table; a variable's value reference is its index here. A constant, so
     /// that a composed model can compute its own table from its parts' at compile time
-    /// ([`crate::fmi2::compose`]) and nothing built at run time outlives the library.
+    /// ([`crate::fmi::compose`]) and nothing built at run time outlives the library.
     const VARIABLES: &'static [Variable<Self>];
 
     /// [`FmuModel::VARIABLES`]; not to be overridden (a composition reads the constant).
@@ -94,7 +94,7 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     }
 
     /// The Real values the FMI layer reads and writes in place, for the variables declared
-    /// with a `slot` (see [`crate::fmi2::VariableKind::Real`]): no call per value. Empty by
+    /// with a `slot` (see [`crate::fmi::VariableKind::Real`]): no call per value. Empty by
     /// default; the slice must have the same length for every state of the model.
     fn real_slots(&self) -> &[f64] {
         &[]

@@ -9,10 +9,10 @@
 use std::ffi::{CStr, CString};
 use std::fmt;
 
-use super::model::StepLog;
-use super::types::{
+use super::fmi2::types::{
     Fmi2CallbackFunctions, Fmi2CallbackLogger, Fmi2ComponentEnvironment, Fmi2Status,
 };
+use super::model::StepLog;
 
 /// The log categories the FMUs declare in modelDescription.xml (`LogCategories`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

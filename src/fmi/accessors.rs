@@ -81,7 +81,7 @@ fn table<M, T: ScalarType>(variables: &[Variable<M>]) -> Box<[Accessor<M, T>]> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmi2::VariableKind;
+    use crate::fmi::VariableKind;
 
     struct Dummy(f64);
 
@@ -90,7 +90,7 @@ mod tests {
             name: "x",
             description: "",
             causality: Causality::Input,
-            variability: crate::fmi2::Variability::Continuous,
+            variability: crate::fmi::Variability::Continuous,
             initial: None,
             kind: VariableKind::Real {
                 unit: None,
@@ -99,7 +99,7 @@ mod tests {
                 max,
                 min_exclusive: false,
                 get: Getter::Fn(|m| m.0),
-                set: Some(crate::fmi2::Setter::Fn(|m, v| m.0 = v)),
+                set: Some(crate::fmi::Setter::Fn(|m, v| m.0 = v)),
                 slot: None,
             },
         }

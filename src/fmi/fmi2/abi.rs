@@ -18,15 +18,15 @@ use std::ffi::{c_char, c_int, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
 
-use super::call_error::CallError;
-use super::fmu_state::Magic;
-use super::instance::{CallResult, Instance};
-use super::logging::{LogCategory, Logger};
 use super::model_description::model_guid;
 use super::resource_location::{resource_directory, ResourceLocationProblem};
-use super::state_machine::Fmi2Function as F;
 use super::types::*;
-use super::FmuModel;
+use crate::fmi::call_error::CallError;
+use crate::fmi::fmu_state::Magic;
+use crate::fmi::instance::{CallResult, Instance};
+use crate::fmi::logging::{LogCategory, Logger};
+use crate::fmi::state_machine::Fmi2Function as F;
+use crate::fmi::FmuModel;
 
 /// The instance behind `c`, if `c` is one of this model's live instances.
 unsafe fn instance_ptr<M: FmuModel>(c: Fmi2Component) -> Option<*mut Instance<M>> {
@@ -424,7 +424,7 @@ pub unsafe extern "C" fn fmi2_reset<M: FmuModel>(c: Fmi2Component) -> Fmi2Status
 
 // ----- getting and setting values --------------------------------------------------------
 
-unsafe fn get<M: FmuModel, T: super::variable_access::ScalarType>(
+unsafe fn get<M: FmuModel, T: crate::fmi::variable_access::ScalarType>(
     c: Fmi2Component,
     function: F,
     vr: *const Fmi2ValueReference,
@@ -440,7 +440,7 @@ unsafe fn get<M: FmuModel, T: super::variable_access::ScalarType>(
     }
 }
 
-unsafe fn set<M: FmuModel, T: super::variable_access::ScalarType>(
+unsafe fn set<M: FmuModel, T: crate::fmi::variable_access::ScalarType>(
     c: Fmi2Component,
     function: F,
     vr: *const Fmi2ValueReference,

@@ -6,10 +6,10 @@
 
 use std::fmt::Write;
 
-use crate::fmi2::{Causality, FmuModel, Variable, VariableKind};
+use crate::fmi::{Causality, FmuModel, Variable, VariableKind};
 
+use super::fmi2::model_description::schema::{causality_name, variability_name};
 use super::number::format_f64;
-use super::schema::{causality_name, variability_name};
 use super::units::UNITS;
 
 const STYLE: &str = "body{font-family:sans-serif;max-width:75em;margin:2em auto;padding:0 1em;\

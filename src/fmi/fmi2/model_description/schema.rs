@@ -7,7 +7,7 @@
 
 use serde::Serialize;
 
-use crate::fmi2::{Causality, Initial, Variability};
+use crate::fmi::{Causality, Initial, Variability};
 
 #[derive(Serialize)]
 pub struct FmiModelDescription {

@@ -2,7 +2,7 @@
 
 /// Defines every FMI 2.0 Co-Simulation function as an unmangled `extern "C"` symbol for the
 /// model type `$model`, each a one-line call of the generic function in
-/// [`crate::fmi2::abi`]. A cdylib crate exports an FMU with this single line:
+/// [`crate::fmi::fmi2::abi`]. A cdylib crate exports an FMU with this single line:
 ///
 /// ```text
 /// pneumatic_platform::export_fmi2!(pneumatic_platform::fmus::PlantFmu);
@@ -23,8 +23,8 @@ macro_rules! export_fmi2 {
         #[allow(non_snake_case, clippy::missing_safety_doc)]
         const _: () = {
             use ::std::ffi::{c_char, c_int};
-            use $crate::fmi2::abi;
-            use $crate::fmi2::types::*;
+            use $crate::fmi::fmi2::abi;
+            use $crate::fmi::fmi2::types::*;
 
             #[no_mangle]
             pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {

@@ -41,7 +41,7 @@ pub enum Getter<M, T> {
     /// A function of the model and an index it passes along: what a table built at run time
     /// uses, where a plain `fn` could not tell which variable it reads (a composed model's
     /// variables, each read through one of its parts' declarations; see
-    /// [`crate::fmi2::compose`]).
+    /// [`crate::fmi::compose`]).
     Indexed(fn(&M, usize) -> T, usize),
 }
 
@@ -106,7 +106,7 @@ pub enum VariableKind<M> {
         min_exclusive: bool,
         get: Getter<M, f64>,
         set: Option<Setter<M, f64>>,
-        /// The element of [`crate::fmi2::FmuModel::real_slots`] that holds the value, if the
+        /// The element of [`crate::fmi::FmuModel::real_slots`] that holds the value, if the
         /// model keeps it there: the FMI layer then reads and writes that element itself,
         /// without calling `get` or `set`, which must read and write the same element (the
         /// adapters' `declare` helpers build all three from one index). For the values a
@@ -121,7 +121,7 @@ pub enum VariableKind<M> {
     },
     /// An FMI Enumeration, read and written with fmi2Get/SetInteger.
     Enumeration {
-        /// The name of one of the model's [`crate::fmi2::EnumerationType`]s.
+        /// The name of one of the model's [`crate::fmi::EnumerationType`]s.
         type_name: &'static str,
         get: Getter<M, i32>,
         set: Option<Setter<M, i32>>,
@@ -144,7 +144,7 @@ pub struct Variable<M> {
 }
 
 // By hand: a derive would require `M: Copy`, yet only accessors of `M` are copied. Copy so
-// that a composed model's table can be computed by a `const fn` (see [`crate::fmi2::compose`]).
+// that a composed model's table can be computed by a `const fn` (see [`crate::fmi::compose`]).
 impl<M> Clone for VariableKind<M> {
     fn clone(&self) -> Self {
         *self

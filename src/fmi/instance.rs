@@ -12,15 +12,15 @@ use std::ptr::NonNull;
 
 use super::accessors::{Accessor, Accessors};
 use super::call_error::CallError;
+use super::fmi2::types::{
+    Fmi2FmuState, Fmi2Status, FMI2_DO_STEP_STATUS, FMI2_FALSE, FMI2_LAST_SUCCESSFUL_TIME,
+    FMI2_PENDING_STATUS, FMI2_TERMINATED,
+};
 use super::fmu_state::{Magic, RunState, StoredState};
 use super::logging::{LogCategory, Logger, StepLogger};
 use super::set_plan::SetPlans;
 use super::state_machine::{Fmi2Function, State};
 use super::state_serialization::{envelope_size, read_envelope, write_envelope};
-use super::types::{
-    Fmi2FmuState, Fmi2Status, FMI2_DO_STEP_STATUS, FMI2_FALSE, FMI2_LAST_SUCCESSFUL_TIME,
-    FMI2_PENDING_STATUS, FMI2_TERMINATED,
-};
 use super::variable_access::{check_writable, type_name, ScalarType, WriteRefusal};
 use super::{FmuModel, Setter, StepOutcome, Variable, VariableKind};
 

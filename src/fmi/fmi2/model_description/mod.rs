@@ -1,5 +1,5 @@
-//! modelDescription.xml, its GUID and the FMU's HTML documentation, generated from a model's
-//! declarations alone.
+//! The FMI 2.0 modelDescription.xml and its GUID, generated from a model's declarations
+//! alone (the FMU's HTML documentation page is [`crate::fmi::documentation_html`]).
 //!
 //! The variable table of an [`FmuModel`] is the single source: names, causalities, units,
 //! bounds and the start values read from `M::new_default()` all flow from it, and every
@@ -12,20 +12,16 @@
 //! twice, and change together whenever the description changes.
 
 mod assemble;
-mod documentation;
 mod error;
 mod guid;
 mod names;
-mod number;
 mod rules;
-mod schema;
-pub mod units;
+pub(in crate::fmi) mod schema;
 
 use serde::Serialize;
 
-use super::FmuModel;
+use crate::fmi::FmuModel;
 
-pub use documentation::documentation_html;
 pub use error::DescriptionError;
 
 /// A generated description together with the GUID written into it.

@@ -1,9 +1,17 @@
-//! The generic FMI 2.0 Co-Simulation layer, written once for any [`FmuModel`].
+//! The generic FMI Co-Simulation layer, written once for any [`FmuModel`]: the model trait,
+//! the variable table and its accessors, the instance and its state machine, FMU states and
+//! their serialization, logging, composed models and the documentation page. What is
+//! particular to one version of the standard (its C functions, its modelDescription.xml, its
+//! platform folders) is a backend beside it: [`fmi2`] for FMI 2.0.
 //!
 //! A model adapter (see `crate::fmus`) declares its variables once as a table of
 //! [`Variable`]s; the modelDescription.xml, the value references and the getters and setters
-//! all come from that table. [`abi`] holds every FMI function, generic over the model, and
-//! [`export_fmi2!`](crate::export_fmi2) exports them under their C names.
+//! all come from that table. [`fmi2::abi`] holds every FMI 2.0 function, generic over the
+//! model, and [`export_fmi2!`](crate::export_fmi2) exports them under their C names.
+//!
+//! Not yet neutral (the next step of the split, issue 19): the instance, its logger and its
+//! state table still speak the FMI 2.0 types of [`fmi2::types`] (fmi2Status, the callback
+//! functions, `Fmi2Function`), and the page reads the causality names of the FMI 2.0 schema.
 //!
 //! Status semantics, in short (details in `abi` and `instance`):
 //! - a refused call (illegal call sequence, bad argument, value or variable) returns
@@ -12,23 +20,24 @@
 //! - a discarded step returns fmi2Discard and enters StepFailed;
 //! - a panic returns fmi2Fatal and enters Fatal, where only fmi2FreeInstance works.
 
-pub mod abi;
 mod accessors;
 mod call_error;
 pub mod compose;
-mod export;
+mod documentation;
+pub mod fmi2;
 mod fmu_state;
 mod instance;
 mod logging;
 mod model;
-pub mod model_description;
-mod resource_location;
+mod number;
 mod set_plan;
 mod state_machine;
 mod state_serialization;
-pub mod types;
+pub mod units;
 mod variable_access;
 mod variables;
+
+pub use documentation::documentation_html;
 
 pub use logging::{LogCategory, LOG_CATEGORIES};
 pub use model::{DefaultExperiment, EnumerationType, FmuModel, StepLog, StepOutcome};

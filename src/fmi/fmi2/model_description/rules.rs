@@ -13,7 +13,7 @@
 //! The first initial listed is the default when the attribute is absent. Only Real variables
 //! may be continuous.
 
-use crate::fmi2::{Causality, Initial, Variability};
+use crate::fmi::{Causality, Initial, Variability};
 
 use super::DescriptionError;
 

@@ -5,15 +5,15 @@
 
 use std::collections::HashSet;
 
-use crate::fmi2::{Causality, EnumerationType, FmuModel, Initial, Variable, VariableKind};
+use crate::fmi::{Causality, EnumerationType, FmuModel, Initial, Variable, VariableKind};
 
 use super::names::{check_structured_name, is_c_identifier};
-use super::number::format_f64;
 use super::rules::{classify, Classified};
 use super::schema::{self as xml, causality_name, initial_name, variability_name};
-use super::units::{UnitDefinition, UNITS};
 use super::DescriptionError;
-use crate::fmi2::LOG_CATEGORIES;
+use crate::fmi::number::format_f64;
+use crate::fmi::units::{UnitDefinition, UNITS};
+use crate::fmi::LOG_CATEGORIES;
 
 /// The generating tool, versioned so the GUID also changes with the crate.
 fn generation_tool() -> String {
@@ -174,7 +174,7 @@ fn co_simulation(model_identifier: &'static str) -> xml::CoSimulation {
 }
 
 fn default_experiment(
-    experiment: crate::fmi2::DefaultExperiment,
+    experiment: crate::fmi::DefaultExperiment,
 ) -> Result<xml::DefaultExperiment, DescriptionError> {
     let invalid = |reason| DescriptionError::InvalidDefaultExperiment { reason };
     let finite = |value: f64, reason| format_f64(value).ok_or_else(|| invalid(reason));
@@ -513,7 +513,7 @@ fn check_start<T: PartialOrd + Copy>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmi2::DefaultExperiment;
+    use crate::fmi::DefaultExperiment;
 
     fn experiment(start_time: f64, stop_time: f64, step_size: f64) -> DefaultExperiment {
         DefaultExperiment {

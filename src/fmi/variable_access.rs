@@ -511,7 +511,7 @@ impl ScalarType for i32 {
 }
 
 impl ScalarType for bool {
-    type C = super::types::Fmi2Boolean;
+    type C = super::fmi2::types::Fmi2Boolean;
     type Limits = ();
     const NAME: &'static str = "Boolean";
 
@@ -541,7 +541,7 @@ impl ScalarType for bool {
         true
     }
 
-    fn all_fit_unbounded(_: &[super::types::Fmi2Boolean]) -> bool {
+    fn all_fit_unbounded(_: &[super::fmi2::types::Fmi2Boolean]) -> bool {
         true
     }
 
@@ -575,15 +575,15 @@ impl ScalarType for bool {
     }
 
     /// C truth: any non-zero `fmi2Boolean` is true.
-    fn from_c(value: super::types::Fmi2Boolean) -> bool {
-        value != super::types::FMI2_FALSE
+    fn from_c(value: super::fmi2::types::Fmi2Boolean) -> bool {
+        value != super::fmi2::types::FMI2_FALSE
     }
 
-    fn to_c(self) -> super::types::Fmi2Boolean {
+    fn to_c(self) -> super::fmi2::types::Fmi2Boolean {
         if self {
-            super::types::FMI2_TRUE
+            super::fmi2::types::FMI2_TRUE
         } else {
-            super::types::FMI2_FALSE
+            super::fmi2::types::FMI2_FALSE
         }
     }
 

@@ -5,7 +5,7 @@
 
 use std::fmt;
 
-use crate::fmi2::{Causality, Initial, Variability};
+use crate::fmi::{Causality, Initial, Variability};
 
 use super::schema::{causality_name, initial_name, variability_name};
 
@@ -183,7 +183,7 @@ impl fmt::Display for DescriptionError {
             E::UnknownUnit { variable, unit } => write!(
                 f,
                 "variable {variable}: unit {unit:?} is not in the FMI layer's unit table \
-                 (add it to fmi2::model_description::units::UNITS)"
+                 (add it to fmi::units::UNITS)"
             ),
             E::UnknownDisplayUnit {
                 variable,
