@@ -43,4 +43,5 @@ pub use logging::{LogCategory, LOG_CATEGORIES};
 pub use model::{DefaultExperiment, EnumerationType, FmuModel, StepLog, StepOutcome};
 pub use state_machine::{Fmi2Function, State, StateMask};
 pub use state_serialization::fnv1a64;
+pub use variable_access::{check_value, DeclaredRange, ValueRefusal};
 pub use variables::{Causality, Getter, Initial, Setter, Variability, Variable, VariableKind};

@@ -222,6 +222,19 @@ pub fn check_enumeration(
     }
 }
 
+/// Whether `value` may be written to a variable declared as `kind`: the one range check,
+/// which the FMI layer applies before a setter runs (its refusal states the reason) and the
+/// command line before it sets a parameter. Reals must be finite and within `min`/`max`
+/// (inclusive, as FMI 2.0 declares them), Integers within theirs, Enumerations an item of
+/// their type in `types`.
+pub fn check_value<M, T: ScalarType>(
+    kind: &VariableKind<M>,
+    value: T,
+    types: &[EnumerationType],
+) -> Result<(), ValueRefusal> {
+    value.check(T::bounds(kind).unwrap_or(Bounds::Free), types)
+}
+
 /// The declared limits a written value must respect.
 #[derive(Clone, Copy, Debug)]
 pub enum Bounds {

@@ -4,7 +4,9 @@
 
 use std::marker::PhantomData;
 
-use pneumatic_platform::fmi::{Causality, FmuModel, Variable, VariableKind};
+use pneumatic_platform::fmi::{
+    check_value, Causality, FmuModel, ValueRefusal, Variable, VariableKind,
+};
 
 /// `NAME=VALUE` as given, split at the first `=`.
 #[derive(Clone, Debug)]
@@ -73,17 +75,16 @@ impl<M: FmuModel> Setting<M> {
         }))
     }
 
-    /// Whether a Real value lies within its declared `min` and `max`, as the FMI layer checks
-    /// before a setter runs. Checked after the model validated its parameters: a value the
-    /// model refuses gets the model's message ("must be finite and > 0"), which says more
-    /// than the bounds (the declared `min` of a length is 0, which the model refuses too).
-    /// Integers are checked when parsed, as their setters cannot hold a value out of range.
+    /// Whether a Real value passes the FMI layer's own check ([`check_value`]: finite,
+    /// within its declared `min` and `max`). Checked after the model validated its
+    /// parameters: a value the model refuses gets the model's message ("must be finite
+    /// and > 0"), which says more than the bounds (the declared `min` of a length is 0,
+    /// which the model refuses too). Integers are checked when parsed, as their setters
+    /// cannot hold a value out of range.
     pub fn check_range(&self) -> Result<(), String> {
         let variable = &M::variables()[self.index];
-        match (&variable.kind, self.value) {
-            (VariableKind::Real { min, max, .. }, Value::Real(v)) => {
-                check_range(variable.name, M::MODEL_IDENTIFIER, v, *min, *max)
-            }
+        match self.value {
+            Value::Real(_) => checked(variable, self.value),
             _ => Ok(()),
         }
     }
@@ -124,7 +125,6 @@ fn settable<M>(variable: &Variable<M>) -> bool {
 
 fn typed_value<M: FmuModel>(variable: &Variable<M>, text: &str) -> Result<Value, String> {
     let name = variable.name;
-    let model = M::MODEL_IDENTIFIER;
     match &variable.kind {
         VariableKind::Real { .. } => {
             // The range is checked after the model's own validation (see
@@ -134,27 +134,9 @@ fn typed_value<M: FmuModel>(variable: &Variable<M>, text: &str) -> Result<Value,
                 .map_err(|_| format!("{name}: '{text}' is not a number"))?;
             Ok(Value::Real(v))
         }
-        VariableKind::Integer { min, max, .. } => {
+        VariableKind::Integer { .. } | VariableKind::Enumeration { .. } => {
             let v = parse_integer(name, text)?;
-            check_range(name, model, v, *min, *max)?;
-            Ok(Value::Integer(v))
-        }
-        VariableKind::Enumeration { type_name, .. } => {
-            let v = parse_integer(name, text)?;
-            let items = M::enumeration_types()
-                .iter()
-                .find(|t| t.name == *type_name)
-                .map_or(&[][..], |t| t.items);
-            if !items.iter().any(|(_, value, _)| *value == v) {
-                let allowed: Vec<String> = items
-                    .iter()
-                    .map(|(n, value, _)| format!("{value} ({n})"))
-                    .collect();
-                return Err(format!(
-                    "{name} = {v}: {model} declares only {}",
-                    allowed.join(", ")
-                ));
-            }
+            checked(variable, Value::Integer(v))?;
             Ok(Value::Integer(v))
         }
         VariableKind::Boolean { .. } => match text {
@@ -170,26 +152,41 @@ fn parse_integer(name: &str, text: &str) -> Result<i32, String> {
         .map_err(|_| format!("{name}: '{text}' is not an integer (the parameter is an Integer)"))
 }
 
-/// The declared `min` and `max`, checked as the FMI layer checks them before a setter runs
-/// (a NaN is outside any range).
-fn check_range<T: PartialOrd + std::fmt::Display + Copy>(
-    name: &str,
-    model: &str,
-    v: T,
-    min: Option<T>,
-    max: Option<T>,
-) -> Result<(), String> {
-    let low = min.is_none_or(|min| v >= min);
-    let high = max.is_none_or(|max| v <= max);
-    if low && high {
+/// The FMI layer's check of `value` for `variable` ([`check_value`]), its refusal worded
+/// for the command line: the declared range, or the items an Enumeration takes.
+fn checked<M: FmuModel>(variable: &Variable<M>, value: Value) -> Result<(), String> {
+    let (name, model) = (variable.name, M::MODEL_IDENTIFIER);
+    let types = M::enumeration_types();
+    let (v, verdict) = match value {
+        Value::Real(v) => (v.to_string(), check_value(&variable.kind, v, types)),
+        Value::Integer(v) => (v.to_string(), check_value(&variable.kind, v, types)),
+        Value::Boolean(_) => return Ok(()),
+    };
+    let Err(why) = verdict else {
         return Ok(());
-    }
-    let bound = |b: Option<T>| b.map_or_else(|| "none".to_owned(), |b| b.to_string());
-    Err(format!(
-        "{name} = {v} is outside the range {model} declares (min {}, max {})",
-        bound(min),
-        bound(max)
-    ))
+    };
+    Err(match why {
+        ValueRefusal::NotFinite => format!("{name} = {v} is not a finite number"),
+        ValueRefusal::BelowMin(range) | ValueRefusal::AboveMax(range) => {
+            let bound = |b: Option<f64>| b.map_or_else(|| "none".to_owned(), |b| b.to_string());
+            format!(
+                "{name} = {v} is outside the range {model} declares (min {}, max {})",
+                bound(range.min),
+                bound(range.max)
+            )
+        }
+        ValueRefusal::NotAnItem(type_name) => {
+            let items = types
+                .iter()
+                .find(|t| t.name == type_name)
+                .map_or(&[][..], |t| t.items);
+            let allowed: Vec<String> = items
+                .iter()
+                .map(|(n, value, _)| format!("{value} ({n})"))
+                .collect();
+            format!("{name} = {v}: {model} declares only {}", allowed.join(", "))
+        }
+    })
 }
 
 /// The message for a name no FMU of the command declares, with the closest names.
