@@ -154,7 +154,9 @@ fn check_page<M: FmuModel>(must_contain: &[&str]) -> String {
             match (min, max) {
                 (None, None) => assert!(
                     row.contains("any finite value")
-                        || M::parameter_rules().iter().any(|r| r.0 == variable.name),
+                        || M::parameter_rules()
+                            .iter()
+                            .any(|r| r.parameter == variable.name),
                     "{id}: {} row: {row}",
                     variable.name
                 ),

@@ -9,14 +9,12 @@
 //! (`min_exclusive`: FMI 2.0 bounds are inclusive, so `> 0` is declared `min="0"`; the
 //! model must then refuse `min` itself, and take it when the bound is not strict), and a
 //! rule that involves other parameters (`home_stroke <= stroke`), which the model lists in
-//! [`ParameterRules::rules`] with the text of its refusal. A refusal is
+//! [`FmuModel::parameter_rules`] with the text of its refusal. A refusal is
 //! excused as a rule's only when its message is that rule's, so a parameter with a rule
 //! still needs its own range declared.
 
-use pneumatic_platform::fmi::{Causality, FmuModel, VariableKind};
-use pneumatic_platform::fmus::{
-    ControllerFmu, CueingFmu, MotionSystemFmu, ParameterRules, PlantFmu,
-};
+use pneumatic_platform::fmi::{Causality, FmuModel, ParameterRule, VariableKind};
+use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
 
 /// Values tried on every Real parameter, besides those around its declared bounds: the
 /// validations a model grows are sign, zero, tiny and huge checks.
@@ -56,8 +54,8 @@ fn bound_probes(min: Option<f64>, max: Option<f64>) -> Vec<f64> {
     values
 }
 
-fn every_enforced_range_is_declared<M: ParameterRules>() -> usize {
-    let rules = M::rules();
+fn every_enforced_range_is_declared<M: FmuModel>() -> usize {
+    let rules = M::parameter_rules();
     let mut checked = 0;
     let mut problems = Vec::new();
     for (vr, variable) in M::variables().iter().enumerate() {
@@ -96,7 +94,7 @@ fn every_enforced_range_is_declared<M: ParameterRules>() -> usize {
                 problems.push(format!(
                     "{name} = {value} is refused ({why}) yet inside the declared \
                      [{min:?}, {max:?}]: declare the range (declare::within) or list the rule \
-                     and its refusal in ParameterRules::rules"
+                     and its refusal in FmuModel::parameter_rules"
                 ));
             }
         }
@@ -130,8 +128,13 @@ fn every_enforced_range_is_declared<M: ParameterRules>() -> usize {
 }
 
 /// Every rule names a declared parameter, so none is stale after a rename.
-fn every_rule_names_a_parameter<M: ParameterRules>() {
-    for (name, rule) in M::parameter_rules() {
+fn every_rule_names_a_parameter<M: FmuModel>() {
+    for ParameterRule {
+        parameter: name,
+        text: rule,
+        ..
+    } in M::parameter_rules()
+    {
         assert!(
             M::variables()
                 .iter()
@@ -193,7 +196,7 @@ fn a_rule_excuses_only_its_own_refusal() {
         .iter()
         .position(|v| v.name == "T_outer")
         .unwrap();
-    let rule = ControllerFmu::rules()
+    let rule = ControllerFmu::parameter_rules()
         .into_iter()
         .find(|r| r.parameter == "T_outer")
         .expect("T_outer has a rule");
@@ -216,8 +219,11 @@ fn a_rule_excuses_only_its_own_refusal() {
 /// sets, so one refusal per rule is required.
 #[test]
 fn every_rule_refusal_is_said_by_its_model() {
-    fn check<M: ParameterRules>() {
-        for rule in M::rules().iter().filter(|r| !r.refusals.is_empty()) {
+    fn check<M: FmuModel>() {
+        for rule in M::parameter_rules()
+            .iter()
+            .filter(|r| !r.refusals.is_empty())
+        {
             let vr = M::variables()
                 .iter()
                 .position(|v| v.name == rule.parameter)

@@ -125,8 +125,8 @@ pub fn documentation_html<M: FmuModel>() -> String {
     }) {
         let rule = rules
             .iter()
-            .find(|&&(name, _)| name == variable.name)
-            .map(|&(_, rule)| rule);
+            .find(|rule| rule.parameter == variable.name)
+            .map(|rule| rule.text);
         let _ = writeln!(
             page,
             "<tr><td><code>{}</code></td><td>{}, {}</td><td>{}</td><td>{}</td><td>{}</td>\

@@ -40,7 +40,9 @@ mod variables;
 pub use documentation::documentation_html;
 
 pub use logging::{LogCategory, LOG_CATEGORIES};
-pub use model::{DefaultExperiment, EnumerationType, FmuModel, StepLog, StepOutcome};
+pub use model::{
+    DefaultExperiment, EnumerationType, FmuModel, ParameterRule, StepLog, StepOutcome,
+};
 pub use state_machine::{Fmi2Function, State, StateMask};
 pub use state_serialization::fnv1a64;
 pub use variable_access::{check_value, DeclaredRange, ValueRefusal};

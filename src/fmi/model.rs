@@ -14,6 +14,21 @@ pub struct EnumerationType {
     pub items: &'static [(&'static str, i32, &'static str)],
 }
 
+/// A rule a parameter must satisfy with others, which no `min`/`max` can declare: the one
+/// route by which a model states it, for its documentation page and its tests.
+#[derive(Clone, Copy, Debug)]
+pub struct ParameterRule {
+    /// The parameter's FMI name.
+    pub parameter: &'static str,
+    /// The rule as the documentation page states it (plain text), beside the declared range.
+    pub text: &'static str,
+    /// Texts the model's refusal of this rule contains (the constants the validation
+    /// formats its message with, such as `GeometryParams::AT_MOST_STROKE`), so a test can
+    /// tell this rule's refusal from a range's. Empty when the model's refusal names another
+    /// parameter (`T_inner`'s rule is refused naming `T_outer`).
+    pub refusals: &'static [&'static str],
+}
+
 /// The `DefaultExperiment` element.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DefaultExperiment {
@@ -65,10 +80,10 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
         Vec::new()
     }
 
-    /// The rules a parameter must satisfy that involve other parameters, `(name, rule)` in
-    /// plain text: no `min`/`max` can declare them (`home_stroke <= stroke`), so the
-    /// documentation page states them beside the declared range.
-    fn parameter_rules() -> Vec<(&'static str, &'static str)> {
+    /// The rules a parameter must satisfy that involve other parameters: no `min`/`max` can
+    /// declare them (`home_stroke <= stroke`), so the documentation page states them beside
+    /// the declared range, and the tests check that the model refuses what they forbid.
+    fn parameter_rules() -> Vec<ParameterRule> {
         Vec::new()
     }
 

@@ -172,8 +172,8 @@ impl FmuModel for ControllerFmu {
         ]
     }
 
-    fn parameter_rules() -> Vec<(&'static str, &'static str)> {
-        super::pages::texts(&<Self as super::pages::ParameterRules>::rules())
+    fn parameter_rules() -> Vec<crate::fmi::ParameterRule> {
+        super::pages::controller_parameter_rules()
     }
 
     fn new_default() -> Self {

@@ -75,8 +75,8 @@ impl FmuModel for CueingFmu {
         ]
     }
 
-    fn parameter_rules() -> Vec<(&'static str, &'static str)> {
-        super::pages::texts(&<Self as super::pages::ParameterRules>::rules())
+    fn parameter_rules() -> Vec<crate::fmi::ParameterRule> {
+        super::pages::cueing_parameter_rules()
     }
 
     fn new_default() -> Self {

@@ -12,5 +12,4 @@ mod workspace_log;
 pub use controller_fmu::{ControllerFmu, LARGEST_STABLE_STEP};
 pub use cueing_fmu::CueingFmu;
 pub use motion_system_fmu::MotionSystemFmu;
-pub use pages::{ParameterRules, Rule};
 pub use plant_fmu::PlantFmu;

@@ -200,8 +200,8 @@ impl FmuModel for MotionSystemFmu {
     }
 
     /// Both parts' rules, each parameter once (the nominal geometry is shared).
-    fn parameter_rules() -> Vec<(&'static str, &'static str)> {
-        super::pages::texts(&<Self as super::pages::ParameterRules>::rules())
+    fn parameter_rules() -> Vec<crate::fmi::ParameterRule> {
+        super::pages::motion_system_rules()
     }
 
     fn new_default() -> Self {

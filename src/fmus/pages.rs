@@ -22,36 +22,12 @@ use super::cueing_fmu::MAX_SAMPLES_PER_STEP;
 use super::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
 use crate::control::CascadeParams;
 use crate::cueing::CueingParams;
-use crate::fmi::{FmuModel, VariableKind};
+use crate::fmi::{FmuModel, ParameterRule, VariableKind};
 use crate::kinematics::GeometryParams;
 use crate::plant::PAYLOAD;
 
 /// A page section: `(title, HTML fragment)`.
 pub type Section = (&'static str, &'static str);
-
-/// A rule a parameter must satisfy with others, which no `min`/`max` can declare.
-#[derive(Clone, Copy, Debug)]
-pub struct Rule {
-    /// The parameter's FMI name.
-    pub parameter: &'static str,
-    /// The rule as the documentation page states it, beside the declared range.
-    pub text: &'static str,
-    /// Texts the model's refusal of this rule contains (the constants the validation
-    /// formats its message with, such as `GeometryParams::AT_MOST_STROKE`), so a test can
-    /// tell this rule's refusal from a range's. Empty when the model's refusal names another
-    /// parameter (`T_inner`'s rule is refused naming `T_outer`).
-    pub refusals: &'static [&'static str],
-}
-
-/// The rules between parameters an FMU checks at initialization, with their refusals.
-pub trait ParameterRules: FmuModel {
-    fn rules() -> Vec<Rule>;
-}
-
-/// `(parameter, text)` of each rule, as `FmuModel::parameter_rules` gives them to the page.
-pub fn texts(rules: &[Rule]) -> Vec<(&'static str, &'static str)> {
-    rules.iter().map(|r| (r.parameter, r.text)).collect()
-}
 
 /// A constant a fragment may cite: its name and its text on the page.
 pub type Constant = (&'static str, fn() -> String);
@@ -219,7 +195,7 @@ pub const STEP: &str = "Communication step";
 
 /// The geometry's rules, as `GeometryParams::validate` checks them (plant, controller and
 /// washout share the nominal geometry).
-pub const GEOMETRY_RULES: [Rule; 1] = [Rule {
+pub const GEOMETRY_RULES: [ParameterRule; 1] = [ParameterRule {
     parameter: "home_stroke",
     text: "at most stroke, and l_min + home_stroke > |base_radius − platform_radius| (or the \
            home pose does not exist)",
@@ -233,8 +209,8 @@ const fn plant_rule(
     parameter: &'static str,
     text: &'static str,
     refusal: &'static [&'static str],
-) -> Rule {
-    Rule {
+) -> ParameterRule {
+    ParameterRule {
         parameter,
         text,
         refusals: refusal,
@@ -249,7 +225,7 @@ const SMALLER_THAN_L_MIN: &[&str] = &[GeometryParams::SMALLER_THAN_L_MIN];
 const SMALLER_THAN_RADIUS: &[&str] = &[GeometryParams::SMALLER_THAN_PLATFORM_RADIUS];
 
 /// The plant's own rules, as `GeometryParams::validate` and `Plant::new` check them.
-pub const PLANT_RULES: [Rule; 12] = [
+pub const PLANT_RULES: [ParameterRule; 12] = [
     plant_rule("initial_stroke[1]", END_STOPS, AT_MOST_STROKE),
     plant_rule("initial_stroke[2]", END_STOPS, AT_MOST_STROKE),
     plant_rule("initial_stroke[3]", END_STOPS, AT_MOST_STROKE),
@@ -296,15 +272,15 @@ static T_OUTER_RULE: LazyLock<String> = LazyLock::new(|| {
 });
 
 /// The controller's own rules, as `CascadeParams::outer_ratio` checks them.
-pub fn controller_rules() -> [Rule; 2] {
+pub fn controller_rules() -> [ParameterRule; 2] {
     [
-        Rule {
+        ParameterRule {
             parameter: "T_outer",
             text: &T_OUTER_RULE,
             refusals: &[CascadeParams::WHOLE_MULTIPLE],
         },
         // Refused naming T_outer.
-        Rule {
+        ParameterRule {
             parameter: "T_inner",
             text: "T_outer must be a whole multiple of it",
             refusals: &[],
@@ -329,8 +305,8 @@ const MARGINS: &str =
     "home_stroke must lie strictly inside [stroke_margin, stroke − stroke_margin]";
 
 /// The washout's own rules, as `CueingParams::validate` checks them.
-pub fn cueing_rules() -> [Rule; 8] {
-    let frequency = |parameter| Rule {
+pub fn cueing_rules() -> [ParameterRule; 8] {
+    let frequency = |parameter| ParameterRule {
         parameter,
         text: &BELOW_NYQUIST,
         refusals: NYQUIST,
@@ -342,18 +318,18 @@ pub fn cueing_rules() -> [Rule; 8] {
         frequency("omega_heave"),
         frequency("omega_heave_break"),
         // Refused naming the frequency.
-        Rule {
+        ParameterRule {
             parameter: "T_cueing",
             text: "every omega_* must stay at most π/(2·T_cueing)",
             refusals: &[],
         },
-        Rule {
+        ParameterRule {
             parameter: "stroke_margin",
             text: MARGINS,
             refusals: &[CueingParams::HOME_INSIDE_MARGINS],
         },
         // Refused naming stroke_margin.
-        Rule {
+        ParameterRule {
             parameter: "stroke",
             text: MARGINS,
             refusals: &[],
@@ -361,35 +337,30 @@ pub fn cueing_rules() -> [Rule; 8] {
     ]
 }
 
-impl ParameterRules for PlantFmu {
-    fn rules() -> Vec<Rule> {
-        [GEOMETRY_RULES.as_slice(), &PLANT_RULES].concat()
-    }
+/// The plant's rules ([`FmuModel::parameter_rules`]).
+pub fn plant_rules() -> Vec<ParameterRule> {
+    [GEOMETRY_RULES.as_slice(), &PLANT_RULES].concat()
 }
 
-impl ParameterRules for ControllerFmu {
-    fn rules() -> Vec<Rule> {
-        [GEOMETRY_RULES.as_slice(), &controller_rules()].concat()
-    }
+/// The controller's rules.
+pub fn controller_parameter_rules() -> Vec<ParameterRule> {
+    [GEOMETRY_RULES.as_slice(), &controller_rules()].concat()
 }
 
-impl ParameterRules for CueingFmu {
-    fn rules() -> Vec<Rule> {
-        [GEOMETRY_RULES.as_slice(), &cueing_rules()].concat()
-    }
+/// MotionCueing's rules.
+pub fn cueing_parameter_rules() -> Vec<ParameterRule> {
+    [GEOMETRY_RULES.as_slice(), &cueing_rules()].concat()
 }
 
-impl ParameterRules for MotionSystemFmu {
-    /// Both parts' rules, each parameter once (the nominal geometry is shared).
-    fn rules() -> Vec<Rule> {
-        let mut rules = PlantFmu::rules();
-        for rule in ControllerFmu::rules() {
-            if !rules.iter().any(|r| r.parameter == rule.parameter) {
-                rules.push(rule);
-            }
+/// MotionSystem's: both parts' rules, each parameter once (the nominal geometry is shared).
+pub fn motion_system_rules() -> Vec<ParameterRule> {
+    let mut rules = PlantFmu::parameter_rules();
+    for rule in ControllerFmu::parameter_rules() {
+        if !rules.iter().any(|r| r.parameter == rule.parameter) {
+            rules.push(rule);
         }
-        rules
     }
+    rules
 }
 
 #[cfg(test)]

@@ -101,8 +101,8 @@ impl FmuModel for PlantFmu {
         ]
     }
 
-    fn parameter_rules() -> Vec<(&'static str, &'static str)> {
-        super::pages::texts(&<Self as super::pages::ParameterRules>::rules())
+    fn parameter_rules() -> Vec<crate::fmi::ParameterRule> {
+        super::pages::plant_rules()
     }
 
     fn new_default() -> Self {
