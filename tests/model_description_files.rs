@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use pneumatic_platform::fmi::fmi2::model_description::{generate, model_guid};
 use pneumatic_platform::fmi::FmuModel;
-use pneumatic_platform::fmus::{ControllerFmu, PlantFmu};
+use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
 
 fn check<M: FmuModel>() {
     let generated = generate::<M>()
@@ -35,6 +35,16 @@ fn plant_model_description_is_current() {
 #[test]
 fn controller_model_description_is_current() {
     check::<ControllerFmu>();
+}
+
+#[test]
+fn motion_system_model_description_is_current() {
+    check::<MotionSystemFmu>();
+}
+
+#[test]
+fn motion_cueing_model_description_is_current() {
+    check::<CueingFmu>();
 }
 
 #[test]

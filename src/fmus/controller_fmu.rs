@@ -2,7 +2,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::declare::{bounded_integer_parameter, output, parameter, slot_input, tunable, within};
+use super::declare::{
+    bounded_integer_parameter, concat, nominal_geometry, output, parameter, slot_input, tunable,
+    within, NominalGeometry, NOMINAL_GEOMETRY_LEN,
+};
 use crate::control::{
     CascadeController, CascadeParams, ControlMode, ControllerInputs, ControllerMotion,
     ControllerOutputs, JointDesign, FF_GAIN, REFERENCE_BANDWIDTH_RANGE, REFERENCE_LIMIT,
@@ -190,7 +193,7 @@ impl FmuModel for ControllerFmu {
         }
     }
 
-    const VARIABLES: &'static [Variable<Self>] = CONTROLLER_VARIABLES;
+    const VARIABLES: &'static [Variable<Self>] = &CONTROLLER_VARIABLES;
 
     fn real_slots(&self) -> &[f64] {
         &self.inputs
@@ -297,8 +300,17 @@ fn step_too_long(h: f64, t_inner: f64) -> Result<(), String> {
 
 type M = ControllerFmu;
 
+impl NominalGeometry for ControllerFmu {
+    fn nominal_geometry(&self) -> &crate::kinematics::GeometryParams {
+        &self.params.geometry
+    }
+    fn nominal_geometry_mut(&mut self) -> &mut crate::kinematics::GeometryParams {
+        &mut self.params.geometry
+    }
+}
+
 #[rustfmt::skip]
-static CONTROLLER_VARIABLES: &[Variable<M>] = &[
+const CONTROLLER_OWN: &[Variable<M>] = &[
     // Inputs: references.
     slot_input::<M, { at(Input::RollRef) }>("roll_ref", "Roll reference", "rad"),
     slot_input::<M, { at(Input::PitchRef) }>("pitch_ref", "Pitch reference", "rad"),
@@ -474,25 +486,15 @@ static CONTROLLER_VARIABLES: &[Variable<M>] = &[
         |m: &M| m.params.set_point_speed_limit, |m: &mut M, v| m.params.set_point_speed_limit = v)),
     within(Range::POSITIVE, parameter("set_point_acceleration_limit", "Largest acceleration of the robust design's shaped set-point in joint and cascade mode", "m/s2",
         |m: &M| m.params.set_point_acceleration_limit, |m: &mut M, v| m.params.set_point_acceleration_limit = v)),
-    // Nominal geometry for the inverse kinematics (the controller knows no as-built deviation).
-    within(Range::POSITIVE, parameter("base_radius", "Nominal radius of the circle of base joints", "m",
-        |m: &M| m.params.geometry.base_radius, |m: &mut M, v| m.params.geometry.base_radius = v)),
-    within(Range::POSITIVE, parameter("platform_radius", "Nominal radius of the circle of platform joints", "m",
-        |m: &M| m.params.geometry.platform_radius,
-        |m: &mut M, v| m.params.geometry.platform_radius = v)),
-    parameter("azimuth[1]", "Azimuth of leg 1 about z", "rad",
-        |m: &M| m.params.geometry.azimuth[0], |m: &mut M, v| m.params.geometry.azimuth[0] = v),
-    parameter("azimuth[2]", "Azimuth of leg 2 about z", "rad",
-        |m: &M| m.params.geometry.azimuth[1], |m: &mut M, v| m.params.geometry.azimuth[1] = v),
-    parameter("azimuth[3]", "Azimuth of leg 3 about z", "rad",
-        |m: &M| m.params.geometry.azimuth[2], |m: &mut M, v| m.params.geometry.azimuth[2] = v),
-    within(Range::POSITIVE, parameter("l_min", "Nominal pin-to-pin length at zero stroke", "m",
-        |m: &M| m.params.geometry.l_min, |m: &mut M, v| m.params.geometry.l_min = v)),
-    within(Range::POSITIVE, parameter("stroke", "Piston stroke; set-points are clamped to [0, stroke]", "m",
-        |m: &M| m.params.geometry.stroke, |m: &mut M, v| m.params.geometry.stroke = v)),
-    within(Range::NON_NEGATIVE, parameter("home_stroke", "Stroke of every leg at the home pose (heave = 0)", "m",
-        |m: &M| m.params.geometry.home_stroke, |m: &mut M, v| m.params.geometry.home_stroke = v)),
 ];
+
+/// The controller's table: its own variables, then the nominal geometry for the inverse
+/// kinematics (the controller knows no as-built deviation).
+static CONTROLLER_VARIABLES: [Variable<M>; CONTROLLER_OWN.len() + NOMINAL_GEOMETRY_LEN] =
+    concat(&[
+        CONTROLLER_OWN,
+        &nominal_geometry::<M>("Piston stroke; set-points are clamped to [0, stroke]"),
+    ]);
 
 #[cfg(test)]
 mod tests {

@@ -3,10 +3,12 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::declare::{output, parameter, slot_input, within};
+use super::declare::{
+    concat, nominal_geometry, output, parameter, slot_input, within, NominalGeometry,
+    NOMINAL_GEOMETRY_LEN,
+};
 use crate::cueing::{CueingOutputs, CueingParams, MotionCueing, VehicleCues, G};
 use crate::fmi::{DefaultExperiment, FmuModel, StepLog, StepOutcome, Variable};
-use crate::params::Range;
 
 /// The FMU state: parameters as set, the six inputs (the FMI layer's slots, in the order of
 /// [`VehicleCues`]' fields), and the washout once initialized.
@@ -87,7 +89,7 @@ impl FmuModel for CueingFmu {
         }
     }
 
-    const VARIABLES: &'static [Variable<Self>] = CUEING_VARIABLES;
+    const VARIABLES: &'static [Variable<Self>] = &CUEING_VARIABLES;
 
     fn real_slots(&self) -> &[f64] {
         &self.inputs
@@ -150,8 +152,17 @@ impl FmuModel for CueingFmu {
 
 type M = CueingFmu;
 
+impl NominalGeometry for CueingFmu {
+    fn nominal_geometry(&self) -> &crate::kinematics::GeometryParams {
+        &self.params.geometry
+    }
+    fn nominal_geometry_mut(&mut self) -> &mut crate::kinematics::GeometryParams {
+        &mut self.params.geometry
+    }
+}
+
 #[rustfmt::skip]
-static CUEING_VARIABLES: &[Variable<M>] = &[
+const CUEING_OWN: &[Variable<M>] = &[
     // Inputs: the vehicle at the driver's head, ISO 8855 axes.
     slot_input::<M, 0>("f_x", "Specific force at the driver's head along x (forward), vehicle axes ISO 8855", "m/s2"),
     slot_input::<M, 1>("f_y", "Specific force at the driver's head along y (left)", "m/s2"),
@@ -202,13 +213,9 @@ static CUEING_VARIABLES: &[Variable<M>] = &[
     within(CueingParams::GUARD_KNEE, parameter("guard_knee", "Fraction of the way to the workspace boundary that passes unchanged; beyond it the reference is scaled back smoothly", "", |m: &M| m.params.guard_knee, |m: &mut M, v| m.params.guard_knee = v)),
     within(CueingParams::GRAVITY, parameter("gravity", "Gravity in the vehicle model's specific force: a vehicle at rest reads f_z = gravity (set it to the vehicle model's value)", "m/s2", |m: &M| m.params.gravity, |m: &mut M, v| m.params.gravity = v)),
     within(CueingParams::HEAD_HEIGHT, parameter("head_height", "Height of the driver's head above the platform centre, where the simulator cues are computed", "m", |m: &M| m.params.head_height, |m: &mut M, v| m.params.head_height = v)),
-    // Nominal geometry (as the controller's).
-    within(Range::POSITIVE, parameter("base_radius", "Nominal radius of the circle of base joints", "m", |m: &M| m.params.geometry.base_radius, |m: &mut M, v| m.params.geometry.base_radius = v)),
-    within(Range::POSITIVE, parameter("platform_radius", "Nominal radius of the circle of platform joints", "m", |m: &M| m.params.geometry.platform_radius, |m: &mut M, v| m.params.geometry.platform_radius = v)),
-    parameter("azimuth[1]", "Azimuth of leg 1 about z", "rad", |m: &M| m.params.geometry.azimuth[0], |m: &mut M, v| m.params.geometry.azimuth[0] = v),
-    parameter("azimuth[2]", "Azimuth of leg 2 about z", "rad", |m: &M| m.params.geometry.azimuth[1], |m: &mut M, v| m.params.geometry.azimuth[1] = v),
-    parameter("azimuth[3]", "Azimuth of leg 3 about z", "rad", |m: &M| m.params.geometry.azimuth[2], |m: &mut M, v| m.params.geometry.azimuth[2] = v),
-    within(Range::POSITIVE, parameter("l_min", "Nominal pin-to-pin length at zero stroke", "m", |m: &M| m.params.geometry.l_min, |m: &mut M, v| m.params.geometry.l_min = v)),
-    within(Range::POSITIVE, parameter("stroke", "Piston stroke", "m", |m: &M| m.params.geometry.stroke, |m: &mut M, v| m.params.geometry.stroke = v)),
-    within(Range::NON_NEGATIVE, parameter("home_stroke", "Stroke of every leg at the home pose (heave = 0)", "m", |m: &M| m.params.geometry.home_stroke, |m: &mut M, v| m.params.geometry.home_stroke = v)),
 ];
+
+/// MotionCueing's table: its own variables, then the nominal geometry (declared as the
+/// controller declares it) for the workspace guard.
+static CUEING_VARIABLES: [Variable<M>; CUEING_OWN.len() + NOMINAL_GEOMETRY_LEN] =
+    concat(&[CUEING_OWN, &nominal_geometry::<M>("Piston stroke")]);

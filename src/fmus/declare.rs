@@ -4,6 +4,7 @@
 use crate::fmi::{
     Causality, FmuModel, Getter, Initial, Setter, Variability, Variable, VariableKind,
 };
+use crate::kinematics::GeometryParams;
 use crate::params::Range;
 
 /// A Real with a getter and an optional setter; `unit` "" means dimensionless (no unit).
@@ -235,4 +236,77 @@ pub const fn within<M>(range: Range, mut variable: Variable<M>) -> Variable<M> {
         *min_exclusive = range.min_exclusive;
     }
     variable
+}
+
+/// A model that holds the platform's nominal geometry as parameters: the controller (for
+/// its inverse kinematics) and MotionCueing (for its workspace guard) declare it through
+/// [`nominal_geometry`], so both state it the same way and it is written once.
+pub trait NominalGeometry {
+    fn nominal_geometry(&self) -> &GeometryParams;
+    fn nominal_geometry_mut(&mut self) -> &mut GeometryParams;
+}
+
+/// How many variables [`nominal_geometry`] declares.
+pub const NOMINAL_GEOMETRY_LEN: usize = 8;
+
+/// The nominal geometry's parameters; `stroke` is the description of `stroke`, which says
+/// what the model does with it.
+#[rustfmt::skip]
+pub const fn nominal_geometry<M: NominalGeometry>(
+    stroke: &'static str,
+) -> [Variable<M>; NOMINAL_GEOMETRY_LEN] {
+    [
+        within(Range::POSITIVE, parameter("base_radius", "Nominal radius of the circle of base joints", "m",
+            |m: &M| m.nominal_geometry().base_radius, |m: &mut M, v| m.nominal_geometry_mut().base_radius = v)),
+        within(Range::POSITIVE, parameter("platform_radius", "Nominal radius of the circle of platform joints", "m",
+            |m: &M| m.nominal_geometry().platform_radius,
+            |m: &mut M, v| m.nominal_geometry_mut().platform_radius = v)),
+        parameter("azimuth[1]", "Azimuth of leg 1 about z", "rad",
+            |m: &M| m.nominal_geometry().azimuth[0], |m: &mut M, v| m.nominal_geometry_mut().azimuth[0] = v),
+        parameter("azimuth[2]", "Azimuth of leg 2 about z", "rad",
+            |m: &M| m.nominal_geometry().azimuth[1], |m: &mut M, v| m.nominal_geometry_mut().azimuth[1] = v),
+        parameter("azimuth[3]", "Azimuth of leg 3 about z", "rad",
+            |m: &M| m.nominal_geometry().azimuth[2], |m: &mut M, v| m.nominal_geometry_mut().azimuth[2] = v),
+        within(Range::POSITIVE, parameter("l_min", "Nominal pin-to-pin length at zero stroke", "m",
+            |m: &M| m.nominal_geometry().l_min, |m: &mut M, v| m.nominal_geometry_mut().l_min = v)),
+        within(Range::POSITIVE, parameter("stroke", stroke, "m",
+            |m: &M| m.nominal_geometry().stroke, |m: &mut M, v| m.nominal_geometry_mut().stroke = v)),
+        within(Range::NON_NEGATIVE, parameter("home_stroke", "Stroke of every leg at the home pose (heave = 0)", "m",
+            |m: &M| m.nominal_geometry().home_stroke, |m: &mut M, v| m.nominal_geometry_mut().home_stroke = v)),
+    ]
+}
+
+/// `parts` one after the other, as one table of `N` variables (`N` their total length), so
+/// that a table can include declarations made elsewhere ([`nominal_geometry`]).
+pub const fn concat<M, const N: usize>(parts: &[&[Variable<M>]]) -> [Variable<M>; N] {
+    let mut table = [const { placeholder::<M>() }; N];
+    let mut n = 0;
+    let mut p = 0;
+    while p < parts.len() {
+        let mut i = 0;
+        while i < parts[p].len() {
+            assert!(n < N, "concat: more variables than the table's length");
+            table[n] = parts[p][i];
+            n += 1;
+            i += 1;
+        }
+        p += 1;
+    }
+    assert!(n == N, "concat: fewer variables than the table's length");
+    table
+}
+
+/// What [`concat`] fills its table with before it copies the parts in (all overwritten).
+const fn placeholder<M>() -> Variable<M> {
+    Variable {
+        name: "",
+        description: "",
+        causality: Causality::Local,
+        variability: Variability::Constant,
+        initial: None,
+        kind: VariableKind::Boolean {
+            get: Getter::Fn(|_| false),
+            set: None,
+        },
+    }
 }
