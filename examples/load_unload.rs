@@ -35,10 +35,14 @@ fn main() {
             "{} stays mapped after dlclose",
             subject.model
         );
-        println!(
-            "{}: {cycles} load/unload cycles, resident growth after the first {growth} bytes",
-            subject.model
-        );
+        if cycles > 1 {
+            println!(
+                "{}: {cycles} load/unload cycles, resident growth after the first {growth} bytes",
+                subject.model
+            );
+        } else {
+            println!("{}: one load/unload cycle", subject.model);
+        }
     }
 }
 
