@@ -6,8 +6,8 @@
 use quick_xml::events::Event;
 use quick_xml::Reader;
 
-use pneumatic_platform::fmi2::model_description::documentation_html;
-use pneumatic_platform::fmi2::{Causality, FmuModel, VariableKind};
+use pneumatic_platform::fmi::documentation_html;
+use pneumatic_platform::fmi::{Causality, FmuModel, VariableKind};
 use pneumatic_platform::fmus::{
     ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu, LARGEST_STABLE_STEP,
 };
@@ -154,7 +154,9 @@ fn check_page<M: FmuModel>(must_contain: &[&str]) -> String {
             match (min, max) {
                 (None, None) => assert!(
                     row.contains("any finite value")
-                        || M::parameter_rules().iter().any(|r| r.0 == variable.name),
+                        || M::parameter_rules()
+                            .iter()
+                            .any(|r| r.parameter == variable.name),
                     "{id}: {} row: {row}",
                     variable.name
                 ),

@@ -6,7 +6,7 @@ use super::declare::{
     calculated_parameter, integer_parameter, output, parameter, slot_input, tunable, within,
 };
 use super::pages;
-use crate::fmi2::{DefaultExperiment, FmuModel, StepLog, StepOutcome, Variable};
+use crate::fmi::{DefaultExperiment, FmuModel, StepLog, StepOutcome, Variable};
 use crate::params::Range;
 use crate::plant::{
     Plant, PlantMotion, PlantOutputs, PlantParams, PAYLOAD, PAYLOAD_DESCRIPTION, STROKE_POSITION,
@@ -101,8 +101,8 @@ impl FmuModel for PlantFmu {
         ]
     }
 
-    fn parameter_rules() -> Vec<(&'static str, &'static str)> {
-        super::pages::texts(&<Self as super::pages::ParameterRules>::rules())
+    fn parameter_rules() -> Vec<crate::fmi::ParameterRule> {
+        super::pages::plant_rules()
     }
 
     fn new_default() -> Self {
@@ -113,9 +113,7 @@ impl FmuModel for PlantFmu {
         }
     }
 
-    fn variables() -> &'static [Variable<Self>] {
-        PLANT_VARIABLES
-    }
+    const VARIABLES: &'static [Variable<Self>] = PLANT_VARIABLES;
 
     fn real_slots(&self) -> &[f64] {
         &self.u

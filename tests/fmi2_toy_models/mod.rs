@@ -2,7 +2,7 @@
 //! the generic FMI layer supports. Not physics; `do_step` only moves values around.
 #![allow(dead_code)]
 
-use pneumatic_platform::fmi2::{
+use pneumatic_platform::fmi::{
     Causality, DefaultExperiment, EnumerationType, FmuModel, Getter, Initial, Setter, StepLog,
     StepOutcome, Variability, Variable, VariableKind,
 };
@@ -65,230 +65,227 @@ macro_rules! toy_plant {
                 }
             }
 
-            fn variables() -> &'static [Variable<Self>] {
-                static VARIABLES: &[Variable<$name>] = &[
-                    Variable {
-                        name: "u[1]",
-                        description: "Valve command relative to neutral",
-                        causality: Causality::Input,
-                        variability: Variability::Continuous,
-                        initial: None,
-                        kind: VariableKind::Real {
-                            unit: Some("V"),
-                            display_unit: None,
-                            min: Some(-5.0),
-                            max: Some(5.0),
-                            min_exclusive: false,
-                            get: Getter::Fn(|m| m.u),
-                            set: Some(Setter::Fn(|m, v| m.u = v)),
-                            slot: None,
-                        },
+            const VARIABLES: &'static [Variable<Self>] = &[
+                Variable {
+                    name: "u[1]",
+                    description: "Valve command relative to neutral",
+                    causality: Causality::Input,
+                    variability: Variability::Continuous,
+                    initial: None,
+                    kind: VariableKind::Real {
+                        unit: Some("V"),
+                        display_unit: None,
+                        min: Some(-5.0),
+                        max: Some(5.0),
+                        min_exclusive: false,
+                        get: Getter::Fn(|m| m.u),
+                        set: Some(Setter::Fn(|m, v| m.u = v)),
+                        slot: None,
                     },
-                    Variable {
-                        name: "q[1]",
-                        description: "Stroke",
-                        causality: Causality::Output,
-                        variability: Variability::Continuous,
-                        initial: None,
-                        kind: VariableKind::Real {
-                            unit: Some("m"),
-                            display_unit: None,
-                            min: None,
-                            max: None,
-                            min_exclusive: false,
-                            get: Getter::Fn(|m| m.q),
-                            set: None,
-                            slot: None,
-                        },
+                },
+                Variable {
+                    name: "q[1]",
+                    description: "Stroke",
+                    causality: Causality::Output,
+                    variability: Variability::Continuous,
+                    initial: None,
+                    kind: VariableKind::Real {
+                        unit: Some("m"),
+                        display_unit: None,
+                        min: None,
+                        max: None,
+                        min_exclusive: false,
+                        get: Getter::Fn(|m| m.q),
+                        set: None,
+                        slot: None,
                     },
-                    Variable {
-                        name: "roll",
-                        description: "Roll angle \"theta\"",
-                        causality: Causality::Output,
-                        variability: Variability::Continuous,
-                        initial: Some(Initial::Exact),
-                        kind: VariableKind::Real {
-                            unit: Some("rad"),
-                            display_unit: Some("deg"),
-                            min: None,
-                            max: None,
-                            min_exclusive: false,
-                            get: Getter::Fn(|m| m.roll),
-                            set: None,
-                            slot: None,
-                        },
+                },
+                Variable {
+                    name: "roll",
+                    description: "Roll angle \"theta\"",
+                    causality: Causality::Output,
+                    variability: Variability::Continuous,
+                    initial: Some(Initial::Exact),
+                    kind: VariableKind::Real {
+                        unit: Some("rad"),
+                        display_unit: Some("deg"),
+                        min: None,
+                        max: None,
+                        min_exclusive: false,
+                        get: Getter::Fn(|m| m.roll),
+                        set: None,
+                        slot: None,
                     },
-                    Variable {
-                        name: "gain",
-                        description: "Actuator gain",
-                        causality: Causality::Parameter,
-                        variability: Variability::Fixed,
-                        initial: None,
-                        kind: VariableKind::Real {
-                            unit: Some("m/(V.s3)"),
-                            display_unit: None,
-                            min: Some(0.0),
-                            max: None,
-                            min_exclusive: false,
-                            get: Getter::Fn(|m| m.gain),
-                            set: Some(Setter::Fn(|m, v| m.gain = v)),
-                            slot: None,
-                        },
+                },
+                Variable {
+                    name: "gain",
+                    description: "Actuator gain",
+                    causality: Causality::Parameter,
+                    variability: Variability::Fixed,
+                    initial: None,
+                    kind: VariableKind::Real {
+                        unit: Some("m/(V.s3)"),
+                        display_unit: None,
+                        min: Some(0.0),
+                        max: None,
+                        min_exclusive: false,
+                        get: Getter::Fn(|m| m.gain),
+                        set: Some(Setter::Fn(|m, v| m.gain = v)),
+                        slot: None,
                     },
-                    Variable {
-                        name: "omega",
-                        description: "Bandwidth",
-                        causality: Causality::Parameter,
-                        variability: Variability::Tunable,
-                        initial: Some(Initial::Exact),
-                        kind: VariableKind::Real {
-                            unit: Some("1/s"),
-                            display_unit: None,
-                            min: None,
-                            max: None,
-                            min_exclusive: false,
-                            get: Getter::Fn(|m| m.omega),
-                            set: Some(Setter::Fn(|m, v| m.omega = v)),
-                            slot: None,
-                        },
+                },
+                Variable {
+                    name: "omega",
+                    description: "Bandwidth",
+                    causality: Causality::Parameter,
+                    variability: Variability::Tunable,
+                    initial: Some(Initial::Exact),
+                    kind: VariableKind::Real {
+                        unit: Some("1/s"),
+                        display_unit: None,
+                        min: None,
+                        max: None,
+                        min_exclusive: false,
+                        get: Getter::Fn(|m| m.omega),
+                        set: Some(Setter::Fn(|m, v| m.omega = v)),
+                        slot: None,
                     },
-                    Variable {
-                        name: "mode",
-                        description: "Control mode",
-                        causality: Causality::Parameter,
-                        variability: Variability::Tunable,
-                        initial: None,
-                        kind: VariableKind::Enumeration {
-                            type_name: "Mode",
-                            get: Getter::Fn(|m| m.mode),
-                            set: Some(Setter::Fn(|m, v| m.mode = v)),
-                        },
+                },
+                Variable {
+                    name: "mode",
+                    description: "Control mode",
+                    causality: Causality::Parameter,
+                    variability: Variability::Tunable,
+                    initial: None,
+                    kind: VariableKind::Enumeration {
+                        type_name: "Mode",
+                        get: Getter::Fn(|m| m.mode),
+                        set: Some(Setter::Fn(|m, v| m.mode = v)),
                     },
-                    Variable {
-                        name: "noise",
-                        description: "Add sensor noise",
-                        causality: Causality::Parameter,
-                        variability: Variability::Fixed,
-                        initial: None,
-                        kind: VariableKind::Boolean {
-                            get: Getter::Fn(|m| m.noise),
-                            set: Some(Setter::Fn(|m, v| m.noise = v)),
-                        },
+                },
+                Variable {
+                    name: "noise",
+                    description: "Add sensor noise",
+                    causality: Causality::Parameter,
+                    variability: Variability::Fixed,
+                    initial: None,
+                    kind: VariableKind::Boolean {
+                        get: Getter::Fn(|m| m.noise),
+                        set: Some(Setter::Fn(|m, v| m.noise = v)),
                     },
-                    Variable {
-                        name: "seed",
-                        description: "Noise seed",
-                        causality: Causality::Parameter,
-                        variability: Variability::Fixed,
-                        initial: None,
-                        kind: VariableKind::Integer {
-                            min: Some(0),
-                            max: None,
-                            get: Getter::Fn(|m| m.seed),
-                            set: Some(Setter::Fn(|m, v| m.seed = v)),
-                        },
+                },
+                Variable {
+                    name: "seed",
+                    description: "Noise seed",
+                    causality: Causality::Parameter,
+                    variability: Variability::Fixed,
+                    initial: None,
+                    kind: VariableKind::Integer {
+                        min: Some(0),
+                        max: None,
+                        get: Getter::Fn(|m| m.seed),
+                        set: Some(Setter::Fn(|m, v| m.seed = v)),
                     },
-                    Variable {
-                        name: "steps",
-                        description: "Steps taken",
-                        causality: Causality::Output,
-                        variability: Variability::Discrete,
-                        initial: None,
-                        kind: VariableKind::Integer {
-                            min: None,
-                            max: None,
-                            get: Getter::Fn(|m| m.steps),
-                            set: None,
-                        },
+                },
+                Variable {
+                    name: "steps",
+                    description: "Steps taken",
+                    causality: Causality::Output,
+                    variability: Variability::Discrete,
+                    initial: None,
+                    kind: VariableKind::Integer {
+                        min: None,
+                        max: None,
+                        get: Getter::Fn(|m| m.steps),
+                        set: None,
                     },
-                    Variable {
-                        name: "natural_frequency",
-                        description: "sqrt of the accel coefficient",
-                        causality: Causality::CalculatedParameter,
-                        variability: Variability::Fixed,
-                        initial: None,
-                        kind: VariableKind::Real {
-                            unit: Some("1/s"),
-                            display_unit: None,
-                            min: None,
-                            max: None,
-                            min_exclusive: false,
-                            get: Getter::Fn(|m| m.natural_frequency),
-                            set: None,
-                            slot: None,
-                        },
+                },
+                Variable {
+                    name: "natural_frequency",
+                    description: "sqrt of the accel coefficient",
+                    causality: Causality::CalculatedParameter,
+                    variability: Variability::Fixed,
+                    initial: None,
+                    kind: VariableKind::Real {
+                        unit: Some("1/s"),
+                        display_unit: None,
+                        min: None,
+                        max: None,
+                        min_exclusive: false,
+                        get: Getter::Fn(|m| m.natural_frequency),
+                        set: None,
+                        slot: None,
                     },
-                    Variable {
-                        name: "speed",
-                        description: "Piston speed",
-                        causality: Causality::Local,
-                        variability: Variability::Continuous,
-                        initial: None,
-                        kind: VariableKind::Real {
-                            unit: Some("m/s"),
-                            display_unit: None,
-                            min: None,
-                            max: None,
-                            min_exclusive: false,
-                            get: Getter::Fn(|m| m.speed),
-                            set: None,
-                            slot: None,
-                        },
+                },
+                Variable {
+                    name: "speed",
+                    description: "Piston speed",
+                    causality: Causality::Local,
+                    variability: Variability::Continuous,
+                    initial: None,
+                    kind: VariableKind::Real {
+                        unit: Some("m/s"),
+                        display_unit: None,
+                        min: None,
+                        max: None,
+                        min_exclusive: false,
+                        get: Getter::Fn(|m| m.speed),
+                        set: None,
+                        slot: None,
                     },
-                    Variable {
-                        name: "tiny",
-                        description: "A very small time constant",
-                        causality: Causality::Parameter,
-                        variability: Variability::Fixed,
-                        initial: None,
-                        kind: VariableKind::Real {
-                            unit: Some("s"),
-                            display_unit: None,
-                            min: None,
-                            max: None,
-                            min_exclusive: false,
-                            get: Getter::Fn(|m| m.tiny),
-                            set: Some(Setter::Fn(|m, v| m.tiny = v)),
-                            slot: None,
-                        },
+                },
+                Variable {
+                    name: "tiny",
+                    description: "A very small time constant",
+                    causality: Causality::Parameter,
+                    variability: Variability::Fixed,
+                    initial: None,
+                    kind: VariableKind::Real {
+                        unit: Some("s"),
+                        display_unit: None,
+                        min: None,
+                        max: None,
+                        min_exclusive: false,
+                        get: Getter::Fn(|m| m.tiny),
+                        set: Some(Setter::Fn(|m, v| m.tiny = v)),
+                        slot: None,
                     },
-                    Variable {
-                        name: "accel",
-                        description: "Acceleration coefficient",
-                        causality: Causality::Parameter,
-                        variability: Variability::Fixed,
-                        initial: None,
-                        kind: VariableKind::Real {
-                            unit: Some("1/s2"),
-                            display_unit: None,
-                            min: None,
-                            max: None,
-                            min_exclusive: false,
-                            get: Getter::Fn(|m| m.accel),
-                            set: Some(Setter::Fn(|m, v| m.accel = v)),
-                            slot: None,
-                        },
+                },
+                Variable {
+                    name: "accel",
+                    description: "Acceleration coefficient",
+                    causality: Causality::Parameter,
+                    variability: Variability::Fixed,
+                    initial: None,
+                    kind: VariableKind::Real {
+                        unit: Some("1/s2"),
+                        display_unit: None,
+                        min: None,
+                        max: None,
+                        min_exclusive: false,
+                        get: Getter::Fn(|m| m.accel),
+                        set: Some(Setter::Fn(|m, v| m.accel = v)),
+                        slot: None,
                     },
-                    Variable {
-                        name: "field",
-                        description: "Field strength",
-                        causality: Causality::Parameter,
-                        variability: Variability::Fixed,
-                        initial: None,
-                        kind: VariableKind::Real {
-                            unit: Some("V/m"),
-                            display_unit: None,
-                            min: None,
-                            max: None,
-                            min_exclusive: false,
-                            get: Getter::Fn(|m| m.field),
-                            set: Some(Setter::Fn(|m, v| m.field = v)),
-                            slot: None,
-                        },
+                },
+                Variable {
+                    name: "field",
+                    description: "Field strength",
+                    causality: Causality::Parameter,
+                    variability: Variability::Fixed,
+                    initial: None,
+                    kind: VariableKind::Real {
+                        unit: Some("V/m"),
+                        display_unit: None,
+                        min: None,
+                        max: None,
+                        min_exclusive: false,
+                        get: Getter::Fn(|m| m.field),
+                        set: Some(Setter::Fn(|m, v| m.field = v)),
+                        slot: None,
                     },
-                ];
-                VARIABLES
-            }
+                },
+            ];
 
             fn enumeration_types() -> &'static [EnumerationType] {
                 &[MODE]
@@ -338,7 +335,7 @@ macro_rules! toy_model {
             pub b: bool,
         }
 
-        impl ::pneumatic_platform::fmi2::FmuModel for $name {
+        impl ::pneumatic_platform::fmi::FmuModel for $name {
             const MODEL_IDENTIFIER: &'static str = $identifier;
             const DESCRIPTION: &'static str = "toy";
             const STATE_VERSION: u32 = 1;
@@ -347,17 +344,14 @@ macro_rules! toy_model {
                 Self { x: 0.5, n: 2, b: true }
             }
 
-            fn variables() -> &'static [::pneumatic_platform::fmi2::Variable<Self>] {
-                static VARIABLES: &[::pneumatic_platform::fmi2::Variable<$name>] = &[$($variable),*];
-                VARIABLES
-            }
+            const VARIABLES: &'static [::pneumatic_platform::fmi::Variable<Self>] = &[$($variable),*];
 
-            fn enumeration_types() -> &'static [::pneumatic_platform::fmi2::EnumerationType] {
+            fn enumeration_types() -> &'static [::pneumatic_platform::fmi::EnumerationType] {
                 $types
             }
 
-            fn default_experiment() -> ::pneumatic_platform::fmi2::DefaultExperiment {
-                ::pneumatic_platform::fmi2::DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.01 }
+            fn default_experiment() -> ::pneumatic_platform::fmi::DefaultExperiment {
+                ::pneumatic_platform::fmi::DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.01 }
             }
 
             fn initialize(&mut self, _start_time: f64) -> Result<(), String> {
@@ -368,8 +362,8 @@ macro_rules! toy_model {
                 Ok(())
             }
 
-            fn do_step(&mut self, _t: f64, _h: f64, _log: &mut dyn ::pneumatic_platform::fmi2::StepLog) -> ::pneumatic_platform::fmi2::StepOutcome {
-                ::pneumatic_platform::fmi2::StepOutcome::Completed
+            fn do_step(&mut self, _t: f64, _h: f64, _log: &mut dyn ::pneumatic_platform::fmi::StepLog) -> ::pneumatic_platform::fmi::StepOutcome {
+                ::pneumatic_platform::fmi::StepOutcome::Completed
             }
         }
     };
@@ -391,13 +385,13 @@ macro_rules! real {
     };
     ($name:expr, $causality:ident, $variability:ident, $initial:expr,
      $unit:expr, $display:expr, $min:expr, $max:expr) => {
-        ::pneumatic_platform::fmi2::Variable {
+        ::pneumatic_platform::fmi::Variable {
             name: $name,
             description: "",
-            causality: ::pneumatic_platform::fmi2::Causality::$causality,
-            variability: ::pneumatic_platform::fmi2::Variability::$variability,
+            causality: ::pneumatic_platform::fmi::Causality::$causality,
+            variability: ::pneumatic_platform::fmi::Variability::$variability,
             initial: $initial,
-            kind: ::pneumatic_platform::fmi2::VariableKind::Real {
+            kind: ::pneumatic_platform::fmi::VariableKind::Real {
                 unit: $unit,
                 display_unit: $display,
                 min: $min,

@@ -222,6 +222,19 @@ pub fn check_enumeration(
     }
 }
 
+/// Whether `value` may be written to a variable declared as `kind`: the one range check,
+/// which the FMI layer applies before a setter runs (its refusal states the reason) and the
+/// command line before it sets a parameter. Reals must be finite and within `min`/`max`
+/// (inclusive, as FMI 2.0 declares them), Integers within theirs, Enumerations an item of
+/// their type in `types`.
+pub fn check_value<M, T: ScalarType>(
+    kind: &VariableKind<M>,
+    value: T,
+    types: &[EnumerationType],
+) -> Result<(), ValueRefusal> {
+    value.check(T::bounds(kind).unwrap_or(Bounds::Free), types)
+}
+
 /// The declared limits a written value must respect.
 #[derive(Clone, Copy, Debug)]
 pub enum Bounds {
@@ -511,7 +524,7 @@ impl ScalarType for i32 {
 }
 
 impl ScalarType for bool {
-    type C = super::types::Fmi2Boolean;
+    type C = super::fmi2::types::Fmi2Boolean;
     type Limits = ();
     const NAME: &'static str = "Boolean";
 
@@ -541,7 +554,7 @@ impl ScalarType for bool {
         true
     }
 
-    fn all_fit_unbounded(_: &[super::types::Fmi2Boolean]) -> bool {
+    fn all_fit_unbounded(_: &[super::fmi2::types::Fmi2Boolean]) -> bool {
         true
     }
 
@@ -575,15 +588,15 @@ impl ScalarType for bool {
     }
 
     /// C truth: any non-zero `fmi2Boolean` is true.
-    fn from_c(value: super::types::Fmi2Boolean) -> bool {
-        value != super::types::FMI2_FALSE
+    fn from_c(value: super::fmi2::types::Fmi2Boolean) -> bool {
+        value != super::fmi2::types::FMI2_FALSE
     }
 
-    fn to_c(self) -> super::types::Fmi2Boolean {
+    fn to_c(self) -> super::fmi2::types::Fmi2Boolean {
         if self {
-            super::types::FMI2_TRUE
+            super::fmi2::types::FMI2_TRUE
         } else {
-            super::types::FMI2_FALSE
+            super::fmi2::types::FMI2_FALSE
         }
     }
 

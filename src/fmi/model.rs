@@ -14,6 +14,21 @@ pub struct EnumerationType {
     pub items: &'static [(&'static str, i32, &'static str)],
 }
 
+/// A rule a parameter must satisfy with others, which no `min`/`max` can declare: the one
+/// route by which a model states it, for its documentation page and its tests.
+#[derive(Clone, Copy, Debug)]
+pub struct ParameterRule {
+    /// The parameter's FMI name.
+    pub parameter: &'static str,
+    /// The rule as the documentation page states it (plain text), beside the declared range.
+    pub text: &'static str,
+    /// Texts the model's refusal of this rule contains (the constants the validation
+    /// formats its message with, such as `GeometryParams::AT_MOST_STROKE`), so a test can
+    /// tell this rule's refusal from a range's. Empty when the model's refusal names another
+    /// parameter (`T_inner`'s rule is refused naming `T_outer`).
+    pub refusals: &'static [&'static str],
+}
+
 /// The `DefaultExperiment` element.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DefaultExperiment {
@@ -65,10 +80,10 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
         Vec::new()
     }
 
-    /// The rules a parameter must satisfy that involve other parameters, `(name, rule)` in
-    /// plain text: no `min`/`max` can declare them (`home_stroke <= stroke`), so the
-    /// documentation page states them beside the declared range.
-    fn parameter_rules() -> Vec<(&'static str, &'static str)> {
+    /// The rules a parameter must satisfy that involve other parameters: no `min`/`max` can
+    /// declare them (`home_stroke <= stroke`), so the documentation page states them beside
+    /// the declared range, and the tests check that the model refuses what they forbid.
+    fn parameter_rules() -> Vec<ParameterRule> {
         Vec::new()
     }
 
@@ -83,11 +98,18 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// it, so defaults are written down only once.
     fn new_default() -> Self;
 
-    /// The variable table; a variable's value reference is its index here.
-    fn variables() -> &'static [Variable<Self>];
+    /// The variable table; a variable's value reference is its index here. A constant, so
+    /// that a composed model can compute its own table from its parts' at compile time
+    /// ([`crate::fmi::compose`]) and nothing built at run time outlives the library.
+    const VARIABLES: &'static [Variable<Self>];
+
+    /// [`FmuModel::VARIABLES`]; not to be overridden (a composition reads the constant).
+    fn variables() -> &'static [Variable<Self>] {
+        Self::VARIABLES
+    }
 
     /// The Real values the FMI layer reads and writes in place, for the variables declared
-    /// with a `slot` (see [`crate::fmi2::VariableKind::Real`]): no call per value. Empty by
+    /// with a `slot` (see [`crate::fmi::VariableKind::Real`]): no call per value. Empty by
     /// default; the slice must have the same length for every state of the model.
     fn real_slots(&self) -> &[f64] {
         &[]
@@ -98,9 +120,14 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
         &mut []
     }
 
-    /// Enumeration types referenced by the variable table.
+    /// Enumeration types referenced by the variable table (a constant, as
+    /// [`FmuModel::VARIABLES`]).
+    const ENUMERATION_TYPES: &'static [EnumerationType] = &[];
+
+    /// [`FmuModel::ENUMERATION_TYPES`]; not to be overridden (a composition reads the
+    /// constant).
     fn enumeration_types() -> &'static [EnumerationType] {
-        &[]
+        Self::ENUMERATION_TYPES
     }
 
     fn default_experiment() -> DefaultExperiment;
