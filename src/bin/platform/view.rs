@@ -12,7 +12,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 use pneumatic_platform::cueing::CueingParams;
-use pneumatic_platform::fmi2::FmuModel;
+use pneumatic_platform::fmi::FmuModel;
 use pneumatic_platform::fmus::PlantFmu;
 use pneumatic_platform::kinematics::GeometryParams;
 use serde_json::json;
