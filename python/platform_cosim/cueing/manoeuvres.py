@@ -190,7 +190,7 @@ def main(argv=None) -> int:
         for name in args.manoeuvres:
             path = manoeuvre_figure(runs[name], results[name], out / f"cueing_{name}.png", TITLES.get(name, name))
             print(f"wrote {path}")
-    from ..view.study_runs import write_cueing_runs  # the platform's trajectories, for the results page
+    from ..viewer.study_runs import write_cueing_runs  # the platform's trajectories, for the results page
 
     write_cueing_runs(runs, out)
     print(f"wrote {out / 'cueing_metrics.md'}, {out / 'cueing_metrics.json'} ({meta['wall_time']:.1f} s)")

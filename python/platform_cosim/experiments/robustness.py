@@ -261,7 +261,7 @@ def main(argv=None) -> int:
     md += [f"- {'PASS' if p else 'FAIL'}  {w}: {m}" for w, p, m in checks]
     (out / "robustness.md").write_text("\n".join(md) + "\n")
     png = plot(rows, out / "robustness.png")
-    from ..view.study_runs import write_robustness_runs  # the results page's representative runs
+    from ..viewer.study_runs import write_robustness_runs  # the results page's representative runs
 
     write_robustness_runs(plant, controller, rows, DESIGNS, out)
     return print_verdict(checks, [out / "robustness.json", out / "robustness.md", png], "robustness")

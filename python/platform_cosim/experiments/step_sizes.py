@@ -234,7 +234,7 @@ def main(argv=None) -> int:
         json.dumps({"rows": rows, "largest_stable_ms": stable, "largest_stable_and_spec6_ms": accurate}, indent=2) + "\n"
     )
     print(f"\nWrote {args.out / 'step_sizes.md'} and {args.out / 'step_sizes.json'}")
-    from ..view.study_runs import write_step_size_runs  # the results page's representative runs
+    from ..viewer.study_runs import write_step_size_runs  # the results page's representative runs
 
     write_step_size_runs(plant, controller, motion_system, rows, args.out)
     return 0
