@@ -1,6 +1,12 @@
 """The robustness sweep (issue 14): payload × mode × joint-controller design, through the FMUs.
 
     PYTHONPATH=python .venv/bin/python -m platform_cosim.robustness [--fmu-dir dist] [--out out]
+        [--serial | --scheduler ADDRESS] [--workers N]
+
+The sweep is the campaign ``campaigns/robustness.toml`` (docs/campaigns.md), run by the
+campaign engine (``platform_cosim.campaign``: one dask task per case, a LocalCluster with a
+worker per core by default); this module turns its rows into the study's table, plot and
+verdicts.
 
 For every joint-controller ``design`` (1 ``paper``: (7), (8); 2 ``robust``: ours), every plant
 ``payload`` (0.5, 1, 1.5, 2: the moving-mass ratio of SPEC §11) and every ``mode``, it runs the
@@ -27,17 +33,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
-import time
 from pathlib import Path
 
 from .fmu import load_fmu
-from .master import simulate
-from .metrics import AXES, SINE_AMPLITUDES, compute_metrics
+from .metrics import AXES, SINE_AMPLITUDES
 from .references import MODES
 from .report import print_verdict
-from .step_sizes import hit_end_stop, oscillates
 
 PLANT_FILE = "PneumaticPlatform.fmu"
 CONTROLLER_FILE = "CascadeController.fmu"
@@ -45,6 +47,7 @@ DESIGNS = {"paper": 1, "robust": 2}
 PAYLOADS = (0.5, 1.0, 1.5, 2.0)
 MODE_NAMES = tuple(MODES)
 RUNS = ("pulse", "sine")
+CAMPAIGN_FILE = "robustness.toml"
 
 # The requirements (issue 14).
 ROBUST_CASCADE_PLATEAU_MM = 0.2
@@ -54,57 +57,81 @@ FF_PLATEAU_MM = 0.01
 FF_SINE_RMS_PCT = 1.0
 
 
-def run_case(plant, controller, design: str, payload: float, mode: str) -> dict:
-    """Both runs of one (design, payload, mode): metrics and verdict."""
+def default_campaign_file() -> Path:
+    """``campaigns/robustness.toml`` of the checkout this package is in (or of the working
+    directory): the sweep's definition, which this module runs through the campaign engine."""
+    here = Path(__file__).resolve()
+    for folder in [*here.parents, Path.cwd()]:
+        candidate = folder / "campaigns" / CAMPAIGN_FILE
+        if candidate.is_file():
+            return candidate
+    raise FileNotFoundError(f"campaigns/{CAMPAIGN_FILE} not found above {here} nor in {Path.cwd()}")
+
+
+def load_campaign(path: Path | None = None, designs=None, payloads=None, modes=None):
+    """The sweep as a campaign (:mod:`platform_cosim.campaign.schema`), its grid narrowed to
+    ``designs``, ``payloads``, ``modes`` when given."""
+    from .campaign.schema import load
+
+    campaign = load(path or default_campaign_file())
+    for name, values in (("design", designs), ("payload", payloads), ("mode", modes)):
+        if values is not None:
+            campaign.grid[name] = list(values)
+    return campaign
+
+
+def nested_row(flat: dict, parameters: dict | None = None) -> dict | None:
+    """The sweep's row layout (design, payload, mode, verdict, ``pulse``: plateau errors and
+    overshoot, ``sine``: RMS in % of the amplitude) of one campaign row (or of a task's metrics
+    ``flat`` and the sample's ``parameters``); ``None`` unless the sample ran both paper runs.
+    Design and payload default to the FMUs' (paper, 1) when the campaign does not vary them."""
+    params = dict(flat if parameters is None else parameters)
+    design = params.get("design", params.get("controller.design", "paper"))
+    design = {1: "paper", 2: "robust"}.get(design, design)
+    payload = float(params.get("payload", params.get("plant.payload", 1.0)))
+    mode = params.get("mode", params.get("controller.mode", "cascade"))
+    mode = {v: k for k, v in MODES.items()}.get(mode, mode)
     row = {"design": design, "payload": payload, "mode": mode}
-    trajs = {}
-    for run in RUNS:
-        try:
-            trajs[run] = simulate(
-                plant,
-                controller,
-                run,
-                mode,
-                plant_parameters={"payload": payload},
-                controller_parameters={"design": DESIGNS[design]},
-                tag=f"_{design}_{payload}_{mode}_{run}",
-            )
-        except Exception as e:  # a discarded step: fmpy raises
-            row["verdict"] = "failed"
-            row["error"] = f"{run}: {e}"
-            return row
-    pulse = compute_metrics(trajs["pulse"], "pulse")
-    sine = compute_metrics(trajs["sine"], "sine")
+    if flat.get("status", "ok") != "ok":
+        row["verdict"] = "failed"
+        row["error"] = flat.get("message") or ""
+        return row
+    if flat.get("pulse.heave_plateau_mm") is None or flat.get("sine.heave_rms_pct") is None:
+        return None
     row["pulse"] = {
-        "heave_plateau_mm": 1e3 * pulse["plateau_error"]["heave"],
-        "roll_plateau_deg": math.degrees(pulse["plateau_error"]["roll"]),
-        "pitch_plateau_deg": math.degrees(pulse["plateau_error"]["pitch"]),
-        "joint_plateau_mm": [1e3 * e for e in pulse["joint_plateau_error"]],
-        "heave_overshoot_pct": pulse["heave_overshoot_pct"],
+        "heave_plateau_mm": flat["pulse.heave_plateau_mm"],
+        "roll_plateau_deg": flat["pulse.roll_plateau_deg"],
+        "pitch_plateau_deg": flat["pulse.pitch_plateau_deg"],
+        "joint_plateau_mm": [flat[f"pulse.joint_plateau_mm[{i}]"] for i in (1, 2, 3)],
+        "heave_overshoot_pct": flat["pulse.heave_overshoot_pct"],
     }
-    row["sine"] = {
-        "rms_pct": {a: 100.0 * sine["rms_error"][a] / amp for a, amp in zip(AXES, SINE_AMPLITUDES)},
-    }
-    if any(hit_end_stop(t) for t in trajs.values()):
-        row["verdict"] = "end stop"
-    elif oscillates(trajs["pulse"]):
-        row["verdict"] = "oscillates"
-    else:
-        row["verdict"] = "stable"
+    row["sine"] = {"rms_pct": {a: flat[f"sine.{a}_rms_pct"] for a in AXES}}
+    row["verdict"] = flat["verdict"]
     return row
 
 
-def sweep(plant, controller, designs=tuple(DESIGNS), payloads=PAYLOADS, modes=MODE_NAMES, log=print) -> list[dict]:
+def sweep(plant, controller, designs=tuple(DESIGNS), payloads=PAYLOADS, modes=MODE_NAMES, log=print,
+          client=None, out_dir: Path | None = None, campaign_file: Path | None = None) -> list[dict]:
+    """The sweep's rows, run as the campaign ``campaigns/robustness.toml`` by the campaign
+    engine (``client``: a dask client; ``None``: serially), its results kept in ``out_dir``
+    (default: a temporary directory)."""
+    import tempfile
+
+    from .campaign.engine import run_sweep
+
+    fmu_dir = Path(plant.path).parent
+    if Path(controller.path).parent != fmu_dir:
+        raise ValueError(f"the plant and the controller must be in one folder: {plant.path}, {controller.path}")
+    campaign = load_campaign(campaign_file, designs, payloads, modes)
+    with tempfile.TemporaryDirectory(prefix="robustness_") as tmp:
+        flat = run_sweep(campaign, client, Path(out_dir or tmp), fmu_dir=fmu_dir, progress=log is not None, log=None)
     rows = []
-    for design in designs:
-        for payload in payloads:
-            for mode in modes:
-                started = time.perf_counter()
-                row = run_case(plant, controller, design, payload, mode)
-                row["wall_time_s"] = time.perf_counter() - started
-                rows.append(row)
-                if log:
-                    log(f"{design:6s} payload {payload:<4g} {mode:10s}: {summary(row)}")
+    for r in flat:
+        row = nested_row(r)
+        row["wall_time_s"] = r.get("wall_time_s")
+        rows.append(row)
+        if log:
+            log(f"{row['design']:6s} payload {row['payload']:<4g} {row['mode']:10s}: {summary(row)}")
     return rows
 
 
@@ -125,39 +152,58 @@ def find(rows, design, payload, mode):
     return None
 
 
+def case_checks(r: dict) -> list[tuple[str, str, bool, str]]:
+    """The requirements of issue 14 on one (design, payload, mode) row alone, as
+    ``(generic name, what, passed, measured)``: the robust design at any payload (stable,
+    pulse overshoot, pulse/cascade plateau, sine/cascade_ff RMS), the paper design at
+    payload 1 in cascade_ff (plateau errors, sine RMS). The one comparison between rows
+    (cascade_ff's overshoot against joint's) is in :func:`requirements`."""
+    out = []
+    payload, mode = r["payload"], r["mode"]
+    if r["design"] == "robust":
+        out.append(("robust: stable", f"robust, payload {payload:g}, {mode}: stable", r["verdict"] == "stable", r["verdict"]))
+        if "pulse" not in r:
+            return out
+        os_pct = r["pulse"]["heave_overshoot_pct"]
+        out.append((f"robust: pulse heave overshoot <= {ROBUST_OVERSHOOT_PCT:g} %",
+                    f"robust, payload {payload:g}, pulse/{mode}: heave overshoot <= {ROBUST_OVERSHOOT_PCT:g} %",
+                    os_pct <= ROBUST_OVERSHOOT_PCT, f"{os_pct:.3g} %"))
+        if mode == "cascade":
+            e = r["pulse"]["heave_plateau_mm"]
+            out.append((f"robust: pulse/cascade heave plateau error < {ROBUST_CASCADE_PLATEAU_MM:g} mm",
+                        f"robust, payload {payload:g}, pulse/cascade: heave plateau error < {ROBUST_CASCADE_PLATEAU_MM:g} mm",
+                        e < ROBUST_CASCADE_PLATEAU_MM, f"{e:.4g} mm"))
+        if mode == "cascade_ff":
+            worst = max(r["sine"]["rms_pct"].values())
+            out.append((f"robust: sine/cascade_ff RMS < {ROBUST_SINE_RMS_PCT:g} % on every axis",
+                        f"robust, payload {payload:g}, sine/cascade_ff: RMS < {ROBUST_SINE_RMS_PCT:g} % on every axis",
+                        worst < ROBUST_SINE_RMS_PCT, f"worst {worst:.3g} %"))
+    elif r["design"] == "paper" and payload == 1.0 and mode == "cascade_ff" and "pulse" in r:
+        p = r["pulse"]
+        worst = max([p["heave_plateau_mm"]] + p["joint_plateau_mm"])
+        out.append((f"paper, payload 1, pulse/cascade_ff: heave and joint plateau errors < {FF_PLATEAU_MM:g} mm",
+                    f"paper, payload 1, pulse/cascade_ff: heave and joint plateau errors < {FF_PLATEAU_MM:g} mm",
+                    worst < FF_PLATEAU_MM, f"worst {worst:.3g} mm"))
+        worst = max(r["sine"]["rms_pct"].values())
+        out.append((f"paper, payload 1, sine/cascade_ff: RMS < {FF_SINE_RMS_PCT:g} % on every axis",
+                    f"paper, payload 1, sine/cascade_ff: RMS < {FF_SINE_RMS_PCT:g} % on every axis",
+                    worst < FF_SINE_RMS_PCT, f"worst {worst:.3g} %"))
+    return out
+
+
 def requirements(rows: list[dict]) -> list[tuple[str, bool, str]]:
     """(what, passed, measured) for every requirement whose rows are present."""
     out = []
     for payload in PAYLOADS:
         for mode in MODE_NAMES:
             r = find(rows, "robust", payload, mode)
-            if r is None:
-                continue
-            out.append((f"robust, payload {payload:g}, {mode}: stable", r["verdict"] == "stable", r["verdict"]))
-            if "pulse" not in r:
-                continue
-            os_pct = r["pulse"]["heave_overshoot_pct"]
-            out.append((f"robust, payload {payload:g}, pulse/{mode}: heave overshoot <= {ROBUST_OVERSHOOT_PCT:g} %",
-                        os_pct <= ROBUST_OVERSHOOT_PCT, f"{os_pct:.3g} %"))
-            if mode == "cascade":
-                e = r["pulse"]["heave_plateau_mm"]
-                out.append((f"robust, payload {payload:g}, pulse/cascade: heave plateau error < {ROBUST_CASCADE_PLATEAU_MM:g} mm",
-                            e < ROBUST_CASCADE_PLATEAU_MM, f"{e:.4g} mm"))
-            if mode == "cascade_ff":
-                worst = max(r["sine"]["rms_pct"].values())
-                out.append((f"robust, payload {payload:g}, sine/cascade_ff: RMS < {ROBUST_SINE_RMS_PCT:g} % on every axis",
-                            worst < ROBUST_SINE_RMS_PCT, f"worst {worst:.3g} %"))
+            if r is not None:
+                out += [(what, passed, measured) for _, what, passed, measured in case_checks(r)]
     joint, ff = find(rows, "paper", 1.0, "joint"), find(rows, "paper", 1.0, "cascade_ff")
     if joint is not None and ff is not None and "pulse" in joint and "pulse" in ff:
         a, b = ff["pulse"]["heave_overshoot_pct"], joint["pulse"]["heave_overshoot_pct"]
         out.append(("paper, payload 1, pulse/cascade_ff: heave overshoot <= pulse/joint's", a <= b, f"{a:.4g} % vs {b:.4g} %"))
-        p = ff["pulse"]
-        worst = max([p["heave_plateau_mm"]] + p["joint_plateau_mm"])
-        out.append((f"paper, payload 1, pulse/cascade_ff: heave and joint plateau errors < {FF_PLATEAU_MM:g} mm",
-                    worst < FF_PLATEAU_MM, f"worst {worst:.3g} mm"))
-        worst = max(ff["sine"]["rms_pct"].values())
-        out.append((f"paper, payload 1, sine/cascade_ff: RMS < {FF_SINE_RMS_PCT:g} % on every axis",
-                    worst < FF_SINE_RMS_PCT, f"worst {worst:.3g} %"))
+        out += [(what, passed, measured) for _, what, passed, measured in case_checks(ff)]
     return out
 
 
@@ -239,6 +285,13 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m platform_cosim.robustness", description=__doc__.splitlines()[0])
     parser.add_argument("--fmu-dir", type=Path, default=Path("dist"))
     parser.add_argument("--out", type=Path, default=Path("out"))
+    parser.add_argument("--campaign", type=Path, default=None,
+                        help=f"the sweep's campaign file (default: campaigns/{CAMPAIGN_FILE})")
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument("--serial", action="store_true", help="run the cases in this process, no dask")
+    where.add_argument("--scheduler", metavar="ADDRESS", help="an existing dask scheduler (tcp://host:port)")
+    parser.add_argument("--workers", type=int, default=None, metavar="N",
+                        help="LocalCluster worker processes (default: one per core)")
     args = parser.parse_args(argv)
     paths = [args.fmu_dir / PLANT_FILE, args.fmu_dir / CONTROLLER_FILE]
     missing = [str(p) for p in paths if not p.is_file()]
@@ -246,15 +299,25 @@ def main(argv=None) -> int:
         print("error: missing artifact(s): " + ", ".join(missing), file=sys.stderr)
         return 2
     plant, controller = (load_fmu(p) for p in paths)
-    rows = sweep(plant, controller)
-    checks = requirements(rows)
     out = args.out
     out.mkdir(parents=True, exist_ok=True)
+    # the campaign's own results (journal, Parquet, CSV) beside the study's files: a rerun
+    # with the same FMUs resumes from them
+    results = out / "campaigns"
+    if args.serial:
+        rows = sweep(plant, controller, client=None, out_dir=results, campaign_file=args.campaign)
+    else:
+        from .campaign.engine import connect
+
+        with connect(args.scheduler, args.workers) as client:
+            rows = sweep(plant, controller, client=client, out_dir=results, campaign_file=args.campaign)
+    checks = requirements(rows)
     (out / "robustness.json").write_text(json.dumps(
         {"rows": rows, "requirements": [{"what": w, "passed": p, "measured": m} for w, p, m in checks]}, indent=2) + "\n")
     md = ["# Robustness sweep: payload × mode × design, through the FMUs (two-FMU loop, 1 ms)", "",
           "Error = reference − true pose; plateau error and sine RMS as in docs/specification.md §6; overshoot: "
-          "`metrics.pulse_overshoot` (heave, worst of the six edges, % of the step).", "",
+          "`metrics.pulse_overshoot` (heave, worst of the six edges, % of the step). Run as the campaign "
+          f"`campaigns/{CAMPAIGN_FILE}` (docs/campaigns.md).", "",
           markdown(rows), "", "## Requirements (issue 14)", ""]
     md += [f"- {'PASS' if p else 'FAIL'}  {w}: {m}" for w, p, m in checks]
     (out / "robustness.md").write_text("\n".join(md) + "\n")
