@@ -22,6 +22,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -33,7 +34,9 @@ def _rss_mb() -> float:
     return psutil.Process().memory_info().rss / 2**20
 
 
-def throughput(campaign, samples: int, workers: int) -> dict:
+def throughput(campaign, samples: int, workers: int, rounds: int = 3) -> dict:
+    """Serial against cluster, interleaved in ``rounds`` (serial batch, cluster batch, …), so
+    a change of the machine's load during the benchmark hits both alike."""
     from . import engine
     from .evaluators import SampleTask, share_fmus
 
@@ -41,21 +44,27 @@ def throughput(campaign, samples: int, workers: int) -> dict:
     todo = planned[:samples]
     task = SampleTask(config)
     task(todo[0])  # warm: the FMUs unpacked in this process too
-    started = time.perf_counter()
-    serial = engine.evaluate(None, task, todo, progress=False)
-    t_serial = time.perf_counter() - started
+    batches = [todo[i::rounds] for i in range(rounds)]
+    t_serial = t_parallel = 0.0
+    serial, parallel = [], []
+    load = [os.getloadavg()[0]]
     with engine.connect(workers=workers) as client:
         share_fmus(client, refs.values())
         engine.evaluate(client, task, todo[:workers], progress=False)  # warm-up: one task per worker
-        started = time.perf_counter()
-        parallel = engine.evaluate(client, task, todo, progress=False)
-        t_parallel = time.perf_counter() - started
+        for batch in batches:
+            started = time.perf_counter()
+            serial += engine.evaluate(None, task, batch, progress=False)
+            t_serial += time.perf_counter() - started
+            started = time.perf_counter()
+            parallel += engine.evaluate(client, task, batch, progress=False)
+            t_parallel += time.perf_counter() - started
+    load.append(os.getloadavg()[0])
     same = all({k: v for k, v in a.items() if k != "wall_time_s"} == {k: v for k, v in b.items() if k != "wall_time_s"}
                for a, b in zip(serial, parallel))
-    return {"samples": len(todo), "serial_s": t_serial, "serial_per_s": len(todo) / t_serial,
+    return {"samples": len(todo), "rounds": rounds, "serial_s": t_serial, "serial_per_s": len(todo) / t_serial,
             "cluster_s": t_parallel, "cluster_per_s": len(todo) / t_parallel, "workers": workers,
             "speedup": t_serial / t_parallel, "identical_results": same,
-            "failed": sum(r["status"] != "ok" for r in serial)}
+            "failed": sum(r["status"] != "ok" for r in serial), "load_average": load}
 
 
 def overhead(n: int, workers: int) -> dict:
@@ -111,7 +120,8 @@ def main(argv=None) -> int:
     t = result["throughput"] = throughput(campaign, args.samples, args.workers)
     print(f"throughput, {t['samples']} samples of {args.campaign}: serial {t['serial_per_s']:.2f}/s, "
           f"LocalCluster {t['workers']} workers {t['cluster_per_s']:.2f}/s: {t['speedup']:.2f}× "
-          f"(results identical: {t['identical_results']})", flush=True)
+          f"(results identical: {t['identical_results']}; load average {t['load_average'][0]:.1f} → "
+          f"{t['load_average'][1]:.1f})", flush=True)
     o = result["overhead"] = overhead(args.noop, args.workers)
     print(f"scheduling overhead: {o['tasks']} no-op tasks in {o['wall_s']:.2f} s: {o['per_task_ms']:.2f} ms per task",
           flush=True)
