@@ -73,6 +73,30 @@ def fmu_ref(path: str | Path) -> FmuRef:
     return FmuRef(path.name, file_sha256(path), str(path))
 
 
+class LibraryKeeper:
+    """Keeps an FMU's shared library loaded while it lives.
+
+    fmpy's ``freeInstance`` also unloads the library (``dlclose``) when its last instance is
+    freed, so a worker that runs one sample at a time loaded and unloaded the FMU's library
+    once per run, and every load cost about 24 KB that the unload did not give back (measured:
+    1,000 instantiate/initialize/free cycles of MotionSystem.fmu through
+    :class:`~platform_cosim.fmu.FmuInstance` grew the RSS by 22 MB, flat with a keeper; raw
+    fmi2Instantiate/fmi2FreeInstance without the unload are flat). One fmpy ``FMU2Slave`` that
+    is never instantiated holds a reference to the library, so it stays loaded."""
+
+    def __init__(self, archive: FmuArchive):
+        from fmpy.fmi2 import FMU2Slave
+
+        md = archive.model_description
+        self._slave = FMU2Slave(guid=md.guid, unzipDirectory=str(archive.unzip_dir),
+                                modelIdentifier=archive.model_identifier, instanceName="library-keeper")
+
+    def release(self) -> None:
+        if self._slave is not None:
+            self._slave.freeLibrary()
+            self._slave = None
+
+
 class FmuPlugin(WorkerPlugin):
     """One FMU's bytes, written to each worker once, extracted on first use, kept for the
     worker's life (see the module doc)."""
@@ -81,6 +105,7 @@ class FmuPlugin(WorkerPlugin):
         self.ref = ref
         self.content = content
         self._archive: FmuArchive | None = None
+        self._keeper: LibraryKeeper | None = None
         self._file: Path | None = None
 
     def setup(self, worker) -> None:
@@ -96,9 +121,13 @@ class FmuPlugin(WorkerPlugin):
     def archive(self) -> FmuArchive:
         if self._archive is None:
             self._archive = FmuArchive(self._file)
+            self._keeper = LibraryKeeper(self._archive)
         return self._archive
 
     def teardown(self, worker) -> None:
+        if self._keeper is not None:
+            self._keeper.release()
+            self._keeper = None
         if self._archive is not None:
             self._archive.cleanup()
             self._archive = None
@@ -112,18 +141,22 @@ def share_fmus(client, refs) -> None:
         client.register_plugin(FmuPlugin(ref, Path(ref.path).read_bytes()), name=ref.plugin_name)
 
 
-def archive(ref: FmuRef) -> FmuArchive:
+def archive(ref: FmuRef, keepers: dict | None = None) -> FmuArchive:
     """The unpacked FMU ``ref`` in this process: the worker's plugin's, or (no worker, or a
-    client that did not share it) :func:`load_fmu` of its path."""
+    client that did not share it) :func:`load_fmu` of its path, its library kept loaded by a
+    :class:`LibraryKeeper` in ``keepers`` (the caller's)."""
     try:
         from distributed import get_worker
 
         plugin = get_worker().plugins.get(ref.plugin_name)
     except ValueError:  # not in a worker
         plugin = None
-    if plugin is None:
-        return load_fmu(ref.path)
-    return plugin.archive()
+    if plugin is not None:
+        return plugin.archive()
+    found = load_fmu(ref.path)
+    if keepers is not None and ref.sha256 not in keepers:
+        keepers[ref.sha256] = LibraryKeeper(found)
+    return found
 
 
 def _fmi_value(fmi_name: str, value):
@@ -173,9 +206,19 @@ class SampleTask:
 
     config: dict
 
+    def __post_init__(self):
+        self._keepers: dict = {}  # libraries kept loaded when the task runs outside a worker
+
+    def __getstate__(self):  # a worker gets the config; its plugin keeps the libraries
+        return {"config": self.config}
+
+    def __setstate__(self, state):
+        self.config = state["config"]
+        self._keepers = {}
+
     def __call__(self, sample: dict) -> dict:
         cfg = self.config
-        archives = {role: archive(ref) for role, ref in cfg["fmus"].items()}
+        archives = {role: archive(ref, self._keepers) for role, ref in cfg["fmus"].items()}
         per_role: dict[str, dict] = {role: {} for role in archives}
         for name, value in sample["parameters"].items():
             role, fmi_name = cfg["route"][name]

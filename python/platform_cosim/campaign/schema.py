@@ -215,9 +215,7 @@ def parse(data: dict, path: Path) -> Campaign:
     """A :class:`Campaign` from a TOML document already read (``path``: for the messages and
     for resolving relative reference CSVs)."""
     ck = _Checker(path)
-    ck.unknown(data, "", ("campaign", "system", "run", "parameters", "grid", "random", "metrics", "tuning"))
     meta = ck.table(data, "campaign", required=True)
-    ck.unknown(meta, "campaign", ("name", "kind", "description", "seed", "samples"))
     name = ck.string(meta.get("name"), "campaign.name")
     if not re.match(r"^[A-Za-z0-9_.-]+$", name):
         ck.fail("campaign.name", f"used for file names: letters, digits, '_', '-', '.' only, got {name!r}")
@@ -225,9 +223,11 @@ def parse(data: dict, path: Path) -> Campaign:
     description = meta.get("description", "")
     if not isinstance(description, str):
         ck.fail("campaign.description", f"must be a string, got {description!r}")
-    if kind == "tuning":  # the tuning module reads its own tables from ``raw``
+    if kind == "tuning":  # platform_cosim.campaign.tuning checks and reads its own tables from ``raw``
         return Campaign(path, name, kind, description, meta.get("seed"), 1, "two_fmu", Path("dist"), 1e-3, [], None,
                         {}, {}, {}, [], [], data)
+    ck.unknown(data, "", ("campaign", "system", "run", "parameters", "grid", "random", "metrics"))
+    ck.unknown(meta, "campaign", ("name", "kind", "description", "seed", "samples"))
     seed = None if meta.get("seed") is None else ck.integer(meta["seed"], "campaign.seed", 0)
     samples = ck.integer(meta.get("samples", 1), "campaign.samples", 1)
 
