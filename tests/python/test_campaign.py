@@ -325,21 +325,42 @@ def test_a_worker_killed_mid_campaign_costs_only_time(cluster, serial_rows, tmp_
     from platform_cosim.campaign.evaluators import SampleTask, share_fmus
 
     with Client(cluster.address, timeout="30s") as client:
-        client.wait_for_workers(3, timeout=60)
+        deadline = time.monotonic() + 60
+        while victim.pid not in (by_pid := {pid: addr for addr, pid in client.run(os.getpid).items()}):
+            assert time.monotonic() < deadline, "the third worker did not join"
+            time.sleep(0.2)
+        victim_address = by_pid[victim.pid]
         share_fmus(client, refs.values())
-        seen = []
+        seen, taken = [], []
 
         def kill_after_two(i, result):
             seen.append(i)
             if len(seen) == 2:
+                taken.extend(client.processing(workers=[victim_address])[victim_address])
                 os.kill(victim.pid, signal.SIGKILL)
 
         results = engine.evaluate(client, SampleTask(config), samples, progress=False, on_result=kill_after_two)
     assert victim.wait(timeout=10) == -signal.SIGKILL
+    assert taken, "the killed worker had no task: nothing was tested"
     assert [r["status"] for r in results] == ["ok"] * len(samples), [r.get("message") for r in results]
     rows = [engine.make_row(s, r) for s, r in zip(samples, results)]
     # samples 0-2 are the serial campaign's samples 0-2 (same index, seed, parameters): same bits
     identical(rows[:3], serial_rows[:3])
+
+
+def test_traces_go_to_files_only_when_asked(tmp_path):
+    path = write(tmp_path, SMALL.replace("samples = 3", "samples = 1"))
+    assert campaign_main([str(path), "--serial", "--out", str(tmp_path / "a"), "--no-progress"]) == 3
+    assert not (tmp_path / "a" / "small_traces").exists()
+    assert campaign_main([str(path), "--serial", "--out", str(tmp_path / "b"), "--no-progress", "--traces"]) == 3
+    traces = sorted((tmp_path / "b" / "small_traces").glob("*.csv"))
+    assert len(traces) == 2 and all(t.name.endswith("_pulse.csv") for t in traces), traces
+    from platform_cosim.master import Trajectory
+
+    rows = read_rows(tmp_path / "b" / "small.parquet")
+    traj = Trajectory.read_csv(traces[0])
+    assert len(traj) == 2000 and traj.time[-1] == pytest.approx(1.999)
+    assert float(abs(traj["heave_ref"] - traj["heave_true"]).max() * 1e3) == rows[0]["pulse.heave_max_mm"]
 
 
 def test_the_engine_contract_order_failures_and_progress(capsys):
