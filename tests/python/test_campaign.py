@@ -28,6 +28,7 @@ from platform_cosim.campaign.results import ResultStore, read_rows
 from platform_cosim.campaign.schema import CampaignError, load, parse
 
 from conftest import REPO_ROOT
+from platform_cosim.fmu import load_fmu
 
 PYTHON_DIR = Path(__file__).resolve().parents[2] / "python"
 DASK = Path(sys.executable).with_name("dask")
@@ -389,10 +390,11 @@ def test_the_robustness_sweep_is_its_campaign_file():
     assert campaign.runs == list(robustness.RUNS) and campaign.step == 1e-3
 
 
-@pytest.mark.parametrize("name", ["tolerances.toml", "robustness.toml", "demo.toml"])
+@pytest.mark.parametrize("name", ["tolerances.toml", "robustness.toml", "demo.toml", "cueing_drives.toml"])
 def test_the_shipped_campaigns_are_valid(name, plant_fmu, controller_fmu, motion_system_fmu):
     campaign = load(REPO_ROOT / "campaigns" / name)
-    fmus = {"plant": plant_fmu, "controller": controller_fmu, "motion_system": motion_system_fmu}
+    fmus = {"plant": plant_fmu, "controller": controller_fmu, "motion_system": motion_system_fmu,
+            "cueing": load_fmu(REPO_ROOT / "dist" / "MotionCueing.fmu"), "motion": motion_system_fmu}
     samples = samplers.plan(campaign, {r: fmus[r] for r in samplers.ROLES[campaign.system]}, {})
     if name == "tolerances.toml":
         assert len(samples) == 1000
@@ -404,3 +406,41 @@ def test_the_shipped_campaigns_are_valid(name, plant_fmu, controller_fmu, motion
             assert all(abs(p[f"{n}[{i}]"]) <= 0.005 for n in ("leg_length_offset", "platform_joint_offset_x",
                                                               "platform_joint_offset_y") for i in (1, 2, 3))
             assert abs(p["K_M_heave"] - 1.0) <= 0.02
+
+
+DRIVES = """
+[campaign]
+name = "drives"
+seed = 3
+samples = 2
+
+[system]
+kind = "cueing_chain"
+fmu_dir = "{dist}"
+
+[run]
+references = ["{data}/bump.csv", "{bad}"]
+
+[random]
+k_z = {{ scale = 0.2 }}
+"""
+
+
+def test_a_cueing_chain_campaign_replays_recorded_drives_and_keeps_the_section_9_metrics(tmp_path):
+    bad = tmp_path / "bad_drive.csv"
+    bad.write_text("time,f_x\n0,1\n0.01,1\n")
+    data = REPO_ROOT / "tests" / "data" / "vehicle_cues"
+    path = tmp_path / "d.toml"
+    path.write_text(DRIVES.format(dist=REPO_ROOT / "dist", data=data, bad=bad))
+    rows = engine.run_sweep(load(path), None, tmp_path / "out", progress=False, log=None)
+    assert [r["status"] for r in rows] == ["failed", "failed"]
+    assert rows[0]["message"].startswith("bad_drive: ") and "header must be time,f_x" in rows[0]["message"]
+    path.write_text(DRIVES.format(dist=REPO_ROOT / "dist", data=data, bad=data / "braking.csv"))
+    rows = engine.run_sweep(load(path), None, tmp_path / "out2", progress=False, log=None)
+    assert [r["status"] for r in rows] == ["ok", "ok"], rows
+    for r in rows:
+        assert r["check:§9 bump: no end-stop contact"] is True and r["verdict"] == "stable"
+        assert r["bump.f_z.rms_perceived_error"] > 0 and r["braking.f_x.rms_perceived_error"] > 0
+    # the heave washout's gain reaches the FMU: the bump's perceived heave cue changes with it
+    assert rows[0]["k_z"] != rows[1]["k_z"]
+    assert rows[0]["bump.f_z.rms_perceived_error"] != rows[1]["bump.f_z.rms_perceived_error"]

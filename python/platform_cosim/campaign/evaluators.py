@@ -39,7 +39,8 @@ from ..references import RUNS, as_run
 from ..step_sizes import hit_end_stop, oscillates
 from .samplers import NAMED_VALUES
 
-FILES = {"plant": "PneumaticPlatform.fmu", "controller": "CascadeController.fmu", "motion_system": "MotionSystem.fmu"}
+FILES = {"plant": "PneumaticPlatform.fmu", "controller": "CascadeController.fmu", "motion_system": "MotionSystem.fmu",
+         "cueing": "MotionCueing.fmu", "motion": "MotionSystem.fmu"}
 
 
 class RunFailed(PlatformError):
@@ -227,6 +228,8 @@ class SampleTask:
         tag = f"_{sample['key'][:8]}"
         out: dict = {}
         runs: dict = {}
+        if cfg["system"] == "cueing_chain":
+            return self._drives(sample, archives, per_role, tag)
         for run in cfg["runs"]:
             label = run if run in RUNS else Path(run).stem
             reference = RUNS[run] if run in RUNS else as_run(run)
@@ -253,6 +256,34 @@ class SampleTask:
         out.update(checks(runs, out, mode, sample["parameters"], full_runs=cfg["stop_time"] is None))
         keep = cfg["keep"]
         return {k: v for k, v in out.items() if k == "verdict" or k.startswith("check:") or _kept(k, keep)}
+
+
+    def _drives(self, sample: dict, archives: dict, per_role: dict, tag: str) -> dict:
+        """The cueing chain on each recorded drive (:mod:`.drives`): SPEC §9 metrics; the
+        verdict is ``end stop`` if the platform touched one (SPEC §9: must never), and a check
+        per drive says so."""
+        from .drives import drive_metrics, simulate_drive
+
+        cfg = self.config
+        head_height = float(per_role["cueing"].get("head_height", archives["cueing"].variable("head_height").start))
+        out: dict = {}
+        contacts = 0
+        for drive in cfg["runs"]:
+            label = Path(drive).stem
+            try:
+                run = simulate_drive(archives["cueing"], archives["motion"], drive, cfg["step"], per_role["cueing"],
+                                     per_role["motion"], tag=tag)
+            except PlatformError as e:
+                raise RunFailed(f"{label}: {e}") from e
+            metrics = drive_metrics(label, run, head_height)
+            n = int(metrics.get(f"{label}.workspace.end_stop_contacts", 0))
+            contacts += n
+            out[f"check:§9 {label}: no end-stop contact"] = n == 0
+            out.update({k: v for k, v in metrics.items() if _kept(k, cfg["keep"])})
+            if cfg.get("traces"):
+                run.save(Path(cfg["traces"]) / f"{sample['index']:06d}_{sample['key']}_{label}.npz")
+        out["verdict"] = "end stop" if contacts else "stable"
+        return out
 
 
 def _kept(name: str, patterns) -> bool:

@@ -25,7 +25,7 @@ import numpy as np
 from .schema import Campaign, CampaignError, Distribution
 
 #: Roles of the FMUs per system (the task looks their archives up by role).
-ROLES = {"two_fmu": ("plant", "controller"), "motion_system": ("motion_system",)}
+ROLES = {"two_fmu": ("plant", "controller"), "motion_system": ("motion_system",), "cueing_chain": ("cueing", "motion")}
 #: Enumeration-like Integer parameters a campaign may give by name.
 NAMED_VALUES = {"mode": {"joint": 1, "cascade": 2, "cascade_ff": 3}, "design": {"paper": 1, "robust": 2}}
 #: Bump when the task computes different metrics, so old results are not resumed as new ones.

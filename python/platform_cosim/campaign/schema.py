@@ -20,8 +20,9 @@ from pathlib import Path
 
 from ..errors import PlatformError
 
-#: What a campaign simulates: the SPEC §6 two-FMU loop or MotionSystem.fmu (SPEC §8).
-SYSTEMS = ("two_fmu", "motion_system")
+#: What a campaign simulates: the SPEC §6 two-FMU loop, MotionSystem.fmu (SPEC §8), or the
+#: cueing chain MotionCueing → MotionSystem on recorded drives (vehicle-cue CSVs, SPEC §9).
+SYSTEMS = ("two_fmu", "motion_system", "cueing_chain")
 #: ``sweep``: grid × random samples through :mod:`.evaluators`; ``tuning``: handed to
 #: :func:`platform_cosim.campaign.tuning.run_tuning_campaign`.
 KINDS = ("sweep", "tuning")
@@ -257,6 +258,13 @@ def parse(data: dict, path: Path) -> Campaign:
     if len(set(labels)) != len(labels):
         ck.fail("run.references", f"two runs would share the metric prefix: {labels}")
     stop_time = None if run.get("stop_time") is None else ck.number(run["stop_time"], "run.stop_time", positive=True)
+    if system_kind == "cueing_chain":
+        for i, r in enumerate(runs):
+            if r in PAPER_RUNS:
+                ck.fail(f"run.references[{i}]", f"the cueing chain runs recorded drives (vehicle-cue CSVs: "
+                                                f"time,f_x,f_y,f_z,omega_x,omega_y,omega_z), not the paper run {r!r}")
+        if stop_time is not None:
+            ck.fail("run.stop_time", "a recorded drive runs to its last row; cut the CSV instead")
 
     fixed: dict[str, object] = {}
     for k, v in ck.table(data, "parameters").items():
