@@ -204,7 +204,7 @@ class SeparateCluster:
     """``dask scheduler`` and ``dask worker`` processes on localhost (free ports)."""
 
     def __init__(self, workers: int):
-        self.env = dict(os.environ, PYTHONPATH=str(PYTHON_DIR))
+        self.env = dict(os.environ, PYTHONPATH=str(PYTHON_DIR), DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED="False")
         self.port = free_port()
         self.address = f"tcp://127.0.0.1:{self.port}"
         self.scheduler = self._spawn([str(DASK), "scheduler", "--host", "127.0.0.1", "--port", str(self.port),

@@ -40,6 +40,7 @@ def connect(scheduler: str | None = None, workers: int | None = None):
     """A ``dask.distributed.Client``: of the cluster at ``scheduler`` (``tcp://host:port``), or
     of a new ``LocalCluster`` with ``workers`` single-threaded worker processes (default: one
     per core), closed on exit."""
+    import dask
     from distributed import Client, LocalCluster
 
     if scheduler:
@@ -52,8 +53,14 @@ def connect(scheduler: str | None = None, workers: int | None = None):
     n = workers if workers is not None else (os.cpu_count() or 1)
     if n < 1:
         raise ValueError(f"workers must be ≥ 1, got {n}")
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
-                           silence_logs=logging.ERROR)
+    # dask's statistical profiler samples every worker's stack every 10 ms and keeps the
+    # profiles of the last 1,000 s: CPU a campaign needs, and worker memory that grows for
+    # its first quarter hour (measured: +9 MB per worker over 2,700 short samples with it,
+    # +2.3 MB over 1,800 without). A cluster started elsewhere sets it for its own workers
+    # (DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED=False, docs/campaigns.md).
+    with dask.config.set({"distributed.worker.profile.enabled": False}):
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
+                               silence_logs=logging.ERROR)
     client = Client(cluster)
     try:
         yield client
