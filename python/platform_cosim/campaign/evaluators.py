@@ -171,8 +171,9 @@ def _finite(x) -> float | None:
     return None if x is None or (isinstance(x, float) and math.isnan(x)) else float(x)
 
 
-def run_metrics(label: str, m: dict, traj, full_run: bool = True) -> dict:
-    """The flat metrics of one run (``m``: :func:`compute_metrics`) in display units."""
+def run_metrics(label: str, m: dict, traj, full_run: bool = True, stroke: float = 0.5) -> dict:
+    """The flat metrics of one run (``m``: :func:`compute_metrics`) in display units;
+    ``stroke``: the plant's piston stroke (m), for the end-stop test."""
     out = {}
     if m.get("plateau_error") is not None:
         pe = m["plateau_error"]
@@ -191,7 +192,7 @@ def run_metrics(label: str, m: dict, traj, full_run: bool = True) -> dict:
     if label == "sine" and m.get("paper_run"):
         for a, amp in zip(AXES, SINE_AMPLITUDES):
             out[f"sine.{a}_rms_pct"] = 100.0 * m["rms_error"][a] / amp
-    out[f"{label}.end_stop"] = hit_end_stop(traj)
+    out[f"{label}.end_stop"] = hit_end_stop(traj, stroke)
     if label == "pulse" and m.get("paper_run") and full_run:  # the decay test needs every plateau
         out["pulse.oscillates"] = oscillates(traj)
     return {k: (_finite(v) if not isinstance(v, bool) else v) for k, v in out.items()}
@@ -201,7 +202,7 @@ def run_metrics(label: str, m: dict, traj, full_run: bool = True) -> dict:
 class SampleTask:
     """``task(sample) -> dict``: a sample's runs through the campaign's system, its metrics.
 
-    ``config``: plain data from :func:`platform_cosim.campaign.engine.sweep_task` — the
+    ``config``: plain data from :func:`platform_cosim.campaign.engine.prepare` — the
     system, the FMU refs by role, the step, the runs, the stop time, the routing of the
     parameters, the metric patterns to keep, and the traces folder (``None``: no traces)."""
 
@@ -247,7 +248,8 @@ class SampleTask:
                 raise RunFailed(f"{label}: {e}") from e
             m = compute_metrics(traj, reference)
             runs[label] = m
-            out.update(run_metrics(label, m, traj, cfg["stop_time"] is None))
+            stroke = float(per_role.get("plant", per_role.get("motion_system", {})).get("stroke", 0.5))
+            out.update(run_metrics(label, m, traj, cfg["stop_time"] is None, stroke))
             if cfg.get("traces"):
                 folder = Path(cfg["traces"])
                 traj.write_csv(folder / f"{sample['index']:06d}_{sample['key']}_{label}.csv")
