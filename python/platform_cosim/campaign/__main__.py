@@ -8,8 +8,9 @@ tolerances.toml, robustness.toml, demo.toml): the system (two-FMU loop or Motion
 runs, the communication step, the parameters (fixed, a grid, random distributions with a
 seed) and the metrics to keep. Every sample runs as one task: by default on a new
 LocalCluster with one single-threaded worker process per core; --scheduler uses a running
-cluster (`dask scheduler`, then `dask worker tcp://HOST:PORT` with PYTHONPATH=python on each
-machine); --serial runs in this process without dask (the same results, bit for bit).
+cluster (`dask scheduler`, then `dask worker tcp://HOST:PORT` on each machine, all with this
+package on PYTHONPATH); --serial runs in this process without dask (the same results, bit for
+bit).
 
 Writes OUT/NAME.rows.jsonl (one line per sample as it finishes: a rerun resumes from it),
 OUT/NAME.parquet and OUT/NAME.csv (one row per sample: parameters, seed, key, metrics,
