@@ -4,8 +4,8 @@
         [--serial | --scheduler ADDRESS | --workers N] [--fmu-dir DIR] [--traces] [--limit N]
 
 FILE is a campaign file (TOML; the schema is in docs/campaigns.md; campaigns/ ships
-tolerances.toml, robustness.toml, demo.toml): the system (two-FMU loop or MotionSystem), the
-runs, the communication step, the parameters (fixed, a grid, random distributions with a
+tolerances.toml, robustness.toml, demo.toml, cueing_drives.toml): the system (the two-FMU
+loop, MotionSystem, or the cueing chain on recorded drives), the runs, the communication step, the parameters (fixed, a grid, random distributions with a
 seed) and the metrics to keep. Every sample runs as one task: by default on a new
 LocalCluster with one single-threaded worker process per core; --scheduler uses a running
 cluster (`dask scheduler`, then `dask worker tcp://HOST:PORT` on each machine, all with this
