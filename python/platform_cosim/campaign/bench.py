@@ -34,9 +34,47 @@ def _rss_mb() -> float:
     return psutil.Process().memory_info().rss / 2**20
 
 
-def throughput(campaign, samples: int, workers: int, rounds: int = 3) -> dict:
+class SeparateCluster:
+    """``dask scheduler`` and ``workers`` × ``dask worker`` as processes of their own, each in
+    its own session (as services on a machine are), on a free localhost port."""
+
+    def __init__(self, workers: int):
+        import socket
+        import subprocess
+
+        with socket.socket() as sock:
+            sock.bind(("127.0.0.1", 0))
+            port = sock.getsockname()[1]
+        self.address = f"tcp://127.0.0.1:{port}"
+        python_dir = str(Path(__file__).resolve().parents[2])
+        env = dict(os.environ, PYTHONPATH=python_dir, DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED="False")
+        dask_bin = str(Path(sys.executable).with_name("dask"))
+        spawn = lambda cmd: subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,  # noqa: E731
+                                             start_new_session=True)
+        self.procs = [spawn([dask_bin, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"])]
+        self.procs += [spawn([dask_bin, "worker", self.address, "--nthreads", "1", "--no-dashboard"])
+                       for _ in range(workers)]
+        self.workers = workers
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        for p in self.procs:
+            p.terminate()
+        for p in self.procs:
+            try:
+                p.wait(timeout=15)
+            except Exception:  # noqa: BLE001
+                p.kill()
+
+
+def throughput(campaign, samples: int, workers: int, rounds: int = 3, separate: bool = False) -> dict:
     """Serial against cluster, interleaved in ``rounds`` (serial batch, cluster batch, …), so
-    a change of the machine's load during the benchmark hits both alike."""
+    a change of the machine's load during the benchmark hits both alike. ``separate``: the
+    cluster is :class:`SeparateCluster` instead of a LocalCluster."""
+    import contextlib
+
     from . import engine
     from .evaluators import SampleTask, share_fmus
 
@@ -48,7 +86,13 @@ def throughput(campaign, samples: int, workers: int, rounds: int = 3) -> dict:
     t_serial = t_parallel = 0.0
     serial, parallel = [], []
     load = [os.getloadavg()[0]]
-    with engine.connect(workers=workers) as client:
+    with contextlib.ExitStack() as stack:
+        if separate:
+            cluster = stack.enter_context(SeparateCluster(workers))
+            client = stack.enter_context(engine.connect(_wait_for(cluster.address)))
+            client.wait_for_workers(workers, timeout=60)
+        else:
+            client = stack.enter_context(engine.connect(workers=workers))
         share_fmus(client, refs.values())
         engine.evaluate(client, task, todo[:workers], progress=False)  # warm-up: one task per worker
         for batch in batches:
@@ -65,6 +109,22 @@ def throughput(campaign, samples: int, workers: int, rounds: int = 3) -> dict:
             "cluster_s": t_parallel, "cluster_per_s": len(todo) / t_parallel, "workers": workers,
             "speedup": t_serial / t_parallel, "identical_results": same,
             "failed": sum(r["status"] != "ok" for r in serial), "load_average": load}
+
+
+def _wait_for(address: str, timeout: float = 30.0) -> str:
+    """``address`` once a scheduler listens on it."""
+    import socket
+
+    host, port = address.removeprefix("tcp://").rsplit(":", 1)
+    deadline = time.monotonic() + timeout
+    while True:
+        try:
+            socket.create_connection((host, int(port)), timeout=1).close()
+            return address
+        except OSError:
+            if time.monotonic() > deadline:
+                raise
+            time.sleep(0.2)
 
 
 def overhead(n: int, workers: int) -> dict:
@@ -117,11 +177,13 @@ def main(argv=None) -> int:
 
     campaign = load(args.campaign)
     result = {"campaign": str(args.campaign)}
-    t = result["throughput"] = throughput(campaign, args.samples, args.workers)
-    print(f"throughput, {t['samples']} samples of {args.campaign}: serial {t['serial_per_s']:.2f}/s, "
-          f"LocalCluster {t['workers']} workers {t['cluster_per_s']:.2f}/s: {t['speedup']:.2f}× "
-          f"(results identical: {t['identical_results']}; load average {t['load_average'][0]:.1f} → "
-          f"{t['load_average'][1]:.1f})", flush=True)
+    for key, separate, what in (("throughput", False, "LocalCluster"),
+                                ("throughput_separate", True, "dask scheduler + dask worker processes")):
+        t = result[key] = throughput(campaign, args.samples, args.workers, separate=separate)
+        print(f"throughput, {t['samples']} samples of {args.campaign}: serial {t['serial_per_s']:.2f}/s, "
+              f"{what}, {t['workers']} workers {t['cluster_per_s']:.2f}/s: {t['speedup']:.2f}× "
+              f"(results identical: {t['identical_results']}; load average {t['load_average'][0]:.1f} → "
+              f"{t['load_average'][1]:.1f})", flush=True)
     o = result["overhead"] = overhead(args.noop, args.workers)
     print(f"scheduling overhead: {o['tasks']} no-op tasks in {o['wall_s']:.2f} s: {o['per_task_ms']:.2f} ms per task",
           flush=True)
