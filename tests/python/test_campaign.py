@@ -28,7 +28,7 @@ from platform_cosim.campaign.results import ResultStore, read_rows
 from platform_cosim.campaign.schema import CampaignError, load, parse
 
 from conftest import REPO_ROOT
-from platform_cosim.fmu import load_fmu
+from platform_cosim.masters.fmu import load_fmu
 
 PYTHON_DIR = Path(__file__).resolve().parents[2] / "python"
 DASK = Path(sys.executable).with_name("dask")
@@ -356,7 +356,7 @@ def test_traces_go_to_files_only_when_asked(tmp_path):
     assert campaign_main([str(path), "--serial", "--out", str(tmp_path / "b"), "--no-progress", "--traces"]) == 3
     traces = sorted((tmp_path / "b" / "small_traces").glob("*.csv"))
     assert len(traces) == 2 and all(t.name.endswith("_pulse.csv") for t in traces), traces
-    from platform_cosim.master import Trajectory
+    from platform_cosim.masters.closed_loop import Trajectory
 
     rows = read_rows(tmp_path / "b" / "small.parquet")
     traj = Trajectory.read_csv(traces[0])
@@ -382,7 +382,7 @@ def test_the_engine_contract_order_failures_and_progress(capsys):
 
 def test_the_robustness_sweep_is_its_campaign_file():
     """One implementation: the sweep's grid is campaigns/robustness.toml's."""
-    from platform_cosim import robustness
+    from platform_cosim.experiments import robustness
 
     campaign = robustness.load_campaign()
     assert campaign.grid == {"design": list(robustness.DESIGNS), "payload": list(robustness.PAYLOADS),

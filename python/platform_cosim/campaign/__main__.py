@@ -1,6 +1,6 @@
 """Runs a simulation campaign: many samples through the FMUs, one dask task each.
 
-    PYTHONPATH=python .venv/bin/python -m platform_cosim.campaign FILE [--out out/campaigns]
+    .venv/bin/platform-cosim campaign FILE [--out out/campaigns]
         [--serial | --scheduler ADDRESS | --workers N] [--fmu-dir DIR] [--traces] [--limit N]
 
 FILE is a campaign file (TOML; the schema is in docs/campaigns.md; campaigns/ ships
@@ -9,7 +9,7 @@ loop, MotionSystem, or the cueing chain on recorded drives), the runs, the commu
 seed) and the metrics to keep. Every sample runs as one task: by default on a new
 LocalCluster with one single-threaded worker process per core; --scheduler uses a running
 cluster (`dask scheduler`, then `dask worker tcp://HOST:PORT` on each machine, all with this
-package on PYTHONPATH); --serial runs in this process without dask (the same results, bit for
+package installed); --serial runs in this process without dask (the same results, bit for
 bit).
 
 Writes OUT/NAME.rows.jsonl (one line per sample as it finishes: a rerun resumes from it),
@@ -54,7 +54,7 @@ def _positive_int(text: str) -> int:
 def build_parser() -> argparse.ArgumentParser:
     doc = __doc__.split("\n\n")
     parser = argparse.ArgumentParser(
-        prog="python -m platform_cosim.campaign",
+        prog="platform-cosim campaign",
         description="\n\n".join([doc[0], *doc[2:-1]]),
         epilog=doc[-1],
         formatter_class=argparse.RawDescriptionHelpFormatter,

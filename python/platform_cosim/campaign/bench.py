@@ -1,6 +1,6 @@
 """The campaign engine's benchmark (issue 20, item 5): throughput, overhead, worker memory.
 
-    PYTHONPATH=python .venv/bin/python -m platform_cosim.campaign.bench [--campaign campaigns/tolerances.toml]
+    .venv/bin/python -m platform_cosim.campaign.bench [--campaign campaigns/tolerances.toml]
         [--samples 60] [--workers 2] [--noop 1000] [--memory-samples 1000]
 
 1. **Throughput**: the first ``--samples`` samples of the campaign, serially in this process

@@ -1,11 +1,11 @@
 """The cueing chain on a recorded drive: vehicle cues from a CSV → MotionCueing → MotionSystem.
 
-The chain of :mod:`platform_cosim.cueing_chain` with the vehicle FMU replaced by its record: a
+The chain of :mod:`platform_cosim.cueing.chain` with the vehicle FMU replaced by its record: a
 CSV with the header ``time,f_x,f_y,f_z,omega_x,omega_y,omega_z`` (SI; what
-``python -m platform_cosim.vehicle_cues`` writes for the four manoeuvres, or a drive recorded on
+``platform-cosim vehicle-cues`` writes for the four manoeuvres, or a drive recorded on
 a real car or another simulator) sampled at the communication step. Without the pythonfmu
 vehicle FMU the chain runs in the worker's own process (the vehicle FMU needs a child process
-per run, see :mod:`platform_cosim.cueing_chain`), so a campaign over drives scales like any
+per run, see :mod:`platform_cosim.cueing.chain`), so a campaign over drives scales like any
 other. Gauss-Seidel as in the chain: at step k the cueing gets the record's row k+1 (the vehicle
 "after its step"), then MotionSystem the cueing's references. A warm-up of ``warmup`` seconds
 holds the first row (the platform settles at home, as in the chain), not recorded.
@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..cueing_chain import CUES, MOTION_MODE, REFERENCES, WARMUP, ChainRun
+from ..cueing.chain import CUES, MOTION_MODE, REFERENCES, WARMUP, ChainRun
 from ..errors import ReferenceInputError
 
 HEADER = ("time",) + CUES
@@ -101,9 +101,9 @@ def simulate_drive(cueing, motion, drive: str | Path, h: float = 0.01, cueing_pa
 
 def drive_metrics(label: str, run: ChainRun, head_height: float) -> dict:
     """The SPEC §9 metrics of one drive, flat: per perceived cue ``LABEL.CUE.METRIC`` (the
-    platform's motion against the vehicle's, :func:`platform_cosim.cueing.evaluate`) and
+    platform's motion against the vehicle's, :func:`platform_cosim.cueing.manoeuvres.evaluate`) and
     ``LABEL.workspace.*`` (end-stop contacts, strokes, guard, heave used)."""
-    from ..cueing import evaluate
+    from ..cueing.manoeuvres import evaluate
 
     result = evaluate(run, head_height)
     out: dict = {}

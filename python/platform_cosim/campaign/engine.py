@@ -158,7 +158,7 @@ def fmu_paths(campaign, fmu_dir: Path | None = None) -> dict[str, Path]:
 
 def prepare(campaign, fmu_dir: Path | None = None, traces: Path | None = None):
     """(samples, task config, FMU refs) of a sweep campaign, planned on the client."""
-    from ..fmu import load_fmu
+    from ..masters.fmu import load_fmu
     from .evaluators import fmu_ref
     from .samplers import plan, route
 

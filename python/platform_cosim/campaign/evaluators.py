@@ -4,18 +4,18 @@
 registers a :class:`FmuPlugin` per FMU on the cluster: dask pickles the plugin, with the
 file's bytes, to every worker, also to workers that join later (a restarted one after a
 kill), and its ``setup`` writes the file into that worker's local directory. The first task
-that needs it extracts it (:class:`~platform_cosim.fmu.FmuArchive`) and keeps the archive on
+that needs it extracts it (:class:`~platform_cosim.masters.fmu.FmuArchive`) and keeps the archive on
 the plugin, so every later task of that worker reuses the unpacked FMU. The cache lives in the
 worker's own plugin object, keyed by the hash: it dies with the worker process and is removed
 by the plugin's ``teardown``; a worker on another machine needs no shared file system.
 Serially (``--serial``, no worker) the task takes the archive from
-:func:`~platform_cosim.fmu.load_fmu`, the package's per-process cache of the same file.
+:func:`~platform_cosim.masters.fmu.load_fmu`, the package's per-process cache of the same file.
 
 **Metrics, flat.** A task returns one flat dict: per run ``RUN.metric`` in display units
 (mm, deg, %), the verdict (``stable`` / ``oscillates`` / ``end stop``) and one boolean
 ``check:...`` per requirement that applies to the sample: the SPEC §6 minimum results
-(:func:`platform_cosim.metrics.minimum_results`) and the per-case requirements of issue 14
-(:func:`platform_cosim.robustness.case_checks`), each computed by its one implementation.
+(:func:`platform_cosim.experiments.metrics.minimum_results`) and the per-case requirements of issue 14
+(:func:`platform_cosim.experiments.robustness.case_checks`), each computed by its one implementation.
 """
 
 from __future__ import annotations
@@ -31,12 +31,12 @@ from pathlib import Path
 from distributed.diagnostics.plugin import WorkerPlugin
 
 from ..errors import PlatformError
-from ..fmu import FmuArchive, load_fmu
-from ..master import simulate
-from ..metrics import AXES, SINE_AMPLITUDES, compute_metrics, minimum_results
-from ..motion_system import simulate_motion_system
-from ..references import RUNS, as_run
-from ..step_sizes import hit_end_stop, oscillates
+from ..masters.fmu import FmuArchive, load_fmu
+from ..masters.closed_loop import simulate
+from ..experiments.metrics import AXES, SINE_AMPLITUDES, compute_metrics, minimum_results
+from ..masters.motion_system import simulate_motion_system
+from ..experiments.references import RUNS, as_run
+from ..experiments.step_sizes import hit_end_stop, oscillates
 from .samplers import NAMED_VALUES
 
 FILES = {"plant": "PneumaticPlatform.fmu", "controller": "CascadeController.fmu", "motion_system": "MotionSystem.fmu",
@@ -81,7 +81,7 @@ class LibraryKeeper:
     freed, so a worker that runs one sample at a time loaded and unloaded the FMU's library
     once per run, and every load cost about 24 KB that the unload did not give back (measured:
     1,000 instantiate/initialize/free cycles of MotionSystem.fmu through
-    :class:`~platform_cosim.fmu.FmuInstance` grew the RSS by 22 MB, flat with a keeper; raw
+    :class:`~platform_cosim.masters.fmu.FmuInstance` grew the RSS by 22 MB, flat with a keeper; raw
     fmi2Instantiate/fmi2FreeInstance without the unload are flat). One fmpy ``FMU2Slave`` that
     is never instantiated holds a reference to the library, so it stays loaded."""
 
@@ -310,7 +310,7 @@ def checks(runs: dict, flat: dict, mode: str, parameters: dict, full_runs: bool)
     paper = {(label, mode): m for label, m in runs.items() if label in RUNS and m.get("paper_run")}
     for c in minimum_results(paper):
         out[f"check:§6 {c.run}/{c.mode}: {c.quantity} {c.op} {c.threshold:g} {c.unit}"] = bool(c.passed)
-    from .. import robustness
+    from ..experiments import robustness
 
     row = robustness.nested_row(flat, parameters)
     if row is not None:

@@ -1,6 +1,6 @@
 """The figure of a campaign: the distribution of each chosen metric and its worst samples.
 
-    PYTHONPATH=python .venv/bin/python -m platform_cosim.campaign.figures out/campaigns/tolerances.parquet \
+    .venv/bin/python -m platform_cosim.campaign.figures out/campaigns/tolerances.parquet \
         [--metrics pulse.heave_plateau_mm sine.heave_rms_pct ...] [--out out/campaigns/tolerances.png]
 
 One panel per metric: a histogram of the ``ok`` samples, stacked by joint-controller design
