@@ -7,8 +7,7 @@
 Each subcommand is a module with ``main(argv) -> int`` (its own argparse parser, its options,
 ``--help`` and exit status, unchanged); this module only picks the module from the first
 argument and imports it then, so ``platform-cosim --help`` needs none of the runners' imports.
-To add a subcommand, add one line to :data:`COMMANDS`. The name ``campaign`` is reserved
-for the Dask campaigns (issue 21).
+To add a subcommand, add one line to :data:`COMMANDS`.
 """
 
 from __future__ import annotations
@@ -37,6 +36,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "build-vehicle-fmu": ("vehicle_fmu.build", "builds VehicleDynamics.fmu with pythonfmu (extra [vehicle])"),
     "page": ("platform_cosim.viewer.page", "the results page out/index.html: every run and study, each in 3-D"),
     "view": ("platform_cosim.viewer.command", "the 3-D view of one run's CSV, one HTML file (as `platform view`)"),
+    "campaign": ("platform_cosim.campaign.__main__", "a simulation campaign (TOML) on dask: many samples, one table"),
 }  # fmt: skip
 
 
