@@ -238,7 +238,16 @@ fn a_bad_command_line_exits_2_naming_the_argument() {
         (&["cueing"], &["--vehicle", "required"]),
         (
             &["cueing", "--vehicle", "a.csv", "--evaluations", "3"],
-            &["--tune"],
+            &["--tune", "campaigns/cueing_tuning.toml"],
+        ),
+        (
+            &["cueing", "--vehicle", "a.csv", "--tune"],
+            &["python -m platform_cosim.campaign campaigns/cueing_tuning.toml"],
+        ),
+        (&["cueing", "--baseline", "1"], &["--objective"]),
+        (
+            &["cueing", "--vehicle", "a.csv", "--objective", "--json"],
+            &["--json", "--objective"],
         ),
         (
             &["cueing", "--vehicle", "/nonexistent/a.csv"],
@@ -714,6 +723,134 @@ fn cueing_runs_on_clap_with_its_metrics_and_units() {
         &["--set", "invalid parameter gravity = 1"],
     );
     std::fs::remove_dir_all(dir).unwrap();
+}
+
+/// `platform cueing --objective` with `lines` on stdin: its status, its JSON lines, stderr.
+fn objective_lines(args: &[&str], lines: &str) -> (Option<i32>, Vec<Value>, String) {
+    use std::io::Write;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_platform"))
+        .args(["cueing", "--objective"])
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(lines.as_bytes())
+        .unwrap();
+    let output = child.wait_with_output().unwrap();
+    let answers = stdout(&output)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("{e}: {l}")))
+        .collect();
+    (output.status.code(), answers, stderr(&output))
+}
+
+/// The tuning's objective through `--objective` is the crate's `objective` of the in-process
+/// chain, for the defaults and for a candidate, without and with a baseline to hold.
+#[test]
+fn cueing_objective_is_the_in_process_objective() {
+    use pneumatic_platform::control::{CascadeParams, ControlMode};
+    use pneumatic_platform::cueing::evaluation::{evaluate, Chain, Manoeuvre, WARMUP};
+    use pneumatic_platform::cueing::tuning::{objective, summed_ratio};
+    use pneumatic_platform::cueing::CueingParams;
+    use pneumatic_platform::plant::PlantParams;
+
+    let names = ["step_steer", "bump"];
+    let paths: Vec<String> = names
+        .iter()
+        .map(|n| format!("tests/data/vehicle_cues/{n}.csv"))
+        .collect();
+    let manoeuvres: Vec<Manoeuvre> = names
+        .iter()
+        .zip(&paths)
+        .map(|(n, p)| Manoeuvre::from_csv(n, &std::fs::read_to_string(p).unwrap()).unwrap())
+        .collect();
+    let chain = |k_f: f64| Chain {
+        cueing: CueingParams {
+            gravity: 9.81,
+            k_f,
+            ..CueingParams::default()
+        },
+        plant: PlantParams::default(),
+        controller: CascadeParams::with_mode(ControlMode::CascadeFeedforward),
+        warmup: WARMUP,
+    };
+    let metrics = |k_f: f64| -> Vec<_> {
+        manoeuvres
+            .iter()
+            .map(|m| evaluate(m, &chain(k_f)).unwrap())
+            .collect()
+    };
+    let (defaults, candidate) = (metrics(CueingParams::default().k_f), metrics(0.45));
+    let sustained = [true, false];
+    let baseline: Vec<f64> = defaults.iter().map(summed_ratio).collect();
+    let vehicles = [
+        "--vehicle",
+        &paths[0],
+        "--vehicle",
+        &paths[1],
+        "--set",
+        "gravity=9.81",
+    ];
+    let (status, free, err) = objective_lines(&vehicles, "\nk_f=0.45\n");
+    assert_eq!(status, Some(0), "{err}");
+    let close = |a: &Value, b: f64| (a.as_f64().unwrap() - b).abs() <= 1e-12 * b.abs();
+    assert!(close(
+        &free[0]["objective"],
+        objective(&defaults, &sustained, &[])
+    ));
+    assert!(close(
+        &free[1]["objective"],
+        objective(&candidate, &sustained, &[])
+    ));
+    assert_eq!(free[1]["parameters"]["k_f"], 0.45);
+    assert_eq!(free[0]["manoeuvres"][0]["sustained"], true);
+    let ratios: Vec<String> = baseline.iter().map(|r| r.to_string()).collect();
+    let joined = ratios.join(",");
+    let held_args = [&vehicles[..], &["--baseline", &joined]].concat();
+    let (status, held, err) = objective_lines(&held_args, "k_f=0.45\n");
+    assert_eq!(status, Some(0), "{err}");
+    let expected = objective(&candidate, &sustained, &baseline);
+    assert!(close(&held[0]["objective"], expected));
+    // Cued worse than at the defaults somewhere, so holding it costs.
+    assert!(expected > objective(&candidate, &sustained, &[]));
+    // A refused candidate is a failed line; the next one is answered; the status says so.
+    let (status, answers, err) = objective_lines(&vehicles[2..], "k_f=-1\nnope=1\n\n");
+    assert_eq!(status, Some(1), "{err}");
+    assert_eq!(answers.len(), 3);
+    assert_eq!(answers[0]["status"], "failed");
+    assert!(answers[1]["message"].as_str().unwrap().contains("nope"));
+    assert_eq!(answers[2]["status"], "ok");
+    assert!(
+        err.contains("line 1") && err.contains("2 candidate(s) failed"),
+        "{err}"
+    );
+    let (status, _, err) = objective_lines(&[&vehicles[..], &["--baseline", "1"]].concat(), "");
+    assert_eq!(status, Some(2), "{err}");
+    assert!(
+        err.contains("--baseline: 1 ratios for 2 manoeuvres"),
+        "{err}"
+    );
+}
+
+#[test]
+fn cueing_knobs_are_the_tunings_with_their_ranges() {
+    use pneumatic_platform::cueing::tuning::KNOBS;
+    let value = json(&["cueing", "--knobs", "--set", "k_f=0.5"]);
+    let knobs = value["knobs"].as_array().unwrap();
+    assert_eq!(knobs.len(), KNOBS.len());
+    for (json, knob) in knobs.iter().zip(KNOBS) {
+        assert_eq!(json["name"], knob.name);
+        assert_eq!(json["min"].as_f64().unwrap(), knob.range.0);
+        assert_eq!(json["max"].as_f64().unwrap(), knob.range.1);
+    }
+    assert_eq!(knobs[0]["value"], 0.5);
+    assert_eq!(knobs[1]["unit"], "1/s");
 }
 
 // ---- write errors: status 1, one line, no panic --------------------------------------------

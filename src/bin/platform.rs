@@ -7,7 +7,8 @@
 //!                   [--csv FILE|-] [--json]
 //! platform analyze [--json]
 //! platform cueing --vehicle FILE.csv [--vehicle FILE.csv ...] [--set NAME=VALUE ...]
-//!                 [--tune [--evaluations N]] [--json]
+//!                 [--json | --objective [--baseline R1,R2,...]]
+//! platform cueing --knobs [--set NAME=VALUE ...]
 //! ```
 //!
 //! The command line is clap's: `--help` and `--version` everywhere; a bad command line

@@ -97,6 +97,47 @@ pub struct Chain {
 /// The warm-up of the FMU chain (`python/platform_cosim/cueing_chain.py`), s.
 pub const WARMUP: f64 = 3.0;
 
+/// The cues at the driver's head of "no motion" for a manoeuvre (see [`held_at_home`]):
+/// what [`evaluate`] measures the cueing against. They depend on the plant, the controller,
+/// the warm-up and the washout's period, head height and gravity, not on its gains, so a
+/// search over the gains computes them once per manoeuvre ([`NoMotion::fits`]) and passes
+/// them to [`evaluate_against`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct NoMotion {
+    chain: Chain,
+    steps: u64,
+    cues: Vec<VehicleCues>,
+}
+
+impl NoMotion {
+    /// No motion for `manoeuvre` on `chain`.
+    pub fn of(manoeuvre: &Manoeuvre, chain: &Chain) -> Result<Self, String> {
+        let steps = steps_of(manoeuvre, chain);
+        Ok(Self {
+            chain: *chain,
+            steps,
+            cues: held_at_home(chain, steps)?,
+        })
+    }
+
+    /// Whether these cues are those of no motion for `manoeuvre` on `chain`: everything
+    /// they depend on is the same.
+    pub fn fits(&self, manoeuvre: &Manoeuvre, chain: &Chain) -> bool {
+        let (a, b) = (&self.chain, chain);
+        self.steps == steps_of(manoeuvre, chain)
+            && a.plant == b.plant
+            && a.controller == b.controller
+            && a.warmup == b.warmup
+            && a.cueing.period == b.cueing.period
+            && a.cueing.head_height == b.cueing.head_height
+            && a.cueing.gravity == b.cueing.gravity
+    }
+}
+
+fn steps_of(manoeuvre: &Manoeuvre, chain: &Chain) -> u64 {
+    (manoeuvre.duration() / chain.cueing.period).floor() as u64
+}
+
 /// "No motion": the platform held at home by its controller (references 0) for `steps`
 /// samples, as the driver feels it. As built it rests slightly tilted and the controller
 /// levels it: both runs share that, so it is not charged to the cueing.
@@ -128,6 +169,23 @@ fn held_at_home(chain: &Chain, steps: u64) -> Result<Vec<VehicleCues>, String> {
 
 /// Runs `manoeuvre` through the chain at the washout's period.
 pub fn evaluate(manoeuvre: &Manoeuvre, chain: &Chain) -> Result<ManoeuvreMetrics, String> {
+    evaluate_against(manoeuvre, chain, &NoMotion::of(manoeuvre, chain)?)
+}
+
+/// [`evaluate`] with no motion's cues computed already (by [`NoMotion::of`] on a chain that
+/// [`NoMotion::fits`] this one); the same metrics, bit for bit, without running no motion
+/// again. Cues that do not fit are an error.
+pub fn evaluate_against(
+    manoeuvre: &Manoeuvre,
+    chain: &Chain,
+    no_motion: &NoMotion,
+) -> Result<ManoeuvreMetrics, String> {
+    if !no_motion.fits(manoeuvre, chain) {
+        return Err(format!(
+            "{}: the no-motion cues given are of another chain or manoeuvre",
+            manoeuvre.name
+        ));
+    }
     let period = chain.cueing.period;
     let mut cueing = MotionCueing::new(chain.cueing, 0.0).map_err(|e| e.to_string())?;
     let mut platform =
@@ -179,13 +237,13 @@ pub fn evaluate(manoeuvre: &Manoeuvre, chain: &Chain) -> Result<ManoeuvreMetrics
         vehicle.push(cue);
         simulator.push(head.next(&plant.true_pose));
     }
-    let at_home = held_at_home(chain, steps)?;
+    let at_home = &no_motion.cues;
     let duration = steps as f64 * period;
     Ok(ManoeuvreMetrics {
         name: manoeuvre.name.clone(),
         duration,
         cueing: perceived(&vehicle, &simulator, period, chain.cueing.gravity),
-        no_motion: perceived(&vehicle, &at_home, period, chain.cueing.gravity),
+        no_motion: perceived(&vehicle, at_home, period, chain.cueing.gravity),
         peak_stroke_used: peak,
         peak_stroke_fraction: peak / reach,
         peak_heave_used: peak_heave,

@@ -62,12 +62,13 @@ pub struct CueingParams {
 }
 
 /// The defaults are the literature's starting values (SPEC §9) tuned for SIMPRO's workspace
-/// on the four manoeuvres of the vehicle model by `platform cueing --tune` (see the README,
-/// "Motion cueing"), first for issue 11, then again for issue 18 once `cascade_ff` moved the
-/// platform's axes independently (a heave no longer pitches it), starting from issue 11's
-/// values ([`CueingParams::issue_11`]) and rounded to four significant digits:
-/// `platform cueing --set gravity=9.81 --tune` with issue 11's values `--set` and the four
-/// manoeuvres, 1600 evaluations. A faster and larger tilt than the literature's 3°/s and
+/// on the four manoeuvres of the vehicle model by the Nelder–Mead search `platform cueing
+/// --tune` had then (see the README, "Motion cueing"; since issue 20 the search is the
+/// campaign `campaigns/cueing_tuning.toml`, CMA-ES on the same objective), first for issue 11,
+/// then again for issue 18 once `cascade_ff` moved the platform's axes independently (a heave
+/// no longer pitches it), starting from issue 11's values ([`CueingParams::issue_11`]) and
+/// rounded to four significant digits: 1600 evaluations from issue 11's values on the four
+/// manoeuvres. A faster and larger tilt than the literature's 3°/s and
 /// 10° (5.4°/s, 19.7°: the canal model charges for the rotation it lets the driver feel, and
 /// still prefers it), full rotation with a slow roll washout (0.2 rad/s, the bound: the
 /// vehicle body's own roll in a turn, 3.6° in the step steer, is on the side of the tilt, so

@@ -1,11 +1,13 @@
-//! Choosing the washout's gains for SIMPRO's workspace (issues 11 and 18): a Nelder–Mead
-//! search that minimises the summed RMS perceived error over the manoeuvres, each relative to
-//! the same manoeuvre without motion, with the guard active at most 5 % of the time, no end
-//! stop touched, and no manoeuvre cued worse than with the parameters it starts from.
-//! Rerunnable: `platform cueing --tune` prints the parameters it found.
+//! What choosing the washout's gains for SIMPRO's workspace (issues 11, 18 and 20) minimises,
+//! and over which parameters: the summed RMS perceived error over the manoeuvres, each
+//! relative to the same manoeuvre without motion, with the guard active at most 5 % of the
+//! time, no end stop touched, and no manoeuvre cued worse than with the parameters the search
+//! starts from. The search itself is a campaign (issue 20: CMA-ES, each generation's
+//! candidates evaluated in parallel on Dask, `campaigns/cueing_tuning.toml`,
+//! `docs/cueing-tuning.md`) that evaluates this objective through
+//! `platform cueing --objective`: one objective, here, whatever searches it.
 
-use super::evaluation::Manoeuvre;
-use super::evaluation::{evaluate, Chain, ManoeuvreMetrics};
+use super::evaluation::ManoeuvreMetrics;
 use super::params::CueingParams;
 
 /// A tuned parameter: its name, how to read and write it, and its range.
@@ -138,185 +140,36 @@ pub fn summed_ratio(metrics: &ManoeuvreMetrics) -> f64 {
     moving / still.max(1e-9)
 }
 
-/// The search's objective for `metrics` of every manoeuvre: the mean of each manoeuvre's
+/// What one manoeuvre adds to the [`objective`] (before the mean over the manoeuvres): its
 /// summed perceived error relative to no motion, plus penalties that make a guard above its
 /// budget, an end-stop contact, a manoeuvre cued worse than no motion, a sustained one
 /// (`sustained`) whose dominant axis misses [`SUSTAINED_TARGET`], or one whose ratio exceeds
-/// its `baseline` (the ratio with the parameters the search starts from; empty: none) not
-/// worth it.
+/// `baseline` (its ratio with the parameters the search starts from; `None`: no such hold)
+/// not worth it.
+pub fn manoeuvre_cost(metrics: &ManoeuvreMetrics, sustained: bool, baseline: Option<f64>) -> f64 {
+    let mut cost = 0.0;
+    if sustained {
+        cost += 4.0 * (dominant_ratio(metrics) - (SUSTAINED_TARGET - 0.02)).max(0.0);
+    }
+    let ratio = summed_ratio(metrics);
+    cost += ratio;
+    cost += 4.0 * (ratio - 0.97).max(0.0);
+    if let Some(before) = baseline {
+        cost += REGRESSION_WEIGHT * (ratio - before).max(0.0);
+    }
+    cost += 20.0 * (metrics.guard_active_fraction - GUARD_BUDGET).max(0.0);
+    cost += 10.0 * f64::from(metrics.end_stop_contacts.min(1));
+    cost
+}
+
+/// The search's objective for `metrics` of every manoeuvre: the mean of their
+/// [`manoeuvre_cost`]s, each held to its `baseline` ratio (empty: none held).
 pub fn objective(metrics: &[ManoeuvreMetrics], sustained: &[bool], baseline: &[f64]) -> f64 {
-    let mut total = 0.0;
-    for (i, (m, &sustained)) in metrics.iter().zip(sustained).enumerate() {
-        if sustained {
-            total += 4.0 * (dominant_ratio(m) - (SUSTAINED_TARGET - 0.02)).max(0.0);
-        }
-        let ratio = summed_ratio(m);
-        total += ratio;
-        total += 4.0 * (ratio - 0.97).max(0.0);
-        if let Some(&before) = baseline.get(i) {
-            total += REGRESSION_WEIGHT * (ratio - before).max(0.0);
-        }
-        total += 20.0 * (m.guard_active_fraction - GUARD_BUDGET).max(0.0);
-        total += 10.0 * f64::from(m.end_stop_contacts.min(1));
-    }
-    total / metrics.len().max(1) as f64
-}
-
-/// The result of a search.
-pub struct Tuned {
-    pub params: CueingParams,
-    pub objective: f64,
-    pub evaluations: u32,
-}
-
-/// Nelder–Mead from `start` over [`KNOBS`] (each scaled to [0, 1] of its range), for at most
-/// `evaluations` runs of the chain (and the few that give the start's own ratios), in two
-/// stages of half the budget each: the [`objective`] alone, to find where it is low, then
-/// from the better of that point and the start with every manoeuvre held to its ratio at the
-/// start. Each stage restarts the simplex from its best point when it has collapsed.
-pub fn tune(
-    manoeuvres: &[Manoeuvre],
-    sustained: &[bool],
-    start: &Chain,
-    evaluations: u32,
-) -> Result<Tuned, String> {
-    let to_unit = |p: &CueingParams| -> Vec<f64> {
-        KNOBS
-            .iter()
-            .map(|k| (((k.get)(p) - k.range.0) / (k.range.1 - k.range.0)).clamp(0.0, 1.0))
-            .collect()
-    };
-    let from_unit = |x: &[f64]| -> CueingParams {
-        let mut p = start.cueing;
-        for (k, &u) in KNOBS.iter().zip(x) {
-            (k.set)(
-                &mut p,
-                k.range.0 + u.clamp(0.0, 1.0) * (k.range.1 - k.range.0),
-            );
-        }
-        p
-    };
-    // Every manoeuvre's ratio with the parameters as given: the search may not make one
-    // worse (see [`REGRESSION_WEIGHT`]).
-    let baseline: Vec<f64> = manoeuvres
+    let total: f64 = metrics
         .iter()
-        .map(|m| evaluate(m, start).map(|metrics| summed_ratio(&metrics)))
-        .collect::<Result<_, _>>()
-        .map_err(|e| format!("the starting parameters: {e}"))?;
-    let count = std::cell::Cell::new(0u32);
-    let cost = |x: &[f64], baseline: &[f64]| -> f64 {
-        count.set(count.get() + 1);
-        let chain = Chain {
-            cueing: from_unit(x),
-            ..*start
-        };
-        let metrics: Result<Vec<_>, _> = manoeuvres.iter().map(|m| evaluate(m, &chain)).collect();
-        match metrics {
-            Ok(metrics) => objective(&metrics, sustained, baseline),
-            Err(_) => f64::INFINITY,
-        }
-    };
-    let x0 = to_unit(&start.cueing);
-    let explore = |x: &[f64]| cost(x, &[]);
-    let mut explored = (x0.clone(), explore(&x0));
-    search(&explore, &mut explored, || count.get() >= evaluations / 2);
-    let hold = |x: &[f64]| cost(x, &baseline);
-    let (at_start, at_explored) = (hold(&x0), hold(&explored.0));
-    let mut best = if at_explored < at_start {
-        (explored.0, at_explored)
-    } else {
-        (x0, at_start)
-    };
-    search(&hold, &mut best, || count.get() >= evaluations);
-    Ok(Tuned {
-        params: from_unit(&best.0),
-        objective: best.1,
-        evaluations: count.get(),
-    })
-}
-
-/// Nelder–Mead from `best` until `done()`, restarted from the best point whenever its
-/// simplex has collapsed (a collapsed simplex stops moving long before a minimum); `best`
-/// is the best point found and its cost.
-fn search(cost: &dyn Fn(&[f64]) -> f64, best: &mut (Vec<f64>, f64), done: impl Fn() -> bool) {
-    while !done() {
-        let found = nelder_mead(cost, best.clone(), RESTART_STEP, &done);
-        if found.1 < best.1 {
-            *best = found;
-        }
-    }
-}
-
-/// The size of a fresh simplex, in units of each knob's range.
-const RESTART_STEP: f64 = 0.2;
-
-/// The simplex has collapsed when no vertex is farther than this from the best, in units of
-/// each knob's range.
-const COLLAPSED: f64 = 1e-3;
-
-/// Nelder–Mead on [0, 1]ⁿ from `start` (its point and cost) with a simplex of `step`, until
-/// the simplex collapses or `done()`; the best point and its cost.
-fn nelder_mead(
-    cost: &dyn Fn(&[f64]) -> f64,
-    start: (Vec<f64>, f64),
-    step: f64,
-    done: &dyn Fn() -> bool,
-) -> (Vec<f64>, f64) {
-    let n = start.0.len();
-    let x0 = start.0.clone();
-    let mut simplex: Vec<(Vec<f64>, f64)> = Vec::with_capacity(n + 1);
-    simplex.push(start);
-    for i in 0..n {
-        let mut x = x0.clone();
-        x[i] = if x[i] > 0.5 { x[i] - step } else { x[i] + step };
-        let f = cost(&x);
-        simplex.push((x, f));
-    }
-    loop {
-        simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
-        let spread = simplex[1..]
-            .iter()
-            .flat_map(|(x, _)| x.iter().zip(&simplex[0].0).map(|(a, b)| (a - b).abs()))
-            .fold(0.0f64, f64::max);
-        if done() || spread < COLLAPSED {
-            break;
-        }
-        let worst = simplex[n].clone();
-        let centroid: Vec<f64> = (0..n)
-            .map(|j| simplex[..n].iter().map(|(x, _)| x[j]).sum::<f64>() / n as f64)
-            .collect();
-        let along = |t: f64| -> Vec<f64> {
-            (0..n)
-                .map(|j| (centroid[j] + t * (worst.0[j] - centroid[j])).clamp(0.0, 1.0))
-                .collect()
-        };
-        let reflected = along(-1.0);
-        let fr = cost(&reflected);
-        if fr < simplex[0].1 {
-            let expanded = along(-2.0);
-            let fe = cost(&expanded);
-            simplex[n] = if fe < fr {
-                (expanded, fe)
-            } else {
-                (reflected, fr)
-            };
-        } else if fr < simplex[n - 1].1 {
-            simplex[n] = (reflected, fr);
-        } else {
-            let contracted = along(0.5);
-            let fc = cost(&contracted);
-            if fc < worst.1 {
-                simplex[n] = (contracted, fc);
-            } else {
-                // Shrink towards the best.
-                let best = simplex[0].0.clone();
-                for entry in simplex.iter_mut().skip(1) {
-                    let x: Vec<f64> = (0..n).map(|j| 0.5 * (best[j] + entry.0[j])).collect();
-                    let f = cost(&x);
-                    *entry = (x, f);
-                }
-            }
-        }
-    }
-    simplex.swap_remove(0)
+        .zip(sustained)
+        .enumerate()
+        .map(|(i, (m, &sustained))| manoeuvre_cost(m, sustained, baseline.get(i).copied()))
+        .sum();
+    total / metrics.len().max(1) as f64
 }

@@ -1,73 +1,127 @@
 //! `platform cueing`: a vehicle's recorded cues through the whole chain in process (washout,
-//! plant and controller at 1 ms), the perceived-cue metrics of SPEC §9, and the tuning of
-//! the washout's gains on those manoeuvres.
+//! plant and controller at 1 ms), the perceived-cue metrics of SPEC §9, and the objective
+//! the tuning of the washout's gains minimises on those manoeuvres (`--objective`, one line of
+//! candidate parameters in, one JSON line out; the search is the campaign
+//! `campaigns/cueing_tuning.toml`, issue 20).
 
 use std::fmt::Write as _;
+use std::io::{BufRead, Write as _};
 use std::path::Path;
 
 use clap::Args;
 
 use pneumatic_platform::control::{CascadeParams, ControlMode};
 use pneumatic_platform::cueing::evaluation::{
-    evaluate, Chain, Manoeuvre, ManoeuvreMetrics, VEHICLE_CSV_HEADER, WARMUP,
+    evaluate, evaluate_against, Chain, Manoeuvre, ManoeuvreMetrics, NoMotion, VEHICLE_CSV_HEADER,
+    WARMUP,
 };
 use pneumatic_platform::cueing::metrics::AXES;
-use pneumatic_platform::cueing::tuning::{dominant_axis, dominant_ratio, tune, KNOBS};
+use pneumatic_platform::cueing::tuning::{
+    dominant_axis, dominant_ratio, manoeuvre_cost, objective, summed_ratio, KNOBS,
+};
 use pneumatic_platform::cueing::CueingParams;
 use pneumatic_platform::fmi2::FmuModel;
 use pneumatic_platform::fmus::CueingFmu;
 use pneumatic_platform::plant::PlantParams;
 
 use crate::failure::{Failure, Outcome};
-use crate::output::Output;
+use crate::output::{warn, Output};
 use crate::parameters::{self, Assignment, Setting};
 
 /// The manoeuvres (by file stem) whose cue is sustained, judged on their dominant axis.
 const SUSTAINED: [&str; 2] = ["braking", "step_steer"];
 
+/// What `--tune` says now that the search is a campaign.
+const TUNE_MOVED: &str = "--tune: the tuning is a campaign now (issue 20: CMA-ES over the \
+manoeuvre library, each generation evaluated in parallel): run\n    PYTHONPATH=python \
+.venv/bin/python -m platform_cosim.campaign campaigns/cueing_tuning.toml\n(docs/cueing-tuning.md; \
+list your manoeuvres and recorded drives there; `platform cueing --objective` evaluates its \
+objective for given parameters)";
+
 const AFTER_HELP: &str = "\
 FILE.csv (--vehicle): columns time,f_x,f_y,f_z,omega_x,omega_y,omega_z (s, m/s2, rad/s; ISO
 8855 vehicle axes at the driver's head), e.g. from `python -m platform_cosim.vehicle_cues`.
 --set: any parameter of MotionCueing.fmu by its FMI name (gravity=9.81 for a vehicle model
-with g = 9.81).
+with g = 9.81). Manoeuvres named braking or step_steer (by file stem) are sustained cues,
+judged on their dominant axis too.
 
 With --json: one object with \"axes\", \"manoeuvres\" and \"units\" (the unit of each
-metric by its name). Exit status: 0 done; 2 a bad command line or input (an option, a vehicle
-CSV, a parameter the model refuses); 1 a failed evaluation or write. A closed stdout pipe ends
-the command quietly with 0.";
+metric by its name).
+
+With --objective: the tuning's objective (src/cueing/tuning.rs; docs/cueing-tuning.md) for
+each line of stdin, a candidate: NAME=VALUE assignments separated by blanks, as --set takes
+them, applied over the --set ones (an empty line: the --set parameters themselves). For each
+line one JSON line on stdout, as soon as it is computed: {\"status\": \"ok\", \"objective\",
+\"manoeuvres\": [{\"name\", \"cost\", \"summed_ratio\", \"dominant_ratio\",
+\"guard_active_fraction\", \"end_stop_contacts\", \"sustained\"}], \"parameters\": {the
+knobs' values, in MotionCueing's units}} (every other number dimensionless), or {\"status\":
+\"failed\", \"message\"} for a candidate the model refuses or the chain cannot run. With
+--baseline R1,R2,...: each manoeuvre's summed-error ratio held to R (one per --vehicle, in
+order; a ratio above it is charged), as the search holds the ratios it starts from.
+--knobs: the parameters the tuning searches, their ranges and their values with the --set
+ones, as JSON, without running anything.
+
+Exit status: 0 done; 2 a bad command line or input (an option, a vehicle CSV, a parameter the
+model refuses); 1 a failed evaluation or write (with --objective: a candidate that failed,
+after every line was answered). A closed stdout pipe ends the command quietly with 0.
+--tune is gone: the tuning is the campaign `campaigns/cueing_tuning.toml` (exit 2, with the
+command to run).";
 
 #[derive(Args, Debug)]
 #[command(
     about = "A vehicle's recorded cues through washout, plant and controller in process: the \
-             perceived-cue metrics, and tuning of the washout's gains",
+             perceived-cue metrics, and the objective the washout's tuning minimises",
     after_long_help = AFTER_HELP
 )]
 pub struct CueingArgs {
     /// A manoeuvre's vehicle cues as CSV (see below); repeatable
-    #[arg(long = "vehicle", value_name = "FILE.csv", required = true)]
+    #[arg(
+        long = "vehicle",
+        value_name = "FILE.csv",
+        required_unless_present_any = ["knobs", "tune"]
+    )]
     vehicles: Vec<String>,
 
     /// A parameter of MotionCueing.fmu by its FMI name, e.g. gravity=9.81; repeatable
     #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_setting)]
     sets: Vec<Setting<CueingFmu>>,
 
-    /// Tune the washout's gains on the manoeuvres, then evaluate the tuned gains
-    #[arg(long)]
-    tune: bool,
+    /// The tuning's objective for each candidate on stdin (one line each), one JSON line each
+    #[arg(long, conflicts_with_all = ["json", "knobs"])]
+    objective: bool,
 
-    /// How many evaluations of the chain the tuning may spend
+    /// With --objective: each manoeuvre's summed-error ratio to hold (one per --vehicle)
     #[arg(
         long,
-        value_name = "N",
-        default_value_t = 1600,
-        requires = "tune",
-        value_parser = clap::value_parser!(u32).range(1..)
+        value_name = "R1,R2,...",
+        value_delimiter = ',',
+        requires = "objective",
+        value_parser = parse_ratio
     )]
-    evaluations: u32,
+    baseline: Vec<f64>,
+
+    /// The parameters the tuning searches, with their ranges, as JSON
+    #[arg(long, conflicts_with = "json")]
+    knobs: bool,
+
+    /// Gone: the tuning is the campaign campaigns/cueing_tuning.toml (says how to run it)
+    #[arg(long, hide = true)]
+    tune: bool,
+
+    /// Gone with --tune
+    #[arg(long, hide = true, value_name = "N")]
+    evaluations: Option<String>,
 
     /// The metrics as JSON with units
     #[arg(long)]
     json: bool,
+}
+
+fn parse_ratio(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(r) if r.is_finite() && r >= 0.0 => Ok(r),
+        _ => Err(format!("'{text}' is not a ratio (a finite number >= 0)")),
+    }
 }
 
 fn parse_setting(text: &str) -> Result<Setting<CueingFmu>, String> {
@@ -85,17 +139,24 @@ fn parse_setting(text: &str) -> Result<Setting<CueingFmu>, String> {
 /// The washout's parameters with `sets` applied by their FMI names, through the FMU's own
 /// declarations (so the names, and nothing else, are MotionCueing.fmu's).
 fn with_parameters(sets: &[Setting<CueingFmu>]) -> Result<CueingParams, Failure> {
-    let mut fmu = CueingFmu::new_default();
+    parameters_over(CueingFmu::new_default(), sets)
+        .map_err(|e| Failure::usage(format!("--set: {e}")))
+}
+
+/// `fmu`'s parameters with `sets` applied, validated by the model and range-checked by the
+/// declarations; the model's message if it refuses them.
+fn parameters_over(
+    mut fmu: CueingFmu,
+    sets: &[Setting<CueingFmu>],
+) -> Result<CueingParams, String> {
     for setting in sets {
         setting.apply(&mut fmu);
     }
     fmu.params()
         .validate()
-        .map_err(|e| Failure::usage(format!("--set: MotionCueing refuses it: {e}")))?;
+        .map_err(|e| format!("MotionCueing refuses it: {e}"))?;
     for setting in sets {
-        setting
-            .check_range()
-            .map_err(|e| Failure::usage(format!("--set: {e}")))?;
+        setting.check_range()?;
     }
     Ok(*fmu.params())
 }
@@ -127,36 +188,176 @@ fn with_summary(r: &ManoeuvreMetrics) -> serde_json::Value {
     value
 }
 
+/// Whether each manoeuvre's cue is sustained (by its name, see [`SUSTAINED`]).
+fn sustained(manoeuvres: &[Manoeuvre]) -> Vec<bool> {
+    manoeuvres
+        .iter()
+        .map(|m| SUSTAINED.contains(&m.name.as_str()))
+        .collect()
+}
+
+/// `--knobs`: the searched parameters, their ranges (the search's bounds) and their values.
+fn write_knobs(cueing: &CueingParams, out: &mut Output) -> Outcome {
+    let knobs: Vec<serde_json::Value> = KNOBS
+        .iter()
+        .map(|k| {
+            let unit = CueingFmu::variables()
+                .iter()
+                .find(|v| v.name == k.name)
+                .and_then(|v| match v.kind {
+                    pneumatic_platform::fmi2::VariableKind::Real { unit, .. } => unit,
+                    _ => None,
+                })
+                .unwrap_or("1");
+            serde_json::json!({
+                "name": k.name,
+                "min": k.range.0,
+                "max": k.range.1,
+                "value": (k.get)(cueing),
+                "unit": unit,
+            })
+        })
+        .collect();
+    out.write_json(&serde_json::json!({
+        "knobs": knobs,
+        "units": {"min": "the knob's unit", "max": "the knob's unit", "value": "the knob's unit"},
+    }))
+}
+
+/// One candidate's answer under `--objective`: the objective and its parts, or why not.
+fn objective_line(
+    line: &str,
+    base: &CueingFmu,
+    chain: &Chain,
+    manoeuvres: &[Manoeuvre],
+    no_motion: &[Option<NoMotion>],
+    sustained: &[bool],
+    baseline: &[f64],
+) -> Result<serde_json::Value, String> {
+    let sets: Vec<Setting<CueingFmu>> = line
+        .split_whitespace()
+        .map(parse_setting)
+        .collect::<Result<_, _>>()?;
+    let chain = Chain {
+        cueing: parameters_over(base.clone(), &sets)?,
+        ..*chain
+    };
+    let metrics: Vec<ManoeuvreMetrics> = manoeuvres
+        .iter()
+        .zip(no_motion)
+        .map(|(m, still)| match still {
+            Some(still) if still.fits(m, &chain) => evaluate_against(m, &chain, still),
+            _ => evaluate(m, &chain),
+        })
+        .zip(manoeuvres)
+        .map(|(r, m)| r.map_err(|e| format!("{}: {e}", m.name)))
+        .collect::<Result<_, _>>()?;
+    let parts: Vec<serde_json::Value> = metrics
+        .iter()
+        .zip(sustained)
+        .enumerate()
+        .map(|(i, (m, &sustained))| {
+            serde_json::json!({
+                "name": m.name,
+                "cost": manoeuvre_cost(m, sustained, baseline.get(i).copied()),
+                "summed_ratio": summed_ratio(m),
+                "dominant_ratio": dominant_ratio(m),
+                "guard_active_fraction": m.guard_active_fraction,
+                "end_stop_contacts": m.end_stop_contacts,
+                "sustained": sustained,
+            })
+        })
+        .collect();
+    let parameters: serde_json::Map<String, serde_json::Value> = KNOBS
+        .iter()
+        .map(|k| (k.name.to_owned(), (k.get)(&chain.cueing).into()))
+        .collect();
+    let value = objective(&metrics, sustained, baseline);
+    if !value.is_finite() {
+        return Err(format!("the objective is not finite ({value})"));
+    }
+    Ok(serde_json::json!({
+        "status": "ok",
+        "objective": value,
+        "manoeuvres": parts,
+        "parameters": parameters,
+    }))
+}
+
+/// `--objective`: every line of stdin answered with one JSON line, flushed at once (a search
+/// may keep the process and feed it candidates one at a time).
+fn run_objective(
+    sets: &[Setting<CueingFmu>],
+    chain: &Chain,
+    manoeuvres: &[Manoeuvre],
+    baseline: &[f64],
+) -> Outcome {
+    if !baseline.is_empty() && baseline.len() != manoeuvres.len() {
+        return Err(Failure::usage(format!(
+            "--baseline: {} ratios for {} manoeuvres (one per --vehicle, in order)",
+            baseline.len(),
+            manoeuvres.len()
+        )));
+    }
+    let mut base = CueingFmu::new_default();
+    for setting in sets {
+        setting.apply(&mut base);
+    }
+    let sustained = sustained(manoeuvres);
+    // No motion does not depend on the gains a search moves: run once per manoeuvre for the
+    // --set chain (a candidate that changes what it depends on gets its own; one that cannot
+    // be run on the --set chain fails there too, and is answered per line).
+    let no_motion: Vec<Option<NoMotion>> = manoeuvres
+        .iter()
+        .map(|m| NoMotion::of(m, chain).ok())
+        .collect();
+    let stdout = std::io::stdout();
+    let mut writer = stdout.lock();
+    let mut failed = 0usize;
+    for (number, line) in std::io::stdin().lock().lines().enumerate() {
+        let line = line.map_err(|e| Failure::runtime(format!("cannot read stdin: {e}")))?;
+        let answer = objective_line(
+            &line, &base, chain, manoeuvres, &no_motion, &sustained, baseline,
+        )
+        .unwrap_or_else(|message| {
+            failed += 1;
+            warn(&format!("--objective, line {}: {message}", number + 1));
+            serde_json::json!({"status": "failed", "message": message})
+        });
+        writeln!(writer, "{answer}")
+            .and_then(|()| writer.flush())
+            .map_err(|e| Failure::write("stdout", e))?;
+    }
+    if failed > 0 {
+        return Err(Failure::runtime(format!(
+            "--objective: {failed} candidate(s) failed (their lines say why)"
+        )));
+    }
+    Ok(())
+}
+
 pub fn run(args: CueingArgs) -> Outcome {
+    if args.tune || args.evaluations.is_some() {
+        return Err(Failure::usage(TUNE_MOVED));
+    }
+    let cueing = with_parameters(&args.sets)?;
+    let mut out = Output::stdout();
+    if args.knobs {
+        return write_knobs(&cueing, &mut out);
+    }
     let manoeuvres: Vec<Manoeuvre> = args
         .vehicles
         .iter()
         .map(|p| read(p))
         .collect::<Result<_, _>>()?;
-    let cueing = with_parameters(&args.sets)?;
-    let mut out = Output::stdout();
-    let mut chain = Chain {
+    let chain = Chain {
         cueing,
         plant: PlantParams::default(),
         controller: CascadeParams::with_mode(ControlMode::CascadeFeedforward),
         warmup: WARMUP,
     };
-    if args.tune {
-        let sustained: Vec<bool> = manoeuvres
-            .iter()
-            .map(|m| SUSTAINED.contains(&m.name.as_str()))
-            .collect();
-        let tuned = tune(&manoeuvres, &sustained, &chain, args.evaluations)
-            .map_err(|e| Failure::runtime(format!("the tuning failed: {e}")))?;
-        let mut text = format!(
-            "tuned in {} evaluations of the chain: objective {:.4}\n",
-            tuned.evaluations, tuned.objective
-        );
-        for knob in KNOBS {
-            let _ = writeln!(text, "  {} = {}", knob.name, (knob.get)(&tuned.params));
-        }
-        out.write_text(&text)?;
-        chain.cueing = tuned.params;
+    if args.objective {
+        return run_objective(&args.sets, &chain, &manoeuvres, &args.baseline);
     }
     let results: Vec<ManoeuvreMetrics> = manoeuvres
         .iter()
