@@ -123,7 +123,8 @@ def test_the_search_is_deterministic_for_a_seed_and_improves_on_its_start(cli_pa
 def _tiny(tmp_path, cli_path, **tuning):
     spec = {"campaign": {"name": "tiny", "kind": "tuning", "seed": 5},
             "tuning": {"cli": str(cli_path), "manoeuvres": [str(p) for p in BUMP], "set": {"gravity": 9.81},
-                       "knobs": ["k_z", "omega_heave", "omega_heave_break"], "sigma": 0.2, "population": 4,
+                       "knobs": ["k_z", "omega_heave", "omega_heave_break"], "explore": 0.5, "sigma_explore": 0.2,
+                       "sigma": 0.05, "population": 4,
                        "stop": {"generations": 3}, **tuning}}
     return spec
 
@@ -185,6 +186,7 @@ def test_a_rerun_takes_its_answers_from_the_earlier_rows(tmp_path, cli_path):
     ({"tuning": {"stop": {"evaluations": 0}}}, "tuning.stop.evaluations: must be an integer ≥ 1"),
     ({"tuning": {"sigma": 2.0}}, "tuning.sigma: is in units of each knob's range"),
     ({"tuning": {"explore": 1.0}}, "tuning.explore: is a share of the budget"),
+    ({"tuning": {"elitist": 1}}, "tuning.elitist: must be true or false"),
     ({"tuning": {"drives": ["no/such/drive.csv"]}}, "tuning.drives: no/such/drive.csv: no such file"),
     ({"tuning": {"set": {"gravity": "9.81"}}}, "tuning.set.gravity: must be a finite number"),
     ({"tuning": {"start": {"k_f": -1.0}}}, "tuning.set / tuning.start"),
@@ -201,8 +203,9 @@ def test_bad_campaign_keys_are_named(tmp_path, cli_path, change, needle):
     assert needle in str(error.value)
 
 
-def test_the_shipped_campaign_file_parses(cli_path, monkeypatch):
+@pytest.mark.parametrize("name", ["cueing_tuning", "cueing_tuning_from_issue_11"])
+def test_the_shipped_campaign_files_parse(cli_path, monkeypatch, name):
     monkeypatch.chdir(REPO_ROOT)
-    spec = parse_tuning(tomllib.loads((REPO_ROOT / "campaigns" / "cueing_tuning.toml").read_text()))
+    spec = parse_tuning(tomllib.loads((REPO_ROOT / "campaigns" / f"{name}.toml").read_text()))
     assert [p.stem for p in spec.manoeuvres] == ["braking", "lane_change", "step_steer", "bump"]
-    assert spec.hold and spec.stop.evaluations >= 1600
+    assert spec.hold and spec.stop.evaluations >= 1600 and spec.name == name

@@ -167,7 +167,7 @@ def run_tuning_campaign(spec: dict, client, out_dir: Path, *, progress: bool = T
         if explore:
             share = StopRules(max(1, round(t.explore * budget.generations)),
                               max(1, round(t.explore * budget.evaluations)), budget.tolerance)
-            first = cma_search(evaluator("explore"), x0, f0, sigma=t.sigma, seed=t.seed, stop=share,
+            first = cma_search(evaluator("explore"), x0, f0, sigma=t.sigma_explore, seed=t.seed, stop=share,
                                popsize=t.population, inject_best=False, on_generation=log_generation)
             generations += first.generations
             used = first.evaluations
@@ -181,8 +181,8 @@ def run_tuning_campaign(spec: dict, client, out_dir: Path, *, progress: bool = T
             budget = StopRules(max(1, budget.generations - len(generations)), budget.evaluations - used,
                                budget.tolerance)
         if budget.evaluations > 0:
-            result = cma_search(evaluator("search"), x0, f0, sigma=t.sigma_hold if explore else t.sigma,
-                                seed=t.seed + 1, stop=budget, popsize=t.population, inject_best=True,
+            result = cma_search(evaluator("search"), x0, f0, sigma=t.sigma,
+                                seed=t.seed + 1, stop=budget, popsize=t.population, inject_best=t.elitist,
                                 first_generation=len(generations) + 2 if explore else 1,
                                 on_generation=log_generation)
             generations += result.generations
@@ -213,7 +213,7 @@ def _report(t: TuningSpec, rows: list[dict], generations, stop: dict, searched, 
     knob_names = [k.name for k in knobs]
     summary = {
         "name": t.name, "seed": t.seed, "sigma": t.sigma,
-        "sigma_hold": t.sigma_hold, "explore": t.explore,
+        "elitist": t.elitist, "explore": t.explore, "sigma_explore": t.sigma_explore,
         "population": len(generations[0].points) if generations else t.population,
         "hold": t.hold, "evaluations": len(rows), "generations": len(generations),
         "failed": len(failed), "wall_time_s": wall, "workers": workers,

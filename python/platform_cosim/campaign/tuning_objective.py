@@ -6,8 +6,9 @@ relative to no motion, with its penalties. This module only talks to it. ``platf
 --objective`` reads one candidate per line of stdin (``NAME=VALUE`` assignments, exactly what
 ``--set`` takes) and answers each with one JSON line, flushed at once; so a worker keeps one
 such process for the whole campaign (:class:`ObjectiveProcess`) instead of paying the start-up
-(reading every manoeuvre's CSV) per candidate: 77 ms a candidate against 92 ms with a process
-each, on the four manoeuvres (docs/cueing-tuning.md, "Performance").
+(reading every manoeuvre's CSV and running no motion once per manoeuvre) per candidate: 34 ms
+of CPU a candidate against 57 ms with a process each, on the four manoeuvres
+(docs/cueing-tuning.md, "Performance").
 
 On a cluster the process lives in an :class:`ObjectivePlugin`, a dask ``WorkerPlugin`` that
 carries the ``platform`` binary and the manoeuvre CSVs as bytes and writes them into each

@@ -18,9 +18,11 @@ chosen"). Its optimum lies on the bounds of several knobs (``omega_roll`` at its
 unit cube is evaluated where it is clipped to the cube, as the former Nelder–Mead search
 did, and CMA-ES is told that value plus :data:`BOUND_PENALTY` times the squared distance
 clipped away (half the candidates near a bound then sit exactly on it; ``cma``'s own
-``BoundTransform`` never reaches a bound, which cost every candidate there). And the best
-point so far is injected into every generation (``inject``), which keeps the distribution
-near it when a kink makes most of a generation worse than where it started.
+``BoundTransform`` never reaches a bound, which cost every candidate there). And, from a
+start that is already an optimum, the best point so far is injected into every generation
+(``inject_best``, the campaign's ``elitist``), which keeps the distribution near it when a
+kink makes most of a generation worse than where it started; from a start far from one that
+holds the search back, and is left off.
 """
 
 from __future__ import annotations

@@ -18,19 +18,20 @@ from .schema import CampaignError
 from .tuning_search import StopRules
 
 #: The keys of ``[tuning]`` and of ``[tuning.stop]``.
-TUNING_KEYS = ("cli", "manoeuvres", "drives", "set", "start", "knobs", "hold", "explore", "sigma", "sigma_hold",
-               "population", "stop")
+TUNING_KEYS = ("cli", "manoeuvres", "drives", "set", "start", "knobs", "hold", "sigma", "elitist", "explore",
+               "sigma_explore", "population", "stop")
 STOP_KEYS = ("generations", "evaluations", "tolerance")
 #: The vehicle model's four manoeuvres (SPEC §9), recorded by ``python -m
 #: platform_cosim.vehicle_cues`` and kept in the repository.
 DEFAULT_MANOEUVRES = tuple(f"tests/data/vehicle_cues/{m}.csv" for m in ("braking", "lane_change", "step_steer", "bump"))
 DEFAULT_CLI = "target/release/platform"
-#: CMA-ES's initial step in units of each knob's range, exploring and then held to the start
-#: (docs/cueing-tuning.md: what it finds from the shipped defaults and from issue 11's values).
-DEFAULT_SIGMA = 0.1
-DEFAULT_SIGMA_HOLD = 0.01
-#: The share of the budget spent exploring without the hold, before the held search.
-DEFAULT_EXPLORE = 0.5
+#: CMA-ES's initial step in units of each knob's range, for the search and for the optional
+#: exploration before it (docs/cueing-tuning.md: what they find from the shipped defaults and
+#: from issue 11's values).
+DEFAULT_SIGMA = 0.01
+DEFAULT_SIGMA_EXPLORE = 0.1
+#: The share of the budget spent exploring without the hold before the search (0: none).
+DEFAULT_EXPLORE = 0.0
 
 
 @dataclass(frozen=True)
@@ -45,9 +46,10 @@ class TuningSpec:
     start: tuple[tuple[str, float], ...]
     knobs: tuple[str, ...] | None
     hold: bool
-    explore: float
     sigma: float
-    sigma_hold: float
+    elitist: bool
+    explore: float
+    sigma_explore: float
     population: int | None
     stop: StopRules
 
@@ -141,12 +143,14 @@ def parse_tuning(spec: dict) -> TuningSpec:
     explore = _number(tuning.get("explore", DEFAULT_EXPLORE), "tuning.explore")
     if not 0 <= explore < 1:
         _fail("tuning.explore", f"is a share of the budget: 0 ≤ explore < 1, got {explore!r}")
-    sigma = _number(tuning.get("sigma", DEFAULT_SIGMA), "tuning.sigma", positive=True)
-    if sigma > 1:
-        _fail("tuning.sigma", f"is in units of each knob's range: at most 1, got {sigma!r}")
-    sigma_hold = _number(tuning.get("sigma_hold", DEFAULT_SIGMA_HOLD), "tuning.sigma_hold", positive=True)
-    if sigma_hold > 1:
-        _fail("tuning.sigma_hold", f"is in units of each knob's range: at most 1, got {sigma_hold!r}")
+    steps = {}
+    for key, default in (("sigma", DEFAULT_SIGMA), ("sigma_explore", DEFAULT_SIGMA_EXPLORE)):
+        steps[key] = _number(tuning.get(key, default), f"tuning.{key}", positive=True)
+        if steps[key] > 1:
+            _fail(f"tuning.{key}", f"is in units of each knob's range: at most 1, got {steps[key]!r}")
+    elitist = tuning.get("elitist", True)
+    if not isinstance(elitist, bool):
+        _fail("tuning.elitist", f"must be true or false, got {elitist!r}")
     population = tuning.get("population")
     if population is not None:
         population = _integer(population, "tuning.population", 2)
@@ -163,5 +167,5 @@ def parse_tuning(spec: dict) -> TuningSpec:
     if rules.tolerance < 0:
         _fail("tuning.stop.tolerance", f"must be ≥ 0, got {rules.tolerance!r}")
     return TuningSpec(name, seed, Path(cli), library, _assignments(tuning.get("set", {}), "tuning.set"),
-                      _assignments(tuning.get("start", {}), "tuning.start"), knobs, hold, explore, sigma, sigma_hold,
-                      population, rules)
+                      _assignments(tuning.get("start", {}), "tuning.start"), knobs, hold, steps["sigma"], elitist,
+                      explore, steps["sigma_explore"], population, rules)
