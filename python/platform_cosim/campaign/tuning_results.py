@@ -9,8 +9,9 @@
 - ``NAME.best.toml``: the best parameters as a ``[tuning.start]`` table (paste it into a
   campaign to go on from there), and ``NAME.best.args``: the same as ``platform cueing`` flags;
 - ``NAME.summary.json`` and ``NAME.summary.md``: start and best, per manoeuvre, the search;
-- ``NAME.png``: the convergence (every evaluation, the best so far, CMA-ES's step size, and
-  the best point's knobs in units of their ranges, generation by generation).
+- ``NAME.png``: the convergence (every evaluation and the best so far, how far below the
+  start the best has come, CMA-ES's step size, and the best point's knobs in units of their
+  ranges, generation by generation).
 """
 
 from __future__ import annotations
@@ -77,7 +78,8 @@ def plot_convergence(rows: list[dict], generations, knobs, path: Path, title: st
     explored = [(i, r["objective"]) for i, r in ok if r.get("stage") == "explore"]
     x, values = (np.array([i for i, _ in final]), np.array([v for _, v in final])) if final else (np.array([]), np.array([]))
     best = np.minimum.accumulate(values) if len(values) else values
-    fig, (ax1, ax2, ax3) = plt.subplots(3, 1, figsize=(9, 10), sharex=False)
+    fig, (ax1, ax4, ax2, ax3) = plt.subplots(4, 1, figsize=(9, 13), sharex=False,
+                                             gridspec_kw={"height_ratios": [3, 2, 2, 3]})
     start = values[0] if len(values) else np.nan
     if explored:
         ax1.scatter([i for i, _ in explored], [v for _, v in explored], s=6, alpha=0.3, color="C1",
@@ -93,6 +95,16 @@ def plot_convergence(rows: list[dict], generations, knobs, path: Path, title: st
     ax1.set_title(title)
     ax1.legend(loc="upper right")
     ax1.grid(alpha=0.3)
+    # How far below the start the best has come: visible however small (a tuned start moves
+    # by 1e-5 in an objective of 0.64, which the first panel cannot show).
+    gain = start - best if len(best) else best
+    shown = gain > 0
+    if shown.any():
+        ax4.semilogy(x[shown], gain[shown], drawstyle="steps-post", color="C3")
+    ax4.set_xlim(ax1.get_xlim())
+    ax4.set_xlabel("evaluation")
+    ax4.set_ylabel("start − best so far")
+    ax4.grid(alpha=0.3, which="both")
     g = [gen.number for gen in generations]
     ax2.semilogy(g, [gen.sigma for gen in generations], color="C2")
     ax2.set_xlabel("generation")
