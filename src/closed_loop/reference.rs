@@ -2,7 +2,7 @@
 //! file, linearly interpolated between rows.
 //!
 //! The format (the `platform simulate --reference` file; Python's
-//! `platform_cosim.references.read_reference_csv` reads it by the same rules, and both are
+//! `platform_cosim.experiments.references.read_reference_csv` reads it by the same rules, and both are
 //! tested on every file of `tests/data/reference_csv/`):
 //! - UTF-8 text; one leading byte-order mark is ignored (spreadsheets write one).
 //! - Lines end with LF or CRLF (one `\r` before the `\n` is dropped; a `\r` elsewhere is

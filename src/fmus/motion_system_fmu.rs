@@ -1,7 +1,7 @@
 //! `MotionSystem`: plant and controller closed inside one FMU (SPEC §8).
 //!
 //! Its parts are the two FMUs' own adapters, and its variables their declarations
-//! ([`crate::fmi2::compose`]): the controller's measurement inputs are fed from the plant's
+//! ([`crate::fmi::compose`]): the controller's measurement inputs are fed from the plant's
 //! outputs of the same name and the plant's valve commands from the controller's `u[i]`; the
 //! nominal geometry (and `u_max`), declared by both, is one parameter that sets both.
 //!
@@ -15,8 +15,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::{ControllerFmu, PlantFmu};
-use crate::fmi2::compose::{feed, Composed, Composition, PartOf};
-use crate::fmi2::{DefaultExperiment, EnumerationType, FmuModel, StepLog, StepOutcome, Variable};
+use crate::fmi::compose::{feed, Builder, Composed, Composition, PartOf, Tables};
+use crate::fmi::{DefaultExperiment, EnumerationType, FmuModel, StepLog, StepOutcome, Variable};
 
 /// How far (in inner samples) a master's communication point may drift off a sample instant
 /// and still be taken as that instant: 1 µs at 1 ms, more than a million accumulated
@@ -57,20 +57,22 @@ impl PartOf<ControllerFmu> for MotionSystemFmu {
     }
 }
 
+/// Room for the parts' variables together.
+const CAPACITY: usize = ControllerFmu::VARIABLES.len() + PlantFmu::VARIABLES.len();
+
+/// The closed loop's tables, computed at compile time from the parts' declarations (the
+/// controller first: its reference inputs lead the table).
+static TABLES: Tables<MotionSystemFmu, CAPACITY> = Builder::new()
+    .part::<ControllerFmu>(&CONTROLLER_FED_INPUTS)
+    .part::<PlantFmu>(&PLANT_FED_INPUTS)
+    .build();
+
+static COMPOSITION: Composition<MotionSystemFmu> = TABLES.composition();
+
 impl Composed for MotionSystemFmu {
+    #[inline]
     fn composition() -> &'static Composition<Self> {
-        static COMPOSITION: std::sync::OnceLock<Composition<MotionSystemFmu>> =
-            std::sync::OnceLock::new();
-        COMPOSITION.get_or_init(|| {
-            // The controller first: its reference inputs lead the table.
-            Composition::builder()
-                .part::<ControllerFmu>(&CONTROLLER_FED_INPUTS)
-                .part::<PlantFmu>(&PLANT_FED_INPUTS)
-                .build(&[
-                    ControllerFmu::enumeration_types(),
-                    PlantFmu::enumeration_types(),
-                ])
-        })
+        &COMPOSITION
     }
 }
 
@@ -198,8 +200,8 @@ impl FmuModel for MotionSystemFmu {
     }
 
     /// Both parts' rules, each parameter once (the nominal geometry is shared).
-    fn parameter_rules() -> Vec<(&'static str, &'static str)> {
-        super::pages::texts(&<Self as super::pages::ParameterRules>::rules())
+    fn parameter_rules() -> Vec<crate::fmi::ParameterRule> {
+        super::pages::motion_system_rules()
     }
 
     fn new_default() -> Self {
@@ -209,13 +211,8 @@ impl FmuModel for MotionSystemFmu {
         }
     }
 
-    fn variables() -> &'static [Variable<Self>] {
-        Self::composition().variables()
-    }
-
-    fn enumeration_types() -> &'static [EnumerationType] {
-        Self::composition().enumeration_types()
-    }
+    const VARIABLES: &'static [Variable<Self>] = COMPOSITION.variables();
+    const ENUMERATION_TYPES: &'static [EnumerationType] = COMPOSITION.enumeration_types();
 
     fn default_experiment() -> DefaultExperiment {
         DefaultExperiment {
@@ -288,7 +285,7 @@ mod tests {
     use super::*;
     use crate::closed_loop::{ClosedLoop, Run};
     use crate::control::{CascadeParams, ControlMode, FineInterpolator};
-    use crate::fmi2::{Causality, VariableKind};
+    use crate::fmi::{Causality, VariableKind};
     use crate::plant::PlantParams;
 
     struct Silent;
@@ -382,6 +379,35 @@ mod tests {
             connections,
             [&into_controller[..], &into_plant[..]].concat()
         );
+    }
+
+    /// The one composition rule a constant cannot check: a shared parameter's parts agree
+    /// on its default.
+    #[test]
+    fn the_parts_agree_on_the_default_of_every_shared_parameter() {
+        let composition = MotionSystemFmu::composition();
+        assert_eq!(
+            composition.check_shared(&MotionSystemFmu::new_default()),
+            Ok(())
+        );
+        let mut apart = MotionSystemFmu::new_default();
+        apart.plant = {
+            let mut plant = PlantFmu::new_default();
+            set_part_real(&mut plant, "stroke", 0.45);
+            plant
+        };
+        assert!(composition.check_shared(&apart).is_err());
+    }
+
+    fn set_part_real<M: FmuModel>(model: &mut M, name: &str, value: f64) {
+        match M::variables()
+            .iter()
+            .find(|v| v.name == name)
+            .map(|v| v.kind)
+        {
+            Some(VariableKind::Real { set: Some(set), .. }) => set.write(model, value),
+            _ => panic!("{name} is not a settable Real"),
+        }
     }
 
     #[test]

@@ -1,7 +1,7 @@
 """The cueing tuning as a campaign (issue 20): the washout's parameters optimised over the
 manoeuvre library by CMA-ES, each generation's candidates evaluated in parallel on dask.
 
-    PYTHONPATH=python .venv/bin/python -m platform_cosim.campaign campaigns/cueing_tuning.toml
+    .venv/bin/python -m platform_cosim.campaign campaigns/cueing_tuning.toml
 
 One implementation of each part: the objective is the crate's (``src/cueing/tuning.rs``,
 evaluated by ``platform cueing --objective``, :mod:`.tuning_objective`), the search is

@@ -22,7 +22,7 @@ TUNING_KEYS = ("cli", "manoeuvres", "drives", "set", "start", "knobs", "hold", "
                "sigma_explore", "population", "stop")
 STOP_KEYS = ("generations", "evaluations", "tolerance")
 #: The vehicle model's four manoeuvres (SPEC §9), recorded by ``python -m
-#: platform_cosim.vehicle_cues`` and kept in the repository.
+#: platform_cosim.cueing.vehicle_cues`` (``platform-cosim vehicle-cues``) and kept in the repository.
 DEFAULT_MANOEUVRES = tuple(f"tests/data/vehicle_cues/{m}.csv" for m in ("braking", "lane_change", "step_steer", "bump"))
 DEFAULT_CLI = "target/release/platform"
 #: CMA-ES's initial step in units of each knob's range, for the search and for the optional

@@ -20,7 +20,7 @@ use pneumatic_platform::cueing::tuning::{
     dominant_axis, dominant_ratio, manoeuvre_cost, objective, summed_ratio, KNOBS,
 };
 use pneumatic_platform::cueing::CueingParams;
-use pneumatic_platform::fmi2::FmuModel;
+use pneumatic_platform::fmi::FmuModel;
 use pneumatic_platform::fmus::CueingFmu;
 use pneumatic_platform::plant::PlantParams;
 
@@ -33,14 +33,14 @@ const SUSTAINED: [&str; 2] = ["braking", "step_steer"];
 
 /// What `--tune` says now that the search is a campaign.
 const TUNE_MOVED: &str = "--tune: the tuning is a campaign now (issue 20: CMA-ES over the \
-manoeuvre library, each generation evaluated in parallel): run\n    PYTHONPATH=python \
+manoeuvre library, each generation evaluated in parallel): run\n    \
 .venv/bin/python -m platform_cosim.campaign campaigns/cueing_tuning.toml\n(docs/cueing-tuning.md; \
 list your manoeuvres and recorded drives there; `platform cueing --objective` evaluates its \
 objective for given parameters)";
 
 const AFTER_HELP: &str = "\
 FILE.csv (--vehicle): columns time,f_x,f_y,f_z,omega_x,omega_y,omega_z (s, m/s2, rad/s; ISO
-8855 vehicle axes at the driver's head), e.g. from `python -m platform_cosim.vehicle_cues`.
+8855 vehicle axes at the driver's head), e.g. from `platform-cosim vehicle-cues`.
 --set: any parameter of MotionCueing.fmu by its FMI name (gravity=9.81 for a vehicle model
 with g = 9.81). Manoeuvres named braking or step_steer (by file stem) are sustained cues,
 judged on their dominant axis too.
@@ -205,7 +205,7 @@ fn write_knobs(cueing: &CueingParams, out: &mut Output) -> Outcome {
                 .iter()
                 .find(|v| v.name == k.name)
                 .and_then(|v| match v.kind {
-                    pneumatic_platform::fmi2::VariableKind::Real { unit, .. } => unit,
+                    pneumatic_platform::fmi::VariableKind::Real { unit, .. } => unit,
                     _ => None,
                 })
                 .unwrap_or("1");
