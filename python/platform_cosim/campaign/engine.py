@@ -57,8 +57,13 @@ def connect(scheduler: str | None = None, workers: int | None = None):
     # profiles of the last 1,000 s: CPU a campaign needs, and worker memory that grows for
     # its first quarter hour (measured: +9 MB per worker over 2,700 short samples with it,
     # +2.3 MB over 1,800 without). A cluster started elsewhere sets it for its own workers
-    # (DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED=False, docs/campaigns.md).
-    with dask.config.set({"distributed.worker.profile.enabled": False}):
+    # (DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED=False, docs/campaigns.md). The rest of
+    # that growth is the worker's bounded event logs filling up (1,000s of entries, a few per
+    # task); kept short, a worker's memory is flat after its first 1,000 samples (measured:
+    # +0.0 MB from 1,200 to 2,000 samples, against +0.6 MB from 1,200 to 2,100 with the defaults).
+    with dask.config.set({"distributed.worker.profile.enabled": False,
+                          "distributed.admin.low-level-log-length": 10,
+                          "distributed.admin.log-length": 10}):
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
                                silence_logs=logging.ERROR)
     client = Client(cluster)
