@@ -159,6 +159,28 @@ def test_the_page_ties_the_runs_together_and_names_the_fmus_build(page, out):
         assert (out / ref).is_file(), f"the page refers to {ref}, which out/ lacks"
 
 
+def test_a_campaigns_summary_is_a_section_with_its_verdict(tmp_path):
+    """A campaign run into out/campaigns/ (as scripts/run-experiments runs campaigns/demo.toml)
+    gets a section: its figure, its summary table and a badge from the summary's requirements."""
+    _require(DIST / "MotionSystem.fmu")
+    out = tmp_path / "out"
+    result = subprocess.run(
+        [sys.executable, "-m", "platform_cosim.campaign", str(REPO_ROOT / "campaigns" / "demo.toml"), "--serial",
+         "--limit", "2", "--no-progress", "--fmu-dir", str(DIST), "--out", str(out / "campaigns")],
+        capture_output=True, text=True, timeout=600, env={**os.environ, "MPLBACKEND": "Agg"})
+    assert result.returncode in (0, 1), f"the campaign failed ({result.returncode}): {result.stderr[-2000:]}"
+    summary = json.loads((out / "campaigns" / "demo.summary.json").read_text())
+    text = write_page(out, DIST).read_text(encoding="utf-8")
+    section = re.search(r"<section id='s-campaign_demo'.*?</section>", text, flags=re.S)
+    assert section, "the page has no section for out/campaigns/demo.summary.md"
+    assert "src='campaigns/demo.png'" in section.group(0) and (out / "campaigns" / "demo.png").is_file()
+    failing = sum(r["failing"] > 0 for r in summary["requirements"].values())
+    badge = f"{failing} fail" if failing else f"{len(summary['requirements'])} pass"
+    assert re.search(rf"href='#campaign_demo'><span>demo</span><span class='badge [a-z]+'>{badge}</span>", text), badge
+    for name in summary["requirements"]:
+        assert name.replace("<", "&lt;").replace(">", "&gt;") in section.group(0), name
+
+
 def test_the_drawn_legs_have_the_csvs_strokes_and_the_page_logs_nothing(page, out):
     seen = []
     for time in TIMES:

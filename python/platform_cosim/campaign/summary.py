@@ -78,8 +78,9 @@ def _g(v) -> str:
 def markdown(summary: dict, title: str, rows: list[dict] | None = None) -> str:
     s = summary
     lines = [f"# Campaign {title}", "",
-             f"{s['samples']} samples: {s['status']['ok']} ok, {s['status']['failed']} failed, {s['status']['lost']} lost "
-             "(workers died more often than the scheduler allows; run again to resume them).", ""]
+             f"{s['samples']} samples: {s['status']['ok']} ok, {s['status']['failed']} failed, {s['status']['lost']} lost"
+             + (" (lost: their workers died more often than the scheduler allows; run again to resume them)."
+                if s['status']['lost'] else "."), ""]
     if s["verdicts"]:
         lines += ["Verdicts: " + ", ".join(f"{k} {v}" for k, v in sorted(s["verdicts"].items())), ""]
     if s["requirements"]:

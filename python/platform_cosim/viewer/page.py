@@ -8,8 +8,8 @@ It reads what the experiments wrote into ``out/`` (nothing is simulated here): t
 runs (``{run}_{mode}.csv``, ``..._motion_system.csv``, ``metrics.md``/``.json``, fig10-12),
 the communication-step study (``step_sizes.*`` and its representative runs
 ``step_sizes_*.csv``), the robustness sweep (``robustness.*`` and ``robustness_worst_*.csv``),
-the decoupling study, the motion-cueing manoeuvres (``cueing_*``), the Rust CLI's runs
-(``out/cli``). A part whose files are missing is said to be missing on the page, never left
+the decoupling study, the motion-cueing manoeuvres (``cueing_*``), the campaigns' summaries
+(``campaigns/*.summary.*``), the Rust CLI's runs (``out/cli``). A part whose files are missing is said to be missing on the page, never left
 out silently. The geometry and the versions come from the FMUs in ``--dist``.
 """
 
@@ -208,6 +208,37 @@ class PageBuilder:
         badge = self.requirements_badge(report.get("requirements")) if isinstance(report, dict) else None
         self.sections.append(Section(sid, "Studies", title, "\n".join(body), badge, runs))
 
+    def campaigns(self) -> None:
+        """One section per campaign summary in out/campaigns/ (scripts/run-experiments runs
+        campaigns/demo.toml there): its figure, its summary and its result tables."""
+        for summary_md in sorted((self.out / "campaigns").glob("*.summary.md")):
+            name = summary_md.name[: -len(".summary.md")]
+            stem = f"campaigns/{name}"
+            blocks = self.blocks(f"{stem}.summary.md")
+            summary = self.json(f"{stem}.summary.json")
+            body = [f"<h1>Campaign {html.escape(name)}</h1>",
+                    "<p>A simulation campaign (docs/campaigns.md): every sample one task on dask, its "
+                    "parameters drawn from the campaign file; the distributions of its metrics and the "
+                    "fraction of samples failing each requirement.</p>",
+                    self.figures([(f"{stem}.png", f"the metrics of campaign {name}, by design and mode")]),
+                    "<h2>Summary</h2>",
+                    markdown.to_html(blocks[1:] if blocks and blocks[0].kind == "h1" else blocks, shift=2),
+                    self.files([f"{stem}.summary.md", f"{stem}.summary.json", f"{stem}.csv", f"{stem}.parquet"])]
+            self.sections.append(Section(f"campaign_{name}", "Campaigns", name, "\n".join(body),
+                                         self.campaign_badge(summary), []))
+
+    @staticmethod
+    def campaign_badge(summary) -> tuple[str, str] | None:
+        """How many requirements fail on some sample, or that all pass on every sample."""
+        if not isinstance(summary, dict) or not isinstance(summary.get("requirements"), dict):
+            return None
+        requirements = summary["requirements"].values()
+        failing = sum(r.get("failing", 0) > 0 for r in requirements)
+        not_ok = summary.get("status", {}).get("failed", 0) + summary.get("status", {}).get("lost", 0)
+        if failing or not_ok:
+            return (f"{failing} fail", "fail")
+        return (f"{len(summary['requirements'])} pass", "pass")
+
     def _plant_for(self, csv: Path) -> Path:
         return self.dist / MOTION_SYSTEM_FILE if "motion_system" in csv.stem or "MotionSystem" in csv.stem else self.plant
 
@@ -292,6 +323,7 @@ class PageBuilder:
         self.study("decoupling", "Decoupling (cascade_ff)", "decoupling.md", "decoupling.json",
                    [("decoupling.png", "decoupling and tracking of cascade_ff")], None, None)
         self.cueing()
+        self.campaigns()
         self.cli()
         self.all_files()
         nav, group = [], None
