@@ -28,6 +28,7 @@ from platform_cosim.experiments.metrics import compute_metrics, minimum_results
 from platform_cosim.masters.motion_system import simulate_motion_system
 from platform_cosim.experiments.references import pulse_reference
 from platform_cosim.experiments.step_sizes import hit_end_stop, oscillates
+from platform_cosim.experiments import step_sizes
 
 TESTED_STEPS_MS = (1, 2, 4, 5, 10, 60)
 HEAVE_BOUND_MM = 0.2  # SPEC §6, pulse/cascade
@@ -95,3 +96,17 @@ def test_motion_system_is_exact_at_ten_milliseconds(motion_system_fmu):
     assert not hit_end_stop(traj) and not oscillates(traj)
     assert heave_mm < HEAVE_BOUND_MM
     assert all(c.passed for c in minimum_results({("pulse", "cascade"): metrics}))
+
+
+def test_the_summary_says_when_no_tested_step_is_stable():
+    """`--steps 10 60` (no stable step of the two-FMU loop) once crashed the summary (None:g);
+    it now says so, and names the steps that do hold."""
+    rows = [
+        {"system": "two FMUs", "step_ms": 10.0, "verdict": "oscillates", "spec6_all_pass": False},
+        {"system": "two FMUs", "step_ms": 60.0, "verdict": "end stop", "spec6_all_pass": False},
+        {"system": "MotionSystem", "step_ms": 10.0, "verdict": "stable", "spec6_all_pass": True},
+        {"system": "MotionSystem", "step_ms": 60.0, "verdict": "stable", "spec6_all_pass": False},
+    ]
+    line = step_sizes.summary_line(rows)
+    assert line.count("none of the tested steps") == 2, line
+    assert line.endswith("up to 10 ms."), line

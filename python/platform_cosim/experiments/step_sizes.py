@@ -185,6 +185,21 @@ def largest_stable(rows: list[dict], system: str = "two FMUs", require_spec6: bo
     return best
 
 
+def summary_line(rows: list[dict]) -> str:
+    """The study's verdict in one sentence; "none of the tested steps" where even the smallest
+    step a user asked for (``--steps``) fails."""
+
+    def up_to(step: float | None) -> str:
+        return "none of the tested steps" if step is None else f"{step:g} ms"
+
+    return (
+        f"Two-FMU loop: largest tested step up to which it is stable: {up_to(largest_stable(rows))}; "
+        f"stable and meeting every docs/specification.md §6 minimum result: {up_to(largest_stable(rows, require_spec6=True))}. "
+        f"MotionSystem: stable and meeting docs/specification.md §6 up to "
+        f"{up_to(largest_stable(rows, 'MotionSystem', True))}."
+    )
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="platform-cosim step-sizes", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--fmu-dir", type=Path, default=None, help=FMU_DIR_HELP)
@@ -202,11 +217,7 @@ def main(argv=None) -> int:
     table = markdown(rows)
     stable = largest_stable(rows)
     accurate = largest_stable(rows, require_spec6=True)
-    summary = (
-        f"Two-FMU loop: largest tested step up to which it is stable: {stable:g} ms; "
-        f"stable and meeting every docs/specification.md §6 minimum result: {accurate:g} ms. "
-        f"MotionSystem: stable and meeting docs/specification.md §6 up to {largest_stable(rows, 'MotionSystem', True):g} ms."
-    )
+    summary = summary_line(rows)
     failures = [f"- {r['system']} at {r['step_ms']:g} ms: {f}" for r in rows for f in r["spec6_failed"]]
     print()
     print(table)
