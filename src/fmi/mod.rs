@@ -31,6 +31,7 @@ mod logging;
 mod model;
 mod number;
 mod set_plan;
+pub mod shapes;
 mod state_machine;
 mod state_serialization;
 pub mod units;
