@@ -3,7 +3,6 @@
 
 use std::fmt;
 
-use super::state_machine::State;
 use super::state_serialization::EnvelopeError;
 use super::variable_access::{ValueRefusal, WriteRefusal};
 
@@ -13,6 +12,8 @@ pub enum ScalarValue {
     Real(f64),
     Integer(i32),
     Boolean(bool),
+    /// An FMI 3.0 Int64 (the values of Enumerations).
+    Int64(i64),
 }
 
 impl fmt::Display for ScalarValue {
@@ -21,6 +22,7 @@ impl fmt::Display for ScalarValue {
             ScalarValue::Real(value) => write!(f, "{value}"),
             ScalarValue::Integer(value) => write!(f, "{value}"),
             ScalarValue::Boolean(value) => write!(f, "{value}"),
+            ScalarValue::Int64(value) => write!(f, "{value}"),
         }
     }
 }
@@ -43,8 +45,25 @@ pub enum CallError {
     NotWritable {
         vr: u32,
         name: &'static str,
-        state: State,
+        /// The state, as the standard names it.
+        state: &'static str,
         why: WriteRefusal,
+        /// The standard's name of the function that ends the time for approximate values
+        /// (fmi2EnterInitializationMode, fmi3EnterInitializationMode).
+        enter_initialization: &'static str,
+    },
+    /// FMI 3.0: a value reference of an array's element other than its first; arrays are
+    /// addressed by their own value reference only.
+    InsideArray {
+        vr: u32,
+        array: &'static str,
+        array_vr: u32,
+        len: u32,
+    },
+    /// FMI 3.0: `nValues` differs from the number of values the value references hold.
+    ValueCount {
+        given: usize,
+        expected: usize,
     },
     BadValue {
         vr: u32,
@@ -65,6 +84,8 @@ pub enum CallError {
     PastStopTime {
         end: f64,
         stop: f64,
+        /// The function that set the stop time.
+        set_by: &'static str,
     },
     UnknownLogCategory(String),
     UnknownStatusKind(i32),
@@ -83,6 +104,10 @@ pub enum CallError {
     TunableParametersRejected(String),
     /// The model cannot take a step this long; nothing was computed.
     StepTooLong(String),
+    /// FMI 3.0: fmi3EnterEventMode on an instance created with `eventModeUsed = false`.
+    EventModeNotUsed,
+    /// FMI 3.0: a function this FMU's interface type does not have; the text says which.
+    NotThisInterface(&'static str),
 }
 
 impl fmt::Display for CallError {
@@ -114,10 +139,36 @@ impl fmt::Display for CallError {
                 name,
                 state,
                 why,
+                enter_initialization,
+            } => {
+                write!(
+                    f,
+                    "variable {name} (value reference {vr}) cannot be set in state {state}: "
+                )?;
+                match why {
+                    WriteRefusal::ApproxInInitialization => write!(
+                        f,
+                        "its initial value is only a guess (initial=\"approx\"), which can be \
+                         set before {enter_initialization} only"
+                    ),
+                    why => why.fmt(f),
+                }
+            }
+            CallError::InsideArray {
+                vr,
+                array,
+                array_vr,
+                len,
             } => write!(
                 f,
-                "variable {name} (value reference {vr}) cannot be set in state {}: {why}",
-                state.name()
+                "value reference {vr} is an element of the array {array} (value reference \
+                 {array_vr}, {len} elements); FMI 3.0 addresses an array by its own value \
+                 reference, with its {len} values consecutive in values[]"
+            ),
+            CallError::ValueCount { given, expected } => write!(
+                f,
+                "nValues = {given}, but the value references hold {expected} values (an array \
+                 counts all its elements); nothing was changed"
             ),
             CallError::BadValue {
                 vr,
@@ -143,10 +194,9 @@ impl fmt::Display for CallError {
                 "currentCommunicationPoint = {given} does not match the FMU's time {expected} \
                  (the previous step ended there)"
             ),
-            CallError::PastStopTime { end, stop } => write!(
+            CallError::PastStopTime { end, stop, set_by } => write!(
                 f,
-                "the step would end at t = {end}, after the stopTime {stop} set by \
-                 fmi2SetupExperiment"
+                "the step would end at t = {end}, after the stopTime {stop} set by {set_by}"
             ),
             CallError::UnknownLogCategory(name) => {
                 write!(f, "unknown log category {name:?}; this FMU logs ")?;
@@ -189,6 +239,11 @@ impl fmt::Display for CallError {
             CallError::StepTooLong(message) => {
                 write!(f, "communicationStepSize refused: {message}")
             }
+            CallError::EventModeNotUsed => f.write_str(
+                "the instance was created with eventModeUsed = false, so it never enters \
+                 Event Mode (the models raise no events either way)",
+            ),
+            CallError::NotThisInterface(why) => f.write_str(why),
         }
     }
 }

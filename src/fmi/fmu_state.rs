@@ -1,10 +1,12 @@
-//! What an FMU state (fmi2GetFMUstate) holds, and the boxes handed to the master.
+//! What an FMU state (fmi2GetFMUstate, fmi3GetFMUState) holds, and the boxes handed to the
+//! master.
 
 use std::marker::PhantomData;
 
 use serde::{Deserialize, Serialize};
 
-use super::state_machine::State;
+use super::standard::Standard;
+use super::state_machine::{State, StateMask};
 use super::state_serialization::fnv1a64;
 use super::FmuModel;
 
@@ -24,8 +26,8 @@ pub struct RunState<M> {
 }
 
 impl<M: FmuModel> RunState<M> {
-    /// As after fmi2Instantiate: default parameters, start time from the default experiment
-    /// until fmi2SetupExperiment says otherwise.
+    /// As after instantiation: default parameters, start time from the default experiment
+    /// until the master sets up the experiment.
     pub fn fresh() -> RunState<M> {
         let start = M::default_experiment().start_time;
         let start = if start.is_finite() { start } else { 0.0 };
@@ -40,9 +42,14 @@ impl<M: FmuModel> RunState<M> {
     }
 
     /// Checks what a deserialized state could carry but a real one never does.
-    pub fn check_restorable(&self) -> Result<(), &'static str> {
+    /// `states` are those of the standard restoring it: FMI 3.0's EventMode means nothing to
+    /// an FMI 2.0 instance.
+    pub fn check_restorable(&self, states: StateMask) -> Result<(), &'static str> {
         if self.state == State::Fatal {
             return Err("it records the Fatal state");
+        }
+        if !states.contains(self.state) {
+            return Err("it records a state this version of the standard does not have");
         }
         let finite_stop = self.stop_time.is_none_or(f64::is_finite);
         if !(self.time.is_finite() && self.start_time.is_finite() && finite_stop) {
@@ -60,6 +67,11 @@ impl<M: FmuModel> Magic<M> {
     const MODEL: u64 = fnv1a64(M::MODEL_IDENTIFIER.as_bytes()) ^ ((M::STATE_VERSION as u64) << 17);
     pub const INSTANCE: u64 = Self::MODEL ^ u64::from_le_bytes(*b"INSTANCE");
     pub const FMU_STATE: u64 = Self::MODEL ^ u64::from_le_bytes(*b"FMUSTATE");
+
+    /// The magic of an instance driven through standard `B`'s functions.
+    pub const fn instance<B: Standard>() -> u64 {
+        Self::INSTANCE ^ B::TAG
+    }
 }
 
 /// An FMU state as handed to the master: a box whose first field is the magic number.

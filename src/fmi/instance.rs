@@ -5,42 +5,44 @@
 //! Every refusal leaves the instance exactly as it was: all arguments are checked before
 //! anything is written, and model computations that may fail run on a copy or are undone.
 
-use std::ffi::c_int;
+use std::ffi::c_void;
 use std::fmt;
 use std::marker::PhantomData;
 use std::ptr::NonNull;
 
 use super::accessors::{Accessor, Accessors};
 use super::call_error::CallError;
-use super::fmi2::types::{
-    Fmi2FmuState, Fmi2Status, FMI2_DO_STEP_STATUS, FMI2_FALSE, FMI2_LAST_SUCCESSFUL_TIME,
-    FMI2_PENDING_STATUS, FMI2_TERMINATED,
-};
 use super::fmu_state::{Magic, RunState, StoredState};
 use super::logging::{LogCategory, Logger, StepLogger};
 use super::set_plan::SetPlans;
-use super::state_machine::{Fmi2Function, State};
+use super::standard::{CallFunction, Standard};
+use super::state_machine::State;
 use super::state_serialization::{envelope_size, read_envelope, write_envelope};
+use super::status::Status;
 use super::variable_access::{check_writable, type_name, ScalarType, WriteRefusal};
 use super::{FmuModel, Setter, StepOutcome, Variable, VariableKind};
 
-/// The result of a call body: a status, or the reason for fmi2Error.
-pub type CallResult = Result<Fmi2Status, CallError>;
+/// The result of a call body: a status, or the reason for Error.
+pub type CallResult = Result<Status, CallError>;
+
+/// An FMU state handle as the C functions pass it (`fmi2FMUstate`, `fmi3FMUState`).
+pub type FmuStateHandle = *mut c_void;
 
 /// Relative tolerance of the communication point and stop time checks: masters computing
 /// `t + h` in floating point land within a few ulps of the FMU's own sum.
 const TIME_TOLERANCE: f64 = 1e-9;
 
-/// One instance, owned through the `fmi2Component` pointer.
+/// One instance, owned through the C instance pointer (`fmi2Component`, `fmi3Instance`) and
+/// driven through the functions of standard `B`.
 #[repr(C)]
-pub struct Instance<M: FmuModel> {
-    /// [`Magic::INSTANCE`] while the instance lives; first, so it can be checked through an
+pub struct Instance<M: FmuModel, B: Standard> {
+    /// [`Magic::instance`] while the instance lives; first, so it can be checked through an
     /// untrusted pointer.
-    pub(super) magic: u64,
-    logger: Logger,
-    /// The `resources` directory, if fmi2Instantiate was given a usable `file` URI.
+    pub(crate) magic: u64,
+    pub(crate) logger: Logger,
+    /// The `resources` directory, if the instantiation gave a usable one.
     resource_directory: Option<String>,
-    run: RunState<M>,
+    pub(crate) run: RunState<M>,
     /// FMU states this instance created and has not freed; only these are accepted back.
     stored_states: Vec<NonNull<StoredState<M>>>,
     /// Per FMI type and value reference, what a get or set needs of the variable (the
@@ -49,31 +51,46 @@ pub struct Instance<M: FmuModel> {
     accessors: Accessors<M>,
     /// The last list each fmi2SetXXX type was called with and accepted, checked once.
     plans: SetPlans<M>,
+    /// What only the backend of `B` keeps.
+    pub(crate) data: B::InstanceData,
 }
 
 // SAFETY: an instance exclusively owns its model, its logger and the boxes in
 // `stored_states`, so moving it to another thread moves all of it. The master's environment
 // pointer inside the logger is never dereferenced by the FMU.
-unsafe impl<M: FmuModel> Send for Instance<M> {}
+unsafe impl<M: FmuModel, B: Standard> Send for Instance<M, B> {}
 
-impl<M: FmuModel> Instance<M> {
-    pub fn new(logger: Logger, resource_directory: Option<String>) -> Instance<M> {
+impl<M: FmuModel, B: Standard> Instance<M, B> {
+    /// The magic number of a live instance of `M` driven through `B`.
+    pub const MAGIC: u64 = Magic::<M>::instance::<B>();
+
+    pub fn new(
+        logger: Logger,
+        resource_directory: Option<String>,
+        data: B::InstanceData,
+    ) -> Instance<M, B> {
         Instance {
-            magic: Magic::<M>::INSTANCE,
+            magic: Self::MAGIC,
             logger,
             resource_directory,
             run: RunState::fresh(),
             stored_states: Vec::new(),
             accessors: Accessors::new(),
             plans: SetPlans::default(),
+            data,
         }
+    }
+
+    /// The state the instance is in.
+    pub fn state(&self) -> State {
+        self.run.state
     }
 
     /// The state machine check at the top of every call; inlined, so that with the function
     /// known at the call site it is one bit test.
     #[inline]
-    pub fn check_state(&self, function: Fmi2Function) -> Result<(), Fmi2Status> {
-        if function.is_allowed_in(self.run.state) {
+    pub fn check_state(&self, function: B::Function) -> Result<(), Status> {
+        if function.allowed_states().contains(self.run.state) {
             Ok(())
         } else {
             Err(self.refuse_call_sequence(function))
@@ -81,25 +98,25 @@ impl<M: FmuModel> Instance<M> {
     }
 
     #[cold]
-    fn refuse_call_sequence(&self, function: Fmi2Function) -> Fmi2Status {
+    fn refuse_call_sequence(&self, function: B::Function) -> Status {
         self.logger.error(format_args!(
             "{}: illegal call sequence (state {}){}",
             function.name(),
-            self.run.state.name(),
+            B::state_name(self.run.state),
             function.hint()
         ));
-        Fmi2Status::Error
+        Status::Error
     }
 
-    /// Logs why a call was refused and returns fmi2Error.
-    pub fn fail(&self, function: Fmi2Function, error: &CallError) -> Fmi2Status {
+    /// Logs why a call was refused and returns Error.
+    pub fn fail(&self, function: B::Function, error: &CallError) -> Status {
         self.logger
             .error(format_args!("{}: {}", function.name(), error));
-        Fmi2Status::Error
+        Status::Error
     }
 
-    /// After a caught panic: nothing but fmi2FreeInstance is allowed any more.
-    pub fn enter_fatal(&mut self, function: Fmi2Function, panic_message: &str) {
+    /// After a caught panic: nothing but freeing the instance is allowed any more.
+    pub fn enter_fatal(&mut self, function: B::Function, panic_message: &str) {
         self.run.state = State::Fatal;
         self.logger.fatal(format_args!(
             "{}: internal error (panic: {panic_message}); the instance is unusable and can \
@@ -110,7 +127,7 @@ impl<M: FmuModel> Instance<M> {
 
     /// Inlined, so that where `logCalls` is off the arguments are not even assembled.
     #[inline]
-    fn log_call(&self, arguments: fmt::Arguments<'_>) {
+    pub(crate) fn log_call(&self, arguments: fmt::Arguments<'_>) {
         self.logger.call(arguments);
     }
 
@@ -118,15 +135,15 @@ impl<M: FmuModel> Instance<M> {
         if self.logger.will_send(LogCategory::Calls) {
             let resources = self.resource_directory.as_deref().unwrap_or("(none)");
             self.log_call(format_args!(
-                "fmi2Instantiate(instanceName = {:?}, loggingOn = {logging_on}): resources \
-                 at {resources}",
+                "{}(instanceName = {:?}, loggingOn = {logging_on}): resources at {resources}",
+                B::NAMES.instantiate,
                 self.logger.instance_name()
             ));
         }
     }
 
     pub fn log_freed(&self) {
-        self.log_call(format_args!("fmi2FreeInstance()"));
+        self.log_call(format_args!("{}()", B::NAMES.free_instance));
     }
 
     // ----- logging, experiment, mode changes -------------------------------------------
@@ -140,11 +157,12 @@ impl<M: FmuModel> Instance<M> {
         if self.logger.will_send(LogCategory::Calls) {
             let names: Vec<&str> = categories.iter().map(|c| c.name()).collect();
             self.log_call(format_args!(
-                "fmi2SetDebugLogging(loggingOn = {logging_on}, categories = [{}])",
+                "{}(loggingOn = {logging_on}, categories = [{}])",
+                B::NAMES.set_debug_logging,
                 names.join(", ")
             ));
         }
-        Ok(Fmi2Status::Ok)
+        Ok(Status::Ok)
     }
 
     /// The tolerance is not used: the models step with fixed internal sample times.
@@ -155,9 +173,14 @@ impl<M: FmuModel> Instance<M> {
         stop_time: Option<f64>,
     ) -> CallResult {
         self.log_call(format_args!(
-            "fmi2SetupExperiment(tolerance = {tolerance:?}, startTime = {start_time}, \
-             stopTime = {stop_time:?})"
+            "{}(tolerance = {tolerance:?}, startTime = {start_time}, stopTime = {stop_time:?})",
+            B::NAMES.setup_experiment
         ));
+        self.set_experiment(start_time, stop_time)
+    }
+
+    /// The checks and effect of setting up the experiment, without the logCalls line.
+    pub(crate) fn set_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> CallResult {
         if !start_time.is_finite() {
             return Err(CallError::BadNumber {
                 argument: "startTime",
@@ -177,26 +200,31 @@ impl<M: FmuModel> Instance<M> {
         self.run.start_time = start_time;
         self.run.time = start_time;
         self.run.stop_time = stop_time;
-        Ok(Fmi2Status::Ok)
+        Ok(Status::Ok)
     }
 
     pub fn enter_initialization_mode(&mut self) -> CallResult {
-        self.log_call(format_args!("fmi2EnterInitializationMode()"));
+        self.log_call(format_args!("{}()", B::NAMES.enter_initialization_mode));
+        self.enter_initialization()
+    }
+
+    /// Entering initialization mode, without the logCalls line.
+    pub(crate) fn enter_initialization(&mut self) -> CallResult {
         self.run.state = State::InitializationMode;
         self.run.needs_initialization = true;
-        Ok(Fmi2Status::Ok)
+        Ok(Status::Ok)
     }
 
     /// A failed initialization is a failure of the model's computation: state Error.
     pub fn exit_initialization_mode(&mut self) -> CallResult {
-        self.log_call(format_args!("fmi2ExitInitializationMode()"));
+        self.log_call(format_args!("{}()", B::NAMES.exit_initialization_mode));
         if let Err(error) = self.initialize_if_needed() {
             self.run.state = State::Error;
             return Err(error);
         }
         self.run.time = self.run.start_time;
-        self.run.state = State::StepComplete;
-        Ok(Fmi2Status::Ok)
+        self.run.state = State::Stepping;
+        Ok(Status::Ok)
     }
 
     /// Runs `initialize` on a copy, so a failure leaves the model as it was.
@@ -222,21 +250,21 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn terminate(&mut self) -> CallResult {
-        self.log_call(format_args!("fmi2Terminate()"));
+        self.log_call(format_args!("{}()", B::NAMES.terminate));
         self.run.state = State::Terminated;
-        Ok(Fmi2Status::Ok)
+        Ok(Status::Ok)
     }
 
-    /// As after fmi2Instantiate; the logging settings and stored FMU states stay.
+    /// As after instantiation; the logging settings and stored FMU states stay.
     pub fn reset(&mut self) -> CallResult {
-        self.log_call(format_args!("fmi2Reset()"));
+        self.log_call(format_args!("{}()", B::NAMES.reset));
         self.run = RunState::fresh();
-        Ok(Fmi2Status::Ok)
+        Ok(Status::Ok)
     }
 
     // ----- variables ---------------------------------------------------------------------
 
-    fn variable(vr: u32) -> Result<&'static Variable<M>, CallError> {
+    pub(crate) fn variable(vr: u32) -> Result<&'static Variable<M>, CallError> {
         usize::try_from(vr)
             .ok()
             .and_then(|index| M::variables().get(index))
@@ -254,11 +282,17 @@ impl<M: FmuModel> Instance<M> {
     /// fmi2GetReal/Integer/Boolean. Every value reference is checked before any value is
     /// written. In initialization mode the model is initialized first if anything was set
     /// since, so calculated values are consistent.
-    pub fn get_values<T: ScalarType>(&mut self, vrs: &[u32], values: &mut [T::C]) -> CallResult {
+    /// `function` is the C function's name, for the logCalls line.
+    pub fn get_values<T: ScalarType>(
+        &mut self,
+        function: &'static str,
+        vrs: &[u32],
+        values: &mut [T::C],
+    ) -> CallResult {
         for &vr in vrs {
             match self.accessor::<T>(vr) {
                 Some(accessor) if accessor.get.is_some() => {}
-                _ => return Err(refused_read::<M, T>(vr)),
+                _ => return Err(refused_read::<M, B, T>(vr)),
             }
         }
         if self.run.state == State::InitializationMode && !vrs.is_empty() {
@@ -278,15 +312,20 @@ impl<M: FmuModel> Instance<M> {
             }
         }
         if self.logger.will_send(LogCategory::Calls) {
-            self.log_values::<T>("Get", vrs, values);
+            self.log_values::<T>(function, vrs, values);
         }
-        Ok(Fmi2Status::Ok)
+        Ok(Status::Ok)
     }
 
     /// fmi2SetReal/Integer/Boolean: every element is checked before any is written. Tunable
     /// parameters set between steps are handed to the model, which may reject them; the
     /// previous values are then restored.
-    pub fn set_values<T: ScalarType>(&mut self, vrs: &[u32], values: &[T::C]) -> CallResult {
+    pub fn set_values<T: ScalarType>(
+        &mut self,
+        function: &'static str,
+        vrs: &[u32],
+        values: &[T::C],
+    ) -> CallResult {
         let state = self.run.state;
         let plan = T::plan(&self.plans);
         if let Some(writes) = plan.writes_for(vrs, state) {
@@ -294,33 +333,34 @@ impl<M: FmuModel> Instance<M> {
                 for (write, &value) in writes.iter().zip(values) {
                     write_value(&mut self.run.model, write.slot, write.set, T::from_c(value));
                 }
-                self.values_set::<T>(vrs, values, state);
-                return Ok(Fmi2Status::Ok);
+                self.values_set::<T>(function, vrs, values, state);
+                return Ok(Status::Ok);
             }
         }
-        self.check_and_set_values::<T>(vrs, values, state)
+        self.check_and_set_values::<T>(function, vrs, values, state)
     }
 
     /// [`Instance::set_values`] of a list that has no plan (or a value the plan's quick
     /// check refused): every element checked in full, then written.
     fn check_and_set_values<T: ScalarType>(
         &mut self,
+        function: &'static str,
         vrs: &[u32],
         values: &[T::C],
         state: State,
     ) -> CallResult {
-        let between_steps = state == State::StepComplete;
+        let between_steps = state.is_running();
         let mut sets_tunable_parameter = false;
         for (&vr, &value) in vrs.iter().zip(values) {
             let Some(accessor) = self.accessor::<T>(vr) else {
                 return Err(CallError::UnknownValueReference(vr));
             };
             if !accessor.writable_in.contains(state) {
-                return Err(refused_write::<M, T>(vr, state, None));
+                return Err(refused_write::<M, B, T>(vr, state, None));
             }
             let value = T::from_c(value);
             if !value.fits(&accessor.limits, M::enumeration_types()) {
-                return Err(refused_write::<M, T>(vr, state, Some(value)));
+                return Err(refused_write::<M, B, T>(vr, state, Some(value)));
             }
             sets_tunable_parameter |= between_steps && accessor.is_parameter;
         }
@@ -331,19 +371,25 @@ impl<M: FmuModel> Instance<M> {
             self.write_values::<T>(vrs, values);
             T::plan_mut(&mut self.plans).record(vrs, state, T::table(&self.accessors));
         }
-        self.values_set::<T>(vrs, values, state);
-        Ok(Fmi2Status::Ok)
+        self.values_set::<T>(function, vrs, values, state);
+        Ok(Status::Ok)
     }
 
     /// What follows every successful set: values set before the end of initialization
     /// require `initialize` to run (again), and the logCalls line.
     #[inline]
-    fn values_set<T: ScalarType>(&mut self, vrs: &[u32], values: &[T::C], state: State) {
+    fn values_set<T: ScalarType>(
+        &mut self,
+        function: &'static str,
+        vrs: &[u32],
+        values: &[T::C],
+        state: State,
+    ) {
         if !vrs.is_empty() {
-            self.run.needs_initialization |= state != State::StepComplete;
+            self.run.needs_initialization |= !state.is_running();
         }
         if self.logger.will_send(LogCategory::Calls) {
-            self.log_values::<T>("Set", vrs, values);
+            self.log_values::<T>(function, vrs, values);
         }
     }
 
@@ -382,22 +428,21 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    /// The logCalls line of a get or set, `direction` "Get" or "Set".
+    /// The logCalls line of a get or set by `function`.
     #[cold]
     #[inline(never)]
-    fn log_values<T: ScalarType>(&self, direction: &str, vrs: &[u32], values: &[T::C]) {
+    fn log_values<T: ScalarType>(&self, function: &str, vrs: &[u32], values: &[T::C]) {
         self.log_call(format_args!(
-            "fmi2{direction}{}: {}",
-            T::NAME,
+            "{function}: {}",
             ValueList::<M, T>::new(vrs, values)
         ));
     }
 
     /// fmi2GetString and fmi2SetString: the models have no String variables.
-    pub fn string_values(&self, function: Fmi2Function, vrs: &[u32]) -> CallResult {
+    pub fn string_values(&self, function: B::Function, vrs: &[u32]) -> CallResult {
         self.log_call(format_args!("{}(nvr = {})", function.name(), vrs.len()));
         match vrs.first() {
-            None => Ok(Fmi2Status::Ok),
+            None => Ok(Status::Ok),
             Some(&vr) => {
                 let variable = Self::variable(vr)?;
                 Err(CallError::WrongType {
@@ -412,7 +457,7 @@ impl<M: FmuModel> Instance<M> {
 
     // ----- stepping ----------------------------------------------------------------------
 
-    /// fmi2DoStep from `t` over `h`. On success the instance's time becomes exactly `t + h`
+    /// A step from `t` over `h`. On success the instance's time becomes exactly `t + h`
     /// as the master computes it, so masters stepping `n·h` do not drift from the FMU.
     #[inline(always)]
     pub fn do_step(&mut self, t: f64, h: f64) -> CallResult {
@@ -452,7 +497,11 @@ impl<M: FmuModel> Instance<M> {
         }
         if let Some(stop) = self.run.stop_time {
             if end > stop + TIME_TOLERANCE * stop.abs().max(1.0) {
-                return Err(CallError::PastStopTime { end, stop });
+                return Err(CallError::PastStopTime {
+                    end,
+                    stop,
+                    set_by: B::NAMES.setup_experiment,
+                });
             }
         }
         self.run
@@ -461,25 +510,27 @@ impl<M: FmuModel> Instance<M> {
             .map_err(CallError::StepTooLong)?;
         let mut log = StepLogger {
             logger: &self.logger,
+            function: B::NAMES.do_step,
             time: t,
         };
         match self.run.model.do_step(t, h, &mut log) {
             StepOutcome::Completed => {
                 self.run.time = end;
-                Ok(Fmi2Status::Ok)
+                Ok(Status::Ok)
             }
             StepOutcome::CompletedWithWarning => {
                 self.run.time = end;
-                Ok(Fmi2Status::Warning)
+                Ok(Status::Warning)
             }
             StepOutcome::Discarded(reason) => {
                 self.run.time = t;
-                self.run.state = State::StepFailed;
+                self.run.state = State::StepDiscarded;
                 self.logger.step_discarded(format_args!(
-                    "fmi2DoStep: the step from t = {t} over h = {h} was discarded, the FMU \
-                     stays at t = {t}: {reason}"
+                    "{}: the step from t = {t} over h = {h} was discarded, the FMU stays at \
+                     t = {t}: {reason}",
+                    B::NAMES.do_step
                 ));
-                Ok(Fmi2Status::Discard)
+                Ok(Status::Discard)
             }
         }
     }
@@ -488,90 +539,20 @@ impl<M: FmuModel> Instance<M> {
     #[inline(never)]
     fn log_step(&self, t: f64, h: f64) {
         self.log_call(format_args!(
-            "fmi2DoStep(currentCommunicationPoint = {t}, communicationStepSize = {h})"
+            "{}(currentCommunicationPoint = {t}, communicationStepSize = {h})",
+            B::NAMES.do_step
         ));
-    }
-
-    // ----- status inquiry ----------------------------------------------------------------
-
-    pub fn get_status(&self, kind: c_int) -> CallResult {
-        self.log_call(format_args!(
-            "fmi2GetStatus(s = {})",
-            status_kind_name(kind)
-        ));
-        match kind {
-            FMI2_DO_STEP_STATUS => Ok(self.no_pending_step(Fmi2Function::GetStatus)),
-            _ => Err(wrong_status_kind(kind, "fmi2Status")),
-        }
-    }
-
-    pub fn get_real_status(&self, kind: c_int, value: &mut f64) -> CallResult {
-        self.log_call(format_args!(
-            "fmi2GetRealStatus(s = {})",
-            status_kind_name(kind)
-        ));
-        match kind {
-            FMI2_LAST_SUCCESSFUL_TIME => {
-                *value = self.run.time;
-                Ok(Fmi2Status::Ok)
-            }
-            _ => Err(wrong_status_kind(kind, "fmi2Real")),
-        }
-    }
-
-    pub fn get_integer_status(&self, kind: c_int) -> CallResult {
-        self.log_call(format_args!(
-            "fmi2GetIntegerStatus(s = {})",
-            status_kind_name(kind)
-        ));
-        Err(wrong_status_kind(kind, "fmi2Integer"))
-    }
-
-    /// fmi2Terminated: the models never ask to end the simulation.
-    pub fn get_boolean_status(&self, kind: c_int, value: &mut c_int) -> CallResult {
-        self.log_call(format_args!(
-            "fmi2GetBooleanStatus(s = {})",
-            status_kind_name(kind)
-        ));
-        match kind {
-            FMI2_TERMINATED => {
-                *value = FMI2_FALSE;
-                Ok(Fmi2Status::Ok)
-            }
-            _ => Err(wrong_status_kind(kind, "fmi2Boolean")),
-        }
-    }
-
-    pub fn get_string_status(&self, kind: c_int) -> CallResult {
-        self.log_call(format_args!(
-            "fmi2GetStringStatus(s = {})",
-            status_kind_name(kind)
-        ));
-        match kind {
-            FMI2_PENDING_STATUS => Ok(self.no_pending_step(Fmi2Function::GetStringStatus)),
-            _ => Err(wrong_status_kind(kind, "fmi2String")),
-        }
-    }
-
-    /// The standard's answer when the status cannot be given: fmi2Discard.
-    fn no_pending_step(&self, function: Fmi2Function) -> Fmi2Status {
-        self.logger.discard(format_args!(
-            "{}: no asynchronous step is pending; steps run synchronously \
-             (canRunAsynchronuously=\"false\")",
-            function.name()
-        ));
-        Fmi2Status::Discard
     }
 
     /// The capabilities the FMUs declare false.
-    pub fn not_provided(&self, function: Fmi2Function, capability: &'static str) -> CallResult {
+    pub fn not_provided(&self, function: B::Function, capability: &'static str) -> CallResult {
         self.log_call(format_args!("{}()", function.name()));
         Err(CallError::NotProvided(capability))
     }
 
     // ----- FMU states --------------------------------------------------------------------
 
-    fn stored_state(&self, handle: Fmi2FmuState) -> Result<NonNull<StoredState<M>>, CallError> {
+    fn stored_state(&self, handle: FmuStateHandle) -> Result<NonNull<StoredState<M>>, CallError> {
         self.stored_states
             .iter()
             .copied()
@@ -582,7 +563,7 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// Stores `run` into the state `*slot` names, or into a new one if it is NULL.
-    fn store(&mut self, slot: &mut Fmi2FmuState, run: RunState<M>) -> Result<(), CallError> {
+    fn store(&mut self, slot: &mut FmuStateHandle, run: RunState<M>) -> Result<(), CallError> {
         if slot.is_null() {
             let stored = Box::new(StoredState {
                 magic: Magic::<M>::FMU_STATE,
@@ -601,19 +582,26 @@ impl<M: FmuModel> Instance<M> {
 
     /// fmi2GetFMUstate: a new state if `*slot` is NULL, else the given state (one of ours)
     /// is overwritten, as the standard allows.
-    pub fn get_fmu_state(&mut self, slot: &mut Fmi2FmuState) -> CallResult {
-        self.log_call(format_args!("fmi2GetFMUstate(*FMUstate = {:p})", *slot));
+    pub fn get_fmu_state(&mut self, slot: &mut FmuStateHandle) -> CallResult {
+        self.log_call(format_args!(
+            "{}(*FMUstate = {:p})",
+            B::NAMES.get_fmu_state,
+            *slot
+        ));
         if !slot.is_null() {
             self.stored_state(*slot)?;
         }
         let run = self.run.clone();
         self.store(slot, run)?;
-        Ok(Fmi2Status::Ok)
+        Ok(Status::Ok)
     }
 
     /// fmi2SetFMUstate, also the way out of the Error and StepFailed states.
-    pub fn set_fmu_state(&mut self, handle: Fmi2FmuState) -> CallResult {
-        self.log_call(format_args!("fmi2SetFMUstate(FMUstate = {handle:p})"));
+    pub fn set_fmu_state(&mut self, handle: FmuStateHandle) -> CallResult {
+        self.log_call(format_args!(
+            "{}(FMUstate = {handle:p})",
+            B::NAMES.set_fmu_state
+        ));
         if handle.is_null() {
             return Err(CallError::NullArgument("FMUstate"));
         }
@@ -621,17 +609,21 @@ impl<M: FmuModel> Instance<M> {
         // SAFETY: a live box owned by this instance.
         let run = unsafe { &stored.as_ref().run };
         self.run.clone_from(run);
-        Ok(Fmi2Status::Ok)
+        Ok(Status::Ok)
     }
 
     /// fmi2FreeFMUstate: NULL (or a pointer to NULL) is a no-op.
-    pub fn free_fmu_state(&mut self, slot: Option<&mut Fmi2FmuState>) -> CallResult {
+    pub fn free_fmu_state(&mut self, slot: Option<&mut FmuStateHandle>) -> CallResult {
         let Some(slot) = slot else {
-            return Ok(Fmi2Status::Ok);
+            return Ok(Status::Ok);
         };
-        self.log_call(format_args!("fmi2FreeFMUstate(*FMUstate = {:p})", *slot));
+        self.log_call(format_args!(
+            "{}(*FMUstate = {:p})",
+            B::NAMES.free_fmu_state,
+            *slot
+        ));
         if slot.is_null() {
-            return Ok(Fmi2Status::Ok);
+            return Ok(Status::Ok);
         }
         let stored = self.stored_state(*slot)?;
         self.stored_states.retain(|&other| other != stored);
@@ -639,23 +631,29 @@ impl<M: FmuModel> Instance<M> {
         // is the only owner.
         unsafe { free_stored_state(stored) };
         *slot = std::ptr::null_mut();
-        Ok(Fmi2Status::Ok)
+        Ok(Status::Ok)
     }
 
-    pub fn serialized_fmu_state_size(&self, handle: Fmi2FmuState, size: &mut usize) -> CallResult {
+    pub fn serialized_fmu_state_size(
+        &self,
+        handle: FmuStateHandle,
+        size: &mut usize,
+    ) -> CallResult {
         self.log_call(format_args!(
-            "fmi2SerializedFMUstateSize(FMUstate = {handle:p})"
+            "{}(FMUstate = {handle:p})",
+            B::NAMES.serialized_fmu_state_size
         ));
         let stored = self.stored_state(handle)?;
         // SAFETY: a live box owned by this instance.
         let run = unsafe { &stored.as_ref().run };
         *size = envelope_size(M::MODEL_IDENTIFIER, run).map_err(CallError::Envelope)?;
-        Ok(Fmi2Status::Ok)
+        Ok(Status::Ok)
     }
 
-    pub fn serialize_fmu_state(&self, handle: Fmi2FmuState, bytes: &mut [u8]) -> CallResult {
+    pub fn serialize_fmu_state(&self, handle: FmuStateHandle, bytes: &mut [u8]) -> CallResult {
         self.log_call(format_args!(
-            "fmi2SerializeFMUstate(FMUstate = {handle:p}, size = {})",
+            "{}(FMUstate = {handle:p}, size = {})",
+            B::NAMES.serialize_fmu_state,
             bytes.len()
         ));
         let stored = self.stored_state(handle)?;
@@ -663,14 +661,15 @@ impl<M: FmuModel> Instance<M> {
         let run = unsafe { &stored.as_ref().run };
         write_envelope(M::MODEL_IDENTIFIER, M::STATE_VERSION, run, bytes)
             .map_err(CallError::Envelope)?;
-        Ok(Fmi2Status::Ok)
+        Ok(Status::Ok)
     }
 
     /// fmi2DeSerializeFMUstate: into a new state if `*slot` is NULL, else into the given one
     /// (which must be ours). Refused bytes leave `*slot` and the state it names untouched.
-    pub fn deserialize_fmu_state(&mut self, bytes: &[u8], slot: &mut Fmi2FmuState) -> CallResult {
+    pub fn deserialize_fmu_state(&mut self, bytes: &[u8], slot: &mut FmuStateHandle) -> CallResult {
         self.log_call(format_args!(
-            "fmi2DeSerializeFMUstate(size = {}, *FMUstate = {:p})",
+            "{}(size = {}, *FMUstate = {:p})",
+            B::NAMES.deserialize_fmu_state,
             bytes.len(),
             *slot
         ));
@@ -679,7 +678,7 @@ impl<M: FmuModel> Instance<M> {
         }
         let run: RunState<M> = read_envelope(M::MODEL_IDENTIFIER, M::STATE_VERSION, bytes)
             .map_err(CallError::Envelope)?;
-        run.check_restorable()
+        run.check_restorable(B::STATES)
             .map_err(CallError::UnrestorableState)?;
         run.model
             .check_deserialized()
@@ -690,13 +689,13 @@ impl<M: FmuModel> Instance<M> {
             )));
         }
         self.store(slot, run)?;
-        Ok(Fmi2Status::Ok)
+        Ok(Status::Ok)
     }
 }
 
-impl<M: FmuModel> Drop for Instance<M> {
-    /// fmi2FreeInstance frees "all the allocated memory", FMU states the master did not free
-    /// included.
+impl<M: FmuModel, B: Standard> Drop for Instance<M, B> {
+    /// Freeing the instance (fmi2FreeInstance, fmi3FreeInstance) frees "all the allocated
+    /// memory", FMU states the master did not free included.
     fn drop(&mut self) {
         self.magic = 0;
         for stored in self.stored_states.drain(..) {
@@ -751,8 +750,8 @@ fn write_value<M: FmuModel, T: ScalarType>(
 /// Why `vr` cannot be read as type `T`, which its accessor says it cannot.
 #[cold]
 #[inline(never)]
-fn refused_read<M: FmuModel, T: ScalarType>(vr: u32) -> CallError {
-    match Instance::<M>::variable(vr) {
+fn refused_read<M: FmuModel, B: Standard, T: ScalarType>(vr: u32) -> CallError {
+    match Instance::<M, B>::variable(vr) {
         Ok(variable) => wrong_type::<M, T>(vr, variable),
         Err(error) => error,
     }
@@ -763,8 +762,12 @@ fn refused_read<M: FmuModel, T: ScalarType>(vr: u32) -> CallError {
 /// the master's mistakes are best explained: the type, the state, then the value.
 #[cold]
 #[inline(never)]
-fn refused_write<M: FmuModel, T: ScalarType>(vr: u32, state: State, value: Option<T>) -> CallError {
-    let variable = match Instance::<M>::variable(vr) {
+fn refused_write<M: FmuModel, B: Standard, T: ScalarType>(
+    vr: u32,
+    state: State,
+    value: Option<T>,
+) -> CallError {
+    let variable = match Instance::<M, B>::variable(vr) {
         Ok(variable) => variable,
         Err(error) => return error,
     };
@@ -775,8 +778,9 @@ fn refused_write<M: FmuModel, T: ScalarType>(vr: u32, state: State, value: Optio
         return CallError::NotWritable {
             vr,
             name: variable.name,
-            state,
+            state: B::state_name(state),
             why,
+            enter_initialization: B::NAMES.enter_initialization_mode,
         };
     }
     let why = value.and_then(|value| {
@@ -797,8 +801,9 @@ fn refused_write<M: FmuModel, T: ScalarType>(vr: u32, state: State, value: Optio
         None => CallError::NotWritable {
             vr,
             name: variable.name,
-            state,
+            state: B::state_name(state),
             why: WriteRefusal::NotTunable,
+            enter_initialization: B::NAMES.enter_initialization_mode,
         },
     }
 }
@@ -810,26 +815,6 @@ fn wrong_type<M, T: ScalarType>(vr: u32, variable: &'static Variable<M>) -> Call
         name: variable.name,
         actual: type_name(&variable.kind),
         expected: T::NAME,
-    }
-}
-
-fn status_kind_name(kind: c_int) -> &'static str {
-    match kind {
-        FMI2_DO_STEP_STATUS => "fmi2DoStepStatus",
-        FMI2_PENDING_STATUS => "fmi2PendingStatus",
-        FMI2_LAST_SUCCESSFUL_TIME => "fmi2LastSuccessfulTime",
-        FMI2_TERMINATED => "fmi2Terminated",
-        _ => "(unknown)",
-    }
-}
-
-fn wrong_status_kind(kind: c_int, function_type: &'static str) -> CallError {
-    match status_kind_name(kind) {
-        "(unknown)" => CallError::UnknownStatusKind(kind),
-        name => CallError::WrongStatusType {
-            kind: name,
-            function_type,
-        },
     }
 }
 

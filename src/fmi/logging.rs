@@ -1,18 +1,18 @@
-//! Messages to the master through its `logger` callback.
+//! Messages to the master through its logger callback, whichever standard's it is: the
+//! instance writes to a [`LogSink`], and each backend implements one over its callback
+//! (FMI 2.0's variadic `fmi2CallbackLogger`, FMI 3.0's `fmi3LogMessageCallback`).
 //!
 //! Errors, warnings and fatal messages are always sent: the master must learn why a call
 //! failed. The debug categories (events, discards, one line per call) are sent only where
-//! fmi2Instantiate's `loggingOn` or fmi2SetDebugLogging enabled them. A message is formatted
+//! the instantiation's `loggingOn` or SetDebugLogging enabled them. A message is formatted
 //! only once it is known to be sent, so a call that logs nothing costs neither a format nor an
 //! allocation.
 
 use std::ffi::{CStr, CString};
 use std::fmt;
 
-use super::fmi2::types::{
-    Fmi2CallbackFunctions, Fmi2CallbackLogger, Fmi2ComponentEnvironment, Fmi2Status,
-};
 use super::model::StepLog;
+use super::status::Status;
 
 /// The log categories the FMUs declare in modelDescription.xml (`LogCategories`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -94,37 +94,23 @@ impl LogCategory {
     }
 }
 
-/// The master's logger and its environment pointer, copied from fmi2CallbackFunctions.
-#[derive(Clone, Copy)]
-struct Sink {
-    callback: Fmi2CallbackLogger,
-    environment: Fmi2ComponentEnvironment,
+/// Where an instance's messages go: the master's callback, called the way its standard
+/// defines.
+pub trait LogSink: Send {
+    /// Hands one finished message to the master.
+    fn send(&self, instance_name: &CStr, status: Status, category: &CStr, message: &CStr);
 }
-
-// SAFETY: the environment pointer is the master's opaque value; the FMU never dereferences it,
-// it only hands it back to the master's own logger.
-unsafe impl Send for Sink {}
 
 /// One instance's logging: where messages go and which debug categories are on.
 pub struct Logger {
-    sink: Option<Sink>,
+    sink: Option<Box<dyn LogSink>>,
     instance_name: CString,
     debug_enabled: [bool; LogCategory::ALL.len()],
 }
 
 impl Logger {
-    /// `callbacks` NULL or without a logger gives a logger that sends nothing.
-    pub fn new(
-        callbacks: Option<&Fmi2CallbackFunctions>,
-        instance_name: CString,
-        logging_on: bool,
-    ) -> Logger {
-        let sink = callbacks.and_then(|functions| {
-            functions.logger.map(|callback| Sink {
-                callback,
-                environment: functions.component_environment,
-            })
-        });
+    /// No sink (the master gave no callback) gives a logger that sends nothing.
+    pub fn new(sink: Option<Box<dyn LogSink>>, instance_name: CString, logging_on: bool) -> Logger {
         Logger {
             sink,
             instance_name,
@@ -142,7 +128,7 @@ impl Logger {
         self.sink.is_some() && (category.always_sent() || self.debug_enabled[category as usize])
     }
 
-    /// fmi2SetDebugLogging, with the categories already checked: `loggingOn = false` turns
+    /// SetDebugLogging, with the categories already checked: `loggingOn = false` turns
     /// every debug category off; `true` with no categories turns all on, with categories
     /// exactly those.
     pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[LogCategory]) {
@@ -155,7 +141,7 @@ impl Logger {
     /// Inlined down to the category test, so a message that is not sent costs a branch (the
     /// arguments are never even assembled).
     #[inline]
-    pub fn log(&self, status: Fmi2Status, category: LogCategory, message: fmt::Arguments<'_>) {
+    pub fn log(&self, status: Status, category: LogCategory, message: fmt::Arguments<'_>) {
         if self.will_send(category) {
             self.send(status, category, message);
         }
@@ -165,59 +151,47 @@ impl Logger {
     /// discarded step (a bare fmi2Discard leaves them guessing which leg or pose failed).
     #[cold]
     #[inline(never)]
-    fn send(&self, status: Fmi2Status, category: LogCategory, message: fmt::Arguments<'_>) {
-        let Some(sink) = self.sink else { return };
+    fn send(&self, status: Status, category: LogCategory, message: fmt::Arguments<'_>) {
+        let Some(sink) = &self.sink else { return };
         let text = c_message(message);
-        // SAFETY: the callback is the master's logger (FMI 2.0 fmi2CallbackLogger); every
-        // pointer passed is a valid NUL-terminated string that outlives the call, and the
-        // format "%s" consumes exactly the one variadic argument, a C string.
-        unsafe {
-            (sink.callback)(
-                sink.environment,
-                self.instance_name.as_ptr(),
-                status,
-                category.c_name().as_ptr(),
-                c"%s".as_ptr(),
-                text.as_ptr(),
-            );
-        }
+        sink.send(&self.instance_name, status, category.c_name(), &text);
     }
 
     #[inline]
     pub fn error(&self, message: fmt::Arguments<'_>) {
-        self.log(Fmi2Status::Error, LogCategory::StatusError, message);
+        self.log(Status::Error, LogCategory::StatusError, message);
     }
 
     #[inline]
     pub fn warning(&self, message: fmt::Arguments<'_>) {
-        self.log(Fmi2Status::Warning, LogCategory::StatusWarning, message);
+        self.log(Status::Warning, LogCategory::StatusWarning, message);
     }
 
     #[inline]
     pub fn discard(&self, message: fmt::Arguments<'_>) {
-        self.log(Fmi2Status::Discard, LogCategory::StatusDiscard, message);
+        self.log(Status::Discard, LogCategory::StatusDiscard, message);
     }
 
     /// The reason of a discarded step, sent even with debug logging off.
     pub fn step_discarded(&self, message: fmt::Arguments<'_>) {
-        self.send(Fmi2Status::Discard, LogCategory::StatusDiscard, message);
+        self.send(Status::Discard, LogCategory::StatusDiscard, message);
     }
 
     #[inline]
     pub fn fatal(&self, message: fmt::Arguments<'_>) {
-        self.log(Fmi2Status::Fatal, LogCategory::StatusFatal, message);
+        self.log(Status::Fatal, LogCategory::StatusFatal, message);
     }
 
     #[inline]
     pub fn event(&self, message: fmt::Arguments<'_>) {
-        self.log(Fmi2Status::Ok, LogCategory::Events, message);
+        self.log(Status::Ok, LogCategory::Events, message);
     }
 
     /// The `logCalls` line of a call; check [`Logger::will_send`] first where building the
     /// arguments costs anything.
     #[inline]
     pub fn call(&self, message: fmt::Arguments<'_>) {
-        self.log(Fmi2Status::Ok, LogCategory::Calls, message);
+        self.log(Status::Ok, LogCategory::Calls, message);
     }
 }
 
@@ -230,22 +204,28 @@ fn c_message(message: fmt::Arguments<'_>) -> CString {
     CString::new(bytes).unwrap_or_default()
 }
 
-/// The [`StepLog`] a model writes to during fmi2DoStep.
+/// The [`StepLog`] a model writes to during a step.
 pub struct StepLogger<'a> {
     pub logger: &'a Logger,
+    /// The C name of the step function (fmi2DoStep, fmi3DoStep), which begins every message.
+    pub function: &'static str,
     /// The communication point the step starts at, named in every message.
     pub time: f64,
 }
 
 impl StepLog for StepLogger<'_> {
     fn event(&mut self, message: fmt::Arguments<'_>) {
-        self.logger
-            .event(format_args!("fmi2DoStep at t = {}: {}", self.time, message));
+        self.logger.event(format_args!(
+            "{} at t = {}: {}",
+            self.function, self.time, message
+        ));
     }
 
     fn warning(&mut self, message: fmt::Arguments<'_>) {
-        self.logger
-            .warning(format_args!("fmi2DoStep at t = {}: {}", self.time, message));
+        self.logger.warning(format_args!(
+            "{} at t = {}: {}",
+            self.function, self.time, message
+        ));
     }
 }
 

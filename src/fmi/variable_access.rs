@@ -68,7 +68,7 @@ impl fmt::Display for WriteRefusal {
 /// allowed at all):
 /// - Instantiated: inputs, and variables with `initial` exact or approx;
 /// - InitializationMode: inputs, and variables with `initial` exact;
-/// - StepComplete: inputs, and tunable parameters.
+/// - Stepping: inputs, and tunable parameters.
 pub fn check_writable<M>(variable: &Variable<M>, state: State) -> Result<(), WriteRefusal> {
     if variable.variability == Variability::Constant {
         return Err(WriteRefusal::Constant);
@@ -524,7 +524,7 @@ impl ScalarType for i32 {
 }
 
 impl ScalarType for bool {
-    type C = super::fmi2::types::Fmi2Boolean;
+    type C = std::ffi::c_int;
     type Limits = ();
     const NAME: &'static str = "Boolean";
 
@@ -554,7 +554,7 @@ impl ScalarType for bool {
         true
     }
 
-    fn all_fit_unbounded(_: &[super::fmi2::types::Fmi2Boolean]) -> bool {
+    fn all_fit_unbounded(_: &[std::ffi::c_int]) -> bool {
         true
     }
 
@@ -587,17 +587,14 @@ impl ScalarType for bool {
         }
     }
 
-    /// C truth: any non-zero `fmi2Boolean` is true.
-    fn from_c(value: super::fmi2::types::Fmi2Boolean) -> bool {
-        value != super::fmi2::types::FMI2_FALSE
+    /// C truth: any non-zero `int` is true. The C form is FMI 2.0's `fmi2Boolean`; the FMI
+    /// 3.0 backend converts its one-byte `fmi3Boolean` to and from it.
+    fn from_c(value: std::ffi::c_int) -> bool {
+        value != 0
     }
 
-    fn to_c(self) -> super::fmi2::types::Fmi2Boolean {
-        if self {
-            super::fmi2::types::FMI2_TRUE
-        } else {
-            super::fmi2::types::FMI2_FALSE
-        }
+    fn to_c(self) -> std::ffi::c_int {
+        std::ffi::c_int::from(self)
     }
 
     fn check(self, _: Bounds, _: &[EnumerationType]) -> Result<(), ValueRefusal> {
@@ -652,7 +649,7 @@ mod tests {
     const SETTABLE_STATES: [State; 3] = [
         State::Instantiated,
         State::InitializationMode,
-        State::StepComplete,
+        State::Stepping,
     ];
 
     fn writable_in(variable: &Variable<Dummy>) -> [bool; 3] {
@@ -663,7 +660,7 @@ mod tests {
     fn writability_follows_the_standard_footnotes() {
         use Causality as C;
         use Variability as V;
-        // (causality, variability, initial) → writable in [Instantiated, Init, StepComplete]
+        // (causality, variability, initial) → writable in [Instantiated, Init, Stepping]
         let table = [
             (C::Parameter, V::Fixed, None, [true, true, false]),
             (C::Parameter, V::Tunable, None, [true, true, true]),

@@ -13,130 +13,93 @@
 //! Within that, no argument value (NULL pointers, unknown value references, NaN, wrong
 //! states, foreign FMU states, damaged serialized bytes) can make a function misbehave.
 
-use std::any::Any;
 use std::ffi::{c_char, c_int, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
 
+use super::functions::{Fmi2, Fmi2Function as F};
 use super::model_description::model_guid;
 use super::resource_location::{resource_directory, ResourceLocationProblem};
 use super::types::*;
+use crate::fmi::c_calls::{
+    self, forget_panic_payload, input_array, optional_c_str, optional_ref, output, output_array,
+    panic_message,
+};
 use crate::fmi::call_error::CallError;
-use crate::fmi::fmu_state::Magic;
 use crate::fmi::instance::{CallResult, Instance};
-use crate::fmi::logging::{LogCategory, Logger};
-use crate::fmi::state_machine::Fmi2Function as F;
+use crate::fmi::logging::{LogCategory, LogSink, Logger};
+use crate::fmi::status::Status;
 use crate::fmi::FmuModel;
 
-/// The instance behind `c`, if `c` is one of this model's live instances.
-unsafe fn instance_ptr<M: FmuModel>(c: Fmi2Component) -> Option<*mut Instance<M>> {
-    let instance = c.cast::<Instance<M>>();
-    if instance.is_null() || !instance.is_aligned() {
-        return None;
-    }
-    // SAFETY: the caller passes a component of this FMU (see the module's safety section);
-    // the magic is the first field of the repr(C) instance, so reading it is valid for any
-    // live instance, and it tells this model's instances from others and from freed ones.
-    let magic = unsafe { ptr::read(instance.cast::<u64>()) };
-    (magic == Magic::<M>::INSTANCE).then_some(instance)
-}
-
-/// Runs `body` on the instance with the state machine check and panic protection. Inlined
-/// into each C function, where `function` is a constant and the check folds to a bit test.
+/// Runs `body` on the instance behind `c` ([`c_calls::with_instance`]), as an fmi2Status.
 #[inline]
 unsafe fn with_instance<M: FmuModel>(
     c: Fmi2Component,
     function: F,
-    body: impl FnOnce(&mut Instance<M>) -> CallResult,
+    body: impl FnOnce(&mut Instance<M, Fmi2>) -> CallResult,
 ) -> Fmi2Status {
     // SAFETY: forwarded from the caller.
-    let Some(instance) = (unsafe { instance_ptr::<M>(c) }) else {
-        return Fmi2Status::Error;
-    };
-    let outcome = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: a live instance; the master does not call into one instance concurrently
-        // (FMI 2.0 §2.1.1), so this is the only reference.
-        let instance = unsafe { &mut *instance };
-        if let Err(status) = instance.check_state(function) {
-            return status;
+    Fmi2Status::from(unsafe { c_calls::with_instance::<M, Fmi2>(c, function, body) })
+}
+
+impl From<Status> for Fmi2Status {
+    #[inline]
+    fn from(status: Status) -> Fmi2Status {
+        match status {
+            Status::Ok => Fmi2Status::Ok,
+            Status::Warning => Fmi2Status::Warning,
+            Status::Discard => Fmi2Status::Discard,
+            Status::Error => Fmi2Status::Error,
+            Status::Fatal => Fmi2Status::Fatal,
         }
-        match body(instance) {
-            Ok(status) => status,
-            Err(error) => instance.fail(function, &error),
+    }
+}
+
+/// The master's `fmi2CallbackLogger` and its environment pointer, copied from
+/// fmi2CallbackFunctions.
+struct Fmi2Sink {
+    callback: Fmi2CallbackLogger,
+    environment: Fmi2ComponentEnvironment,
+}
+
+// SAFETY: the environment pointer is the master's opaque value; the FMU never dereferences it,
+// it only hands it back to the master's own logger.
+unsafe impl Send for Fmi2Sink {}
+
+impl LogSink for Fmi2Sink {
+    fn send(&self, instance_name: &CStr, status: Status, category: &CStr, message: &CStr) {
+        // SAFETY: the callback is the master's logger (FMI 2.0 fmi2CallbackLogger); every
+        // pointer passed is a valid NUL-terminated string that outlives the call, and the
+        // format "%s" consumes exactly the one variadic argument, a C string.
+        unsafe {
+            (self.callback)(
+                self.environment,
+                instance_name.as_ptr(),
+                Fmi2Status::from(status),
+                category.as_ptr(),
+                c"%s".as_ptr(),
+                message.as_ptr(),
+            );
         }
-    }));
-    outcome.unwrap_or_else(|payload| {
-        let message = panic_message(payload.as_ref());
-        // SAFETY: as above; the reference of the panicked closure is gone.
-        let _ = catch_unwind(AssertUnwindSafe(|| unsafe {
-            (*instance).enter_fatal(function, message)
-        }));
-        forget_panic_payload(payload);
-        Fmi2Status::Fatal
-    })
-}
-
-fn panic_message(payload: &(dyn Any + Send)) -> &str {
-    payload
-        .downcast_ref::<&str>()
-        .copied()
-        .or_else(|| payload.downcast_ref::<String>().map(String::as_str))
-        .unwrap_or("(no message)")
-}
-
-/// Drops a panic payload, which could itself panic while dropping.
-fn forget_panic_payload(payload: Box<dyn Any + Send>) {
-    if let Err(nested) = catch_unwind(AssertUnwindSafe(move || drop(payload))) {
-        std::mem::forget(nested);
     }
 }
 
-/// An input array of `len` elements; NULL is fine only for `len == 0`.
-unsafe fn input_array<'a, T>(
-    pointer: *const T,
-    len: usize,
-    name: &'static str,
-) -> Result<&'a [T], CallError> {
-    if len == 0 {
-        return Ok(&[]);
-    }
-    check_array(pointer, len, name)?;
-    // SAFETY: non-NULL, aligned, not too long; the master guarantees `len` elements.
-    Ok(unsafe { std::slice::from_raw_parts(pointer, len) })
-}
-
-/// An output array of `len` elements; NULL is fine only for `len == 0`.
-unsafe fn output_array<'a, T>(
-    pointer: *mut T,
-    len: usize,
-    name: &'static str,
-) -> Result<&'a mut [T], CallError> {
-    if len == 0 {
-        return Ok(&mut []);
-    }
-    check_array(pointer, len, name)?;
-    // SAFETY: as in `input_array`.
-    Ok(unsafe { std::slice::from_raw_parts_mut(pointer, len) })
-}
-
-fn check_array<T>(pointer: *const T, len: usize, name: &'static str) -> Result<(), CallError> {
-    if pointer.is_null() {
-        return Err(CallError::NullArgument(name));
-    }
-    if !pointer.is_aligned() {
-        return Err(CallError::MisalignedArgument(name));
-    }
-    if len > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
-        return Err(CallError::ArgumentTooLong { name, len });
-    }
-    Ok(())
-}
-
-/// A single output argument.
-unsafe fn output<'a, T>(pointer: *mut T, name: &'static str) -> Result<&'a mut T, CallError> {
-    check_array(pointer, 1, name)?;
-    // SAFETY: non-NULL and aligned; the master guarantees it points to a `T`.
-    Ok(unsafe { &mut *pointer })
+/// The logger of an instance given `callbacks` (NULL or without a logger: one that sends
+/// nothing).
+fn fmi2_logger(
+    callbacks: Option<&Fmi2CallbackFunctions>,
+    instance_name: std::ffi::CString,
+    logging_on: bool,
+) -> Logger {
+    let sink = callbacks.and_then(|functions| {
+        functions.logger.map(|callback| {
+            Box::new(Fmi2Sink {
+                callback,
+                environment: functions.component_environment,
+            }) as Box<dyn LogSink>
+        })
+    });
+    Logger::new(sink, instance_name, logging_on)
 }
 
 fn boolean(value: Fmi2Boolean) -> bool {
@@ -201,7 +164,7 @@ unsafe fn instantiate<M: FmuModel>(
     // SAFETY: the master passes NULL or valid pointers (module safety section).
     let callbacks = unsafe { optional_ref(callbacks) }.copied();
     let name = unsafe { optional_c_str(instance_name) };
-    let logger = Logger::new(
+    let logger = fmi2_logger(
         callbacks.as_ref(),
         name.map_or_else(|| c"?".to_owned(), CStr::to_owned),
         logging_on,
@@ -259,7 +222,7 @@ unsafe fn instantiate<M: FmuModel>(
         }
     };
     let created = catch_unwind(AssertUnwindSafe(|| {
-        Box::new(Instance::<M>::new(logger, resources))
+        Box::new(Instance::<M, Fmi2>::new(logger, resources, ()))
     }));
     match created {
         Ok(instance) => {
@@ -268,7 +231,7 @@ unsafe fn instantiate<M: FmuModel>(
         }
         Err(payload) => {
             let message = panic_message(payload.as_ref());
-            let logger = Logger::new(
+            let logger = fmi2_logger(
                 callbacks.as_ref(),
                 name.map(CStr::to_owned).unwrap_or_default(),
                 logging_on,
@@ -282,19 +245,6 @@ unsafe fn instantiate<M: FmuModel>(
     }
 }
 
-unsafe fn optional_ref<'a, T>(pointer: *const T) -> Option<&'a T> {
-    if pointer.is_null() || !pointer.is_aligned() {
-        return None;
-    }
-    // SAFETY: non-NULL and aligned; the master guarantees a valid `T`.
-    Some(unsafe { &*pointer })
-}
-
-unsafe fn optional_c_str<'a>(pointer: *const c_char) -> Option<&'a CStr> {
-    // SAFETY: NULL or a NUL-terminated string (module safety section).
-    (!pointer.is_null()).then(|| unsafe { CStr::from_ptr(pointer) })
-}
-
 /// fmi2FreeInstance: works in every state, Error and Fatal included; NULL is a no-op. Frees
 /// the FMU states of the instance that the master did not free.
 ///
@@ -302,19 +252,7 @@ unsafe fn optional_c_str<'a>(pointer: *const c_char) -> Option<&'a CStr> {
 /// See the module documentation.
 pub unsafe extern "C" fn fmi2_free_instance<M: FmuModel>(c: Fmi2Component) {
     // SAFETY: forwarded from the caller.
-    let Some(instance) = (unsafe { instance_ptr::<M>(c) }) else {
-        return;
-    };
-    let freed = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: a live instance created by `Box::into_raw` in `instantiate`; after this
-        // the master no longer uses `c`.
-        let instance = unsafe { Box::from_raw(instance) };
-        instance.log_freed();
-        drop(instance);
-    }));
-    if let Err(payload) = freed {
-        forget_panic_payload(payload);
-    }
+    unsafe { c_calls::free_instance::<M, Fmi2>(c) }
 }
 
 // ----- common functions ------------------------------------------------------------------
@@ -435,7 +373,7 @@ unsafe fn get<M: FmuModel, T: crate::fmi::variable_access::ScalarType>(
         with_instance::<M>(c, function, |instance| {
             let vrs = input_array(vr, nvr, "vr")?;
             let values = output_array(value, nvr, "value")?;
-            instance.get_values::<T>(vrs, values)
+            instance.get_values::<T>(function.name(), vrs, values)
         })
     }
 }
@@ -451,7 +389,7 @@ unsafe fn set<M: FmuModel, T: crate::fmi::variable_access::ScalarType>(
         with_instance::<M>(c, function, |instance| {
             let vrs = input_array(vr, nvr, "vr")?;
             let values = input_array(value, nvr, "value")?;
-            instance.set_values::<T>(vrs, values)
+            instance.set_values::<T>(function.name(), vrs, values)
         })
     }
 }
