@@ -2,7 +2,10 @@
 //! the variable table and its accessors, the instance and its state machine, FMU states and
 //! their serialization, logging, composed models and the documentation page. What is
 //! particular to one version of the standard (its C functions, its modelDescription.xml, its
-//! platform folders) is a backend beside it: [`fmi2`] for FMI 2.0.
+//! platform folders) is a backend beside it: [`fmi2`] for FMI 2.0, [`fmi3`] for FMI 3.0. What
+//! both modelDescription writers share (the rules a declaration must follow, the elements both
+//! schemas write alike, the fingerprint behind the GUID and the instantiation token) is
+//! [`description`]; [`shapes`] is how one scalar table becomes FMI 3.0's arrays.
 //!
 //! A model adapter (see `crate::fmus`) declares its variables once as a table of
 //! [`Variable`]s; the modelDescription.xml, the value references and the getters and setters
@@ -23,8 +26,10 @@
 mod accessors;
 mod call_error;
 pub mod compose;
+pub mod description;
 mod documentation;
 pub mod fmi2;
+pub mod fmi3;
 mod fmu_state;
 mod instance;
 mod logging;

@@ -197,7 +197,10 @@ fn same_declaration<M>(first: &Variable<M>, element: &Variable<M>) -> Result<(),
 /// end around what differs, the differing parts listed ("Measured stroke of actuator 1",
 /// "…2", "…3" give "Measured stroke of actuator 1, 2, 3"; "Task gain of roll, eq. (14)",
 /// "…pitch…", "…heave…" give "Task gain of roll, pitch, heave, eq. (14)"). Identical
-/// descriptions stay as they are.
+/// descriptions stay as they are. Where the differing parts are more than words (they hold
+/// punctuation or brackets: "Gain of actuator 1, eq. (4)", "…2, eq. (5)"), a shared end would cut
+/// through them, so only the beginning is shared and the rest of each element's description
+/// is listed whole, separated by semicolons ("Gain of actuator 1, eq. (4); 2, eq. (5)").
 pub fn array_description(descriptions: &[&str]) -> String {
     let Some(first) = descriptions.first() else {
         return String::new();
@@ -225,6 +228,11 @@ pub fn array_description(descriptions: &[&str]) -> String {
             &d[prefix.min(end)..end]
         })
         .collect();
+    let is_words = |middle: &&str| !middle.contains(['(', ')', '[', ']', '{', '}', ':', ';', ',']);
+    if !middles.iter().all(is_words) {
+        let rests: Vec<&str> = descriptions.iter().map(|d| &d[prefix..]).collect();
+        return format!("{}{}", &first[..prefix], rests.join("; "));
+    }
     format!(
         "{}{}{}",
         &first[..prefix],
@@ -360,6 +368,25 @@ mod tests {
                 "Task gain of heave, eq. (14)",
             ]),
             "Task gain of roll, pitch, heave, eq. (14)"
+        );
+        assert_eq!(
+            array_description(&[
+                "Gain b0 of actuator 1, eq. (4)",
+                "Gain b0 of actuator 2, eq. (5)",
+                "Gain b0 of actuator 3, eq. (5)",
+            ]),
+            "Gain b0 of actuator 1, eq. (4); 2, eq. (5); 3, eq. (5)"
+        );
+        assert_eq!(
+            array_description(&[
+                "Azimuth of leg 1 about z (180 deg: front)",
+                "Azimuth of leg 2 about z",
+            ]),
+            "Azimuth of leg 1 about z (180 deg: front); 2 about z"
+        );
+        assert_eq!(
+            array_description(&["Gain (leg 1)", "Gain (leg 2)"]),
+            "Gain (leg 1, 2)"
         );
         assert_eq!(array_description(&["Same", "Same"]), "Same");
         assert_eq!(array_description(&["Only"]), "Only");

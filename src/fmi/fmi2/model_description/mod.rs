@@ -3,7 +3,7 @@
 //!
 //! The variable table of an [`FmuModel`] is the single source: names, causalities, units,
 //! bounds and the start values read from `M::new_default()` all flow from it, and every
-//! FMI 2.0 rule about them is checked here. A declaration the standard does not allow makes
+//! FMI 2.0 rule about them is checked (by the rules FMI 3.0 shares, [`crate::fmi::description`]). A declaration the standard does not allow makes
 //! generation fail with a [`DescriptionError`] naming the variable, instead of producing an
 //! FMU that an importing tool rejects (or worse, misreads).
 //!
@@ -12,17 +12,12 @@
 //! twice, and change together whenever the description changes.
 
 mod assemble;
-mod error;
-mod guid;
-mod names;
-mod rules;
 pub(in crate::fmi) mod schema;
 
-use serde::Serialize;
-
+use crate::fmi::description::{fingerprint, render};
 use crate::fmi::FmuModel;
 
-pub use error::DescriptionError;
+pub use crate::fmi::description::DescriptionError;
 
 /// A generated description together with the GUID written into it.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -62,19 +57,5 @@ pub fn model_guid<M: FmuModel>() -> Result<String, DescriptionError> {
 /// Hashes the description as rendered with `guid=""`.
 fn guid_of(description: &mut schema::FmiModelDescription) -> Result<String, DescriptionError> {
     description.guid.clear();
-    let unsigned = render(description)?;
-    Ok(guid::format_guid(guid::fnv1a_128(unsigned.as_bytes())))
-}
-
-fn render(description: &schema::FmiModelDescription) -> Result<String, DescriptionError> {
-    let mut xml = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-    let mut serializer =
-        quick_xml::se::Serializer::with_root(&mut xml, Some("fmiModelDescription"))
-            .map_err(|e| DescriptionError::Xml(e.to_string()))?;
-    serializer.indent(' ', 2);
-    description
-        .serialize(serializer)
-        .map_err(|e| DescriptionError::Xml(e.to_string()))?;
-    xml.push('\n');
-    Ok(xml)
+    Ok(fingerprint(&render(description)?))
 }

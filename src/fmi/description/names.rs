@@ -1,7 +1,8 @@
 //! The name grammars a description must respect.
 //!
 //! Variable names follow FMI 2.0's `structured` naming convention (section 2.2.9), so tools
-//! may show `q[1]`, `q[2]`, `q[3]` as one array `q`:
+//! may show `q[1]`, `q[2]`, `q[3]` as one array `q`; FMI 3.0's grammar is the
+//! same, and there `q` is the array itself:
 //!
 //! ```text
 //! name        = identifier | "der(" identifier ["," unsignedInteger] ")"
@@ -13,7 +14,7 @@
 //!
 //! No white space is allowed outside a Q-name.
 
-/// Why `name` is not a valid structured FMI 2.0 variable name, or `Ok`.
+/// Why `name` is not a valid structured FMI variable name, or `Ok`.
 pub fn check_structured_name(name: &str) -> Result<(), &'static str> {
     let mut cursor = Cursor {
         rest: name.as_bytes(),

@@ -12,6 +12,11 @@
 //!
 //! The first initial listed is the default when the attribute is absent. Only Real variables
 //! may be continuous.
+//!
+//! FMI 3.0's table is the same for every combination this crate declares; it
+//! adds structural parameters (not used here) and gives inputs the implicit initial `exact`,
+//! which is what an input without `initial` means in both standards. So the FMI 3.0 writer
+//! applies these rules unchanged.
 
 use crate::fmi::{Causality, Initial, Variability};
 
@@ -24,6 +29,22 @@ pub struct Classified {
     pub effective_initial: Option<Initial>,
     /// Whether the `start` attribute is written (required there, forbidden elsewhere).
     pub has_start: bool,
+}
+
+impl Classified {
+    /// Whether ModelStructure lists the variable as an initial unknown: an output its
+    /// initialization computes or approximates, or a calculated parameter (FMI 2.0 section
+    /// 2.2.8; the same set in FMI 3.0, where this crate declares no states).
+    pub fn is_initial_unknown(&self, causality: Causality) -> bool {
+        match causality {
+            Causality::Output => matches!(
+                self.effective_initial,
+                Some(Initial::Calculated | Initial::Approx)
+            ),
+            Causality::CalculatedParameter => true,
+            _ => false,
+        }
+    }
 }
 
 /// Checks one declaration against the tables and derives its effective initial and whether
@@ -91,7 +112,7 @@ pub fn classify(
 
 #[cfg(test)]
 mod tests {
-    use super::super::schema::{causality_name, initial_name, variability_name};
+    use super::super::common::{causality_name, initial_name, variability_name};
     use super::*;
 
     const CAUSALITIES: [Causality; 6] = [

@@ -1,4 +1,5 @@
-//! Why a model's declarations cannot be turned into a valid modelDescription.xml.
+//! Why a model's declarations cannot be turned into a valid modelDescription.xml, in either
+//! standard.
 //!
 //! Every variant names the variable (or type) at fault in FMI's own spelling, because the
 //! message ends up in an FMI log or a failed build and must say what to change.
@@ -7,16 +8,16 @@ use std::fmt;
 
 use crate::fmi::{Causality, Initial, Variability};
 
-use super::schema::{causality_name, initial_name, variability_name};
+use super::common::{causality_name, initial_name, variability_name};
 
-/// A declaration FMI 2.0 does not allow, or one the FMI layer cannot describe.
+/// A declaration FMI (2.0 or 3.0) does not allow, or one the FMI layer cannot describe.
 #[derive(Clone, Debug, PartialEq)]
 pub enum DescriptionError {
     /// The modelIdentifier is not a C identifier (it prefixes the exported symbols).
     InvalidModelIdentifier {
         identifier: &'static str,
     },
-    /// FMI 2.0 requires at least one ScalarVariable.
+    /// The model declares no variable (FMI 2.0 requires one; FMI 3.0 would have only `time`).
     NoVariables,
     /// More variables than value references.
     TooManyVariables {
@@ -29,7 +30,7 @@ pub enum DescriptionError {
     DuplicateVariableName {
         variable: &'static str,
     },
-    /// The causality/variability pair is not in FMI 2.0's table.
+    /// The causality/variability pair is not in FMI's table.
     IllegalCausalityVariability {
         variable: &'static str,
         causality: Causality,
@@ -51,7 +52,7 @@ pub enum DescriptionError {
         variability: Variability,
         initial: Initial,
     },
-    /// FMI 2.0 allows at most one independent variable.
+    /// FMI allows at most one independent variable (FMI 3.0 declares `time` itself).
     MultipleIndependentVariables {
         first: &'static str,
         second: &'static str,
@@ -116,6 +117,15 @@ pub enum DescriptionError {
         context: String,
         reason: &'static str,
     },
+    /// The table declares an independent variable, which FMI 3.0 declares itself (`time`).
+    IndependentInTable {
+        variable: &'static str,
+    },
+    /// The table has no FMI 3.0 shape (an array name also declared otherwise; see
+    /// [`crate::fmi::shapes`]); the reason names the entry.
+    InvalidShape {
+        reason: String,
+    },
     /// The XML serializer failed (a bug in this module rather than in the model).
     Xml(String),
 }
@@ -129,13 +139,13 @@ impl fmt::Display for DescriptionError {
                 "modelIdentifier {identifier:?} is not a C identifier (letters, digits, '_', \
                  not starting with a digit)"
             ),
-            E::NoVariables => write!(f, "the model declares no variables; FMI 2.0 needs one"),
+            E::NoVariables => write!(f, "the model declares no variables; FMI needs one"),
             E::TooManyVariables { count } => {
                 write!(f, "{count} variables exceed the value reference range")
             }
             E::InvalidVariableName { variable, reason } => write!(
                 f,
-                "variable name {variable:?} is not a valid structured FMI 2.0 name: {reason}"
+                "variable name {variable:?} is not a valid structured FMI name: {reason}"
             ),
             E::DuplicateVariableName { variable } => {
                 write!(f, "variable name {variable:?} is declared more than once")
@@ -147,7 +157,7 @@ impl fmt::Display for DescriptionError {
             } => write!(
                 f,
                 "variable {variable}: causality=\"{}\" with variability=\"{}\" is not allowed \
-                 by FMI 2.0",
+                 by FMI",
                 causality_name(*causality),
                 variability_name(*variability)
             ),
@@ -178,7 +188,7 @@ impl fmt::Display for DescriptionError {
             ),
             E::MultipleIndependentVariables { first, second } => write!(
                 f,
-                "variables {first} and {second} are both independent; FMI 2.0 allows one"
+                "variables {first} and {second} are both independent; FMI allows one"
             ),
             E::UnknownUnit { variable, unit } => write!(
                 f,
@@ -249,6 +259,12 @@ impl fmt::Display for DescriptionError {
                 write!(f, "DefaultExperiment: {reason}")
             }
             E::InvalidText { context, reason } => write!(f, "{context}: {reason}"),
+            E::IndependentInTable { variable } => write!(
+                f,
+                "variable {variable}: FMI 3.0 declares the independent variable `time` itself, \
+                 at the first free value reference, so the table must not declare one"
+            ),
+            E::InvalidShape { reason } => write!(f, "FMI 3.0 arrays: {reason}"),
             E::Xml(message) => write!(f, "XML serialization failed: {message}"),
         }
     }
