@@ -764,3 +764,49 @@ fn the_stop_time_of_fmi3_enter_initialization_mode_bounds_the_steps() {
     );
     assert_eq!(s.step(H, H).status, Fmi3Status::Ok);
 }
+
+#[test]
+fn debug_logging_categories_are_chosen_by_name() {
+    let s = Session::<ArrayToy>::new();
+    let calls = c"logCalls".as_ptr();
+    let status = unsafe { abi::fmi3SetDebugLogging::<ArrayToy>(s.instance, FMI3_TRUE, 1, &calls) };
+    assert_eq!(status, Fmi3Status::Ok);
+    assert_eq!(s.enter_init(0.0, None), Fmi3Status::Ok);
+    let lines = s.log.take();
+    assert!(
+        lines
+            .iter()
+            .any(|l| l.message.starts_with("fmi3EnterInitializationMode(")),
+        "{lines:?}"
+    );
+    let unknown = c"logEverything".as_ptr();
+    let status =
+        unsafe { abi::fmi3SetDebugLogging::<ArrayToy>(s.instance, FMI3_TRUE, 1, &unknown) };
+    assert_eq!(status, Fmi3Status::Error);
+    assert_one_error(
+        &s.log,
+        "unknown category",
+        &["fmi3SetDebugLogging", "logEverything"],
+    );
+}
+
+#[test]
+fn a_too_small_serialization_buffer_names_the_fmi3_size_function() {
+    let s = Session::<ArrayToy>::started(0.0);
+    let mut state = s.get_state();
+    let size = s.serialize(state).len();
+    let mut bytes = vec![0u8; size - 1];
+    let status = unsafe {
+        abi::fmi3SerializeFMUState::<ArrayToy>(s.instance, state, bytes.as_mut_ptr(), bytes.len())
+    };
+    assert_eq!(status, Fmi3Status::Error);
+    assert_one_error(
+        &s.log,
+        "small buffer",
+        &[
+            &format!("holds {} bytes", size - 1),
+            "see fmi3SerializedFMUStateSize",
+        ],
+    );
+    assert_eq!(s.free_state(&mut state), Fmi3Status::Ok);
+}

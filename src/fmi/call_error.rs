@@ -97,6 +97,12 @@ pub enum CallError {
     NotProvided(&'static str),
     ForeignFmuState(usize),
     Envelope(EnvelopeError),
+    /// The serialization buffer is too small; `size_function` gives the size needed.
+    BufferTooSmall {
+        needed: usize,
+        got: usize,
+        size_function: &'static str,
+    },
     UnrestorableState(&'static str),
     /// The model refused the decoded state (`FmuModel::check_deserialized`).
     InconsistentModel(String),
@@ -221,6 +227,15 @@ impl fmt::Display for CallError {
                 "FMUstate {address:#x} was not created by this instance, or was freed already"
             ),
             CallError::Envelope(error) => error.fmt(f),
+            CallError::BufferTooSmall {
+                needed,
+                got,
+                size_function,
+            } => write!(
+                f,
+                "the buffer holds {got} bytes, the serialized state needs {needed} (see \
+                 {size_function})"
+            ),
             CallError::UnrestorableState(why) => {
                 write!(f, "the serialized state cannot be restored: {why}")
             }

@@ -17,7 +17,7 @@ use super::logging::{LogCategory, Logger, StepLogger};
 use super::set_plan::SetPlans;
 use super::standard::{CallFunction, Standard};
 use super::state_machine::State;
-use super::state_serialization::{envelope_size, read_envelope, write_envelope};
+use super::state_serialization::{envelope_size, read_envelope, write_envelope, EnvelopeError};
 use super::status::Status;
 use super::variable_access::{check_writable, type_name, ScalarType, WriteRefusal};
 use super::{FmuModel, Setter, StepOutcome, Variable, VariableKind};
@@ -659,8 +659,16 @@ impl<M: FmuModel, B: Standard> Instance<M, B> {
         let stored = self.stored_state(handle)?;
         // SAFETY: a live box owned by this instance.
         let run = unsafe { &stored.as_ref().run };
-        write_envelope(M::MODEL_IDENTIFIER, M::STATE_VERSION, run, bytes)
-            .map_err(CallError::Envelope)?;
+        write_envelope(M::MODEL_IDENTIFIER, M::STATE_VERSION, run, bytes).map_err(|error| {
+            match error {
+                EnvelopeError::BufferTooSmall { needed, got } => CallError::BufferTooSmall {
+                    needed,
+                    got,
+                    size_function: B::NAMES.serialized_fmu_state_size,
+                },
+                error => CallError::Envelope(error),
+            }
+        })?;
         Ok(Status::Ok)
     }
 
