@@ -600,3 +600,101 @@ fn committed_fmi3_descriptions_are_current() {
     committed_file_is_current::<MotionSystemFmu>();
     committed_file_is_current::<CueingFmu>();
 }
+
+/// The table of arrays among the connectors in docs/fmi3.md is exactly what the descriptions
+/// declare: every input and output array and `time`, with its length and value reference.
+#[test]
+fn the_guide_lists_the_connector_arrays_as_generated() {
+    fn rows<M: FmuModel>() -> Vec<String> {
+        let id = M::MODEL_IDENTIFIER;
+        parse3(&xml3::<M>())
+            .model_variables
+            .variables
+            .iter()
+            .map(|e| e.split().1)
+            .filter_map(|v| {
+                let vr = v.value_reference;
+                if v.causality == "independent" {
+                    return Some(format!(
+                        "| `{id}` | `{}` | independent | 1 | {vr} | (none: FMI 3.0 only) |",
+                        v.name
+                    ));
+                }
+                let io = v.causality == "input" || v.causality == "output";
+                let n = u32::try_from(v.dimensions.first()?.start?).unwrap();
+                io.then(|| {
+                    format!(
+                        "| `{id}` | `{0}` | {1} | {n} | {vr} | `{0}[1]`…`{0}[{n}]` ({vr}…{2}) |",
+                        v.name,
+                        v.causality,
+                        vr + n - 1
+                    )
+                })
+            })
+            .collect()
+    }
+    let page = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("docs/fmi3.md");
+    let text = std::fs::read_to_string(&page).expect("docs/fmi3.md");
+    let table = text
+        .split("<!-- fmi3-connector-arrays")
+        .nth(1)
+        .expect("the marked table in docs/fmi3.md");
+    let documented: Vec<String> = table
+        .lines()
+        .skip(1)
+        .skip_while(|l| !l.starts_with('|'))
+        .take_while(|l| l.starts_with('|'))
+        .skip(2)
+        .map(str::to_owned)
+        .collect();
+    let generated: Vec<String> = [
+        rows::<PlantFmu>(),
+        rows::<ControllerFmu>(),
+        rows::<MotionSystemFmu>(),
+        rows::<CueingFmu>(),
+    ]
+    .concat();
+    assert_eq!(documented, generated, "docs/fmi3.md's table is stale");
+}
+
+/// The documentation page names each FMI 3.0 array as the description declares it (name,
+/// length, value reference) and FMI 3.0's `time` with its value reference.
+#[test]
+fn the_documentation_page_names_the_fmi3_arrays() {
+    fn check<M: FmuModel>() {
+        let page = pneumatic_platform::fmi::documentation_html::<M>();
+        let document = parse3(&xml3::<M>());
+        let mut arrays = 0;
+        for v in document
+            .model_variables
+            .variables
+            .iter()
+            .map(|e| e.split().1)
+        {
+            if v.causality == "independent" {
+                let time = format!("<code>time</code> (value reference {})", v.value_reference);
+                assert!(page.contains(&time), "{}: no {time}", M::MODEL_IDENTIFIER);
+            }
+            if let Some(n) = v.dimensions.first().and_then(|d| d.start) {
+                arrays += 1;
+                let name = &v.name;
+                let note = format!(
+                    "<code>{name}</code> = <code>{name}[1]</code>…<code>{name}[{n}]</code> \
+                     (value reference {})",
+                    v.value_reference
+                );
+                assert!(page.contains(&note), "{}: no {note}", M::MODEL_IDENTIFIER);
+            }
+        }
+        assert_eq!(
+            page.matches("</code>…<code>").count(),
+            arrays,
+            "{}: every array once, no other",
+            M::MODEL_IDENTIFIER
+        );
+    }
+    check::<PlantFmu>();
+    check::<ControllerFmu>();
+    check::<MotionSystemFmu>();
+    check::<CueingFmu>();
+}
