@@ -20,7 +20,7 @@ use pneumatic_platform::fmi::fmi3::model_description::{
     generate, instantiation_token, model_description_xml, try_instantiation_token,
     DescriptionError, TIME_NAME,
 };
-use pneumatic_platform::fmi::{fmi2, FmuModel};
+use pneumatic_platform::fmi::{fmi2, FmuModel, Getter, Setter};
 use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
 use serde::Deserialize;
 
@@ -503,6 +503,47 @@ fn a_table_declaring_the_independent_variable_is_refused_by_name() {
     assert!(try_instantiation_token::<ToyCombinations>().is_err());
     // FMI 2.0 still describes it.
     assert!(fmi2::model_description::model_description_xml::<ToyCombinations>().is_ok());
+}
+
+toy_model!(
+    ToyTimeClash,
+    "ToyTimeClash",
+    [real!("time", Output, Continuous, None)],
+    &[]
+);
+toy_model!(
+    ToyArrayClash,
+    "ToyArrayClash",
+    [
+        real!("q", Output, Continuous, None),
+        real!("q[1]", Output, Continuous, None),
+        real!("q[2]", Output, Continuous, None),
+    ],
+    &[]
+);
+
+/// A table entry named `time`, or an array name declared also as a scalar, cannot be
+/// described in FMI 3.0; the error names the variable (FMI 2.0 describes both).
+#[test]
+fn names_fmi3_cannot_declare_are_refused_by_name() {
+    let time = model_description_xml::<ToyTimeClash>().unwrap_err();
+    assert!(
+        matches!(
+            time,
+            DescriptionError::InvalidVariableName {
+                variable: "time",
+                ..
+            }
+        ),
+        "{time}"
+    );
+    let clash = model_description_xml::<ToyArrayClash>().unwrap_err();
+    assert!(
+        matches!(&clash, DescriptionError::InvalidShape { reason } if reason.contains("\"q\"")),
+        "{clash}"
+    );
+    assert!(fmi2::model_description::model_description_xml::<ToyTimeClash>().is_ok());
+    assert!(fmi2::model_description::model_description_xml::<ToyArrayClash>().is_ok());
 }
 
 /// The per-leg quantities of the issue are arrays of three, one Dimension each.
