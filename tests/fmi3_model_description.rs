@@ -20,7 +20,7 @@ use pneumatic_platform::fmi::fmi3::model_description::{
     generate, instantiation_token, model_description_xml, try_instantiation_token,
     DescriptionError, TIME_NAME,
 };
-use pneumatic_platform::fmi::{fmi2, FmuModel};
+use pneumatic_platform::fmi::{fmi2, FmuModel, Getter, Setter};
 use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
 use serde::Deserialize;
 
@@ -505,6 +505,47 @@ fn a_table_declaring_the_independent_variable_is_refused_by_name() {
     assert!(fmi2::model_description::model_description_xml::<ToyCombinations>().is_ok());
 }
 
+toy_model!(
+    ToyTimeClash,
+    "ToyTimeClash",
+    [real!("time", Output, Continuous, None)],
+    &[]
+);
+toy_model!(
+    ToyArrayClash,
+    "ToyArrayClash",
+    [
+        real!("q", Output, Continuous, None),
+        real!("q[1]", Output, Continuous, None),
+        real!("q[2]", Output, Continuous, None),
+    ],
+    &[]
+);
+
+/// A table entry named `time`, or an array name declared also as a scalar, cannot be
+/// described in FMI 3.0; the error names the variable (FMI 2.0 describes both).
+#[test]
+fn names_fmi3_cannot_declare_are_refused_by_name() {
+    let time = model_description_xml::<ToyTimeClash>().unwrap_err();
+    assert!(
+        matches!(
+            time,
+            DescriptionError::InvalidVariableName {
+                variable: "time",
+                ..
+            }
+        ),
+        "{time}"
+    );
+    let clash = model_description_xml::<ToyArrayClash>().unwrap_err();
+    assert!(
+        matches!(&clash, DescriptionError::InvalidShape { reason } if reason.contains("\"q\"")),
+        "{clash}"
+    );
+    assert!(fmi2::model_description::model_description_xml::<ToyTimeClash>().is_ok());
+    assert!(fmi2::model_description::model_description_xml::<ToyArrayClash>().is_ok());
+}
+
 /// The per-leg quantities of the issue are arrays of three, one Dimension each.
 #[test]
 fn per_leg_quantities_are_arrays_of_three() {
@@ -599,4 +640,102 @@ fn committed_fmi3_descriptions_are_current() {
     committed_file_is_current::<ControllerFmu>();
     committed_file_is_current::<MotionSystemFmu>();
     committed_file_is_current::<CueingFmu>();
+}
+
+/// The table of arrays among the connectors in docs/fmi3.md is exactly what the descriptions
+/// declare: every input and output array and `time`, with its length and value reference.
+#[test]
+fn the_guide_lists_the_connector_arrays_as_generated() {
+    fn rows<M: FmuModel>() -> Vec<String> {
+        let id = M::MODEL_IDENTIFIER;
+        parse3(&xml3::<M>())
+            .model_variables
+            .variables
+            .iter()
+            .map(|e| e.split().1)
+            .filter_map(|v| {
+                let vr = v.value_reference;
+                if v.causality == "independent" {
+                    return Some(format!(
+                        "| `{id}` | `{}` | independent | 1 | {vr} | (none: FMI 3.0 only) |",
+                        v.name
+                    ));
+                }
+                let io = v.causality == "input" || v.causality == "output";
+                let n = u32::try_from(v.dimensions.first()?.start?).unwrap();
+                io.then(|| {
+                    format!(
+                        "| `{id}` | `{0}` | {1} | {n} | {vr} | `{0}[1]`…`{0}[{n}]` ({vr}…{2}) |",
+                        v.name,
+                        v.causality,
+                        vr + n - 1
+                    )
+                })
+            })
+            .collect()
+    }
+    let page = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("docs/fmi3.md");
+    let text = std::fs::read_to_string(&page).expect("docs/fmi3.md");
+    let table = text
+        .split("<!-- fmi3-connector-arrays")
+        .nth(1)
+        .expect("the marked table in docs/fmi3.md");
+    let documented: Vec<String> = table
+        .lines()
+        .skip(1)
+        .skip_while(|l| !l.starts_with('|'))
+        .take_while(|l| l.starts_with('|'))
+        .skip(2)
+        .map(str::to_owned)
+        .collect();
+    let generated: Vec<String> = [
+        rows::<PlantFmu>(),
+        rows::<ControllerFmu>(),
+        rows::<MotionSystemFmu>(),
+        rows::<CueingFmu>(),
+    ]
+    .concat();
+    assert_eq!(documented, generated, "docs/fmi3.md's table is stale");
+}
+
+/// The documentation page names each FMI 3.0 array as the description declares it (name,
+/// length, value reference) and FMI 3.0's `time` with its value reference.
+#[test]
+fn the_documentation_page_names_the_fmi3_arrays() {
+    fn check<M: FmuModel>() {
+        let page = pneumatic_platform::fmi::documentation_html::<M>();
+        let document = parse3(&xml3::<M>());
+        let mut arrays = 0;
+        for v in document
+            .model_variables
+            .variables
+            .iter()
+            .map(|e| e.split().1)
+        {
+            if v.causality == "independent" {
+                let time = format!("<code>time</code> (value reference {})", v.value_reference);
+                assert!(page.contains(&time), "{}: no {time}", M::MODEL_IDENTIFIER);
+            }
+            if let Some(n) = v.dimensions.first().and_then(|d| d.start) {
+                arrays += 1;
+                let name = &v.name;
+                let note = format!(
+                    "<code>{name}</code> = <code>{name}[1]</code>…<code>{name}[{n}]</code> \
+                     (value reference {})",
+                    v.value_reference
+                );
+                assert!(page.contains(&note), "{}: no {note}", M::MODEL_IDENTIFIER);
+            }
+        }
+        assert_eq!(
+            page.matches("</code>…<code>").count(),
+            arrays,
+            "{}: every array once, no other",
+            M::MODEL_IDENTIFIER
+        );
+    }
+    check::<PlantFmu>();
+    check::<ControllerFmu>();
+    check::<MotionSystemFmu>();
+    check::<CueingFmu>();
 }
