@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="CascadeController" instantiationToken="{a8886d51-f5f1-995c-3886-888e68414dac}" description="Kinematic task-space cascade controller of the SIMPRO platform (Izaguirre, Hernandez, Urquijo): decoupled joint controllers (7)/(8) every T_inner inside a task-space integral loop (16) every T_outer, with the nominal inverse kinematics" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="CascadeController" instantiationToken="{e3891da6-fec7-4cea-097a-5e4c18273a00}" description="Kinematic task-space cascade controller of the SIMPRO platform (Izaguirre, Hernandez, Urquijo): decoupled joint controllers (7)/(8) every T_inner inside a task-space integral loop (16) every T_outer, with the nominal inverse kinematics" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="CascadeController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -56,10 +56,10 @@
   </UnitDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Events inside the model worth a line, such as a command clamped to the workspace"/>
-    <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
-    <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard"/>
-    <Category name="logStatusError" description="Messages of calls that return fmi2Error"/>
-    <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal"/>
+    <Category name="logStatusWarning" description="Messages of calls that return fmi3Warning"/>
+    <Category name="logStatusDiscard" description="Messages of calls that return fmi3Discard"/>
+    <Category name="logStatusError" description="Messages of calls that return fmi3Error"/>
+    <Category name="logStatusFatal" description="Messages of calls that return fmi3Fatal"/>
     <Category name="logCalls" description="One line per FMI function call, with its arguments"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.001"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="MotionCueing" instantiationToken="{004f1953-f4d5-49b0-d777-e1ea02478e32}" description="Classical washout motion cueing (Reid &amp; Nahon) for the SIMPRO roll-pitch-heave platform: from the vehicle's specific force and angular velocity at the driver's head to platform references inside the workspace (docs/specification.md §9)" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="MotionCueing" instantiationToken="{01db17e4-f637-35aa-1075-f743758724a6}" description="Classical washout motion cueing (Reid &amp; Nahon) for the SIMPRO roll-pitch-heave platform: from the vehicle's specific force and angular velocity at the driver's head to platform references inside the workspace (docs/specification.md §9)" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="MotionCueing" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -32,10 +32,10 @@
   </UnitDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Events inside the model worth a line, such as a command clamped to the workspace"/>
-    <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
-    <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard"/>
-    <Category name="logStatusError" description="Messages of calls that return fmi2Error"/>
-    <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal"/>
+    <Category name="logStatusWarning" description="Messages of calls that return fmi3Warning"/>
+    <Category name="logStatusDiscard" description="Messages of calls that return fmi3Discard"/>
+    <Category name="logStatusError" description="Messages of calls that return fmi3Error"/>
+    <Category name="logStatusFatal" description="Messages of calls that return fmi3Fatal"/>
     <Category name="logCalls" description="One line per FMI function call, with its arguments"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.01"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="MotionSystem" instantiationToken="{a75250d4-90e7-c0e3-d1db-d77fc5489531}" description="SIMPRO 3-DOF pneumatic motion platform with its kinematic task-space cascade controller, closed inside one FMU: the joint loops run at T_inner whatever the master's communication step (docs/specification.md §8)" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="MotionSystem" instantiationToken="{a9f644fb-d51f-878a-d466-2c0479ac5745}" description="SIMPRO 3-DOF pneumatic motion platform with its kinematic task-space cascade controller, closed inside one FMU: the joint loops run at T_inner whatever the master's communication step (docs/specification.md §8)" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="MotionSystem" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -59,10 +59,10 @@
   </UnitDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Events inside the model worth a line, such as a command clamped to the workspace"/>
-    <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
-    <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard"/>
-    <Category name="logStatusError" description="Messages of calls that return fmi2Error"/>
-    <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal"/>
+    <Category name="logStatusWarning" description="Messages of calls that return fmi3Warning"/>
+    <Category name="logStatusDiscard" description="Messages of calls that return fmi3Discard"/>
+    <Category name="logStatusError" description="Messages of calls that return fmi3Error"/>
+    <Category name="logStatusFatal" description="Messages of calls that return fmi3Fatal"/>
     <Category name="logCalls" description="One line per FMI function call, with its arguments"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.01"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="PneumaticPlatform" instantiationToken="{43ac0d0f-7548-5de0-8501-4488b6897808}" description="SIMPRO 3-DOF pneumatic motion platform (RPSU-2SPS: roll, pitch, heave): three electro-pneumatic actuators (4)/(5) with valve saturation, speed limit and end stops, the as-built mechanism, and its stroke, IMU and encoder sensors" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="PneumaticPlatform" instantiationToken="{10903392-a469-6db9-0b3b-a5d1df75875c}" description="SIMPRO 3-DOF pneumatic motion platform (RPSU-2SPS: roll, pitch, heave): three electro-pneumatic actuators (4)/(5) with valve saturation, speed limit and end stops, the as-built mechanism, and its stroke, IMU and encoder sensors" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="PneumaticPlatform" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -30,10 +30,10 @@
   </UnitDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Events inside the model worth a line, such as a command clamped to the workspace"/>
-    <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
-    <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard"/>
-    <Category name="logStatusError" description="Messages of calls that return fmi2Error"/>
-    <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal"/>
+    <Category name="logStatusWarning" description="Messages of calls that return fmi3Warning"/>
+    <Category name="logStatusDiscard" description="Messages of calls that return fmi3Discard"/>
+    <Category name="logStatusError" description="Messages of calls that return fmi3Error"/>
+    <Category name="logStatusFatal" description="Messages of calls that return fmi3Fatal"/>
     <Category name="logCalls" description="One line per FMI function call, with its arguments"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.001"/>

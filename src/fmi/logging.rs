@@ -48,6 +48,30 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
     ),
 ];
 
+/// [`LOG_CATEGORIES`] as FMI 3.0's modelDescription words them: the same categories, whose
+/// status values carry FMI 3.0's prefix (`fmi3Warning`). A table of its own, not a rewrite at
+/// run time, because the descriptions are `'static` attributes of the generated XML.
+pub const LOG_CATEGORIES_FMI3: &[(&str, &str)] = &[
+    (
+        "logEvents",
+        "Events inside the model worth a line, such as a command clamped to the workspace",
+    ),
+    (
+        "logStatusWarning",
+        "Messages of calls that return fmi3Warning",
+    ),
+    (
+        "logStatusDiscard",
+        "Messages of calls that return fmi3Discard",
+    ),
+    ("logStatusError", "Messages of calls that return fmi3Error"),
+    ("logStatusFatal", "Messages of calls that return fmi3Fatal"),
+    (
+        "logCalls",
+        "One line per FMI function call, with its arguments",
+    ),
+];
+
 impl LogCategory {
     pub const ALL: [LogCategory; 6] = [
         LogCategory::Events,
@@ -236,6 +260,13 @@ mod tests {
     #[test]
     fn categories_table_matches_the_enum() {
         assert_eq!(LOG_CATEGORIES.len(), LogCategory::ALL.len());
+        // FMI 3.0's table: the same categories, only the status prefix differs.
+        assert_eq!(LOG_CATEGORIES_FMI3.len(), LOG_CATEGORIES.len());
+        for (fmi2, fmi3) in LOG_CATEGORIES.iter().zip(LOG_CATEGORIES_FMI3) {
+            assert_eq!(fmi2.0, fmi3.0);
+            assert_eq!(fmi2.1.replace("fmi2", "fmi3"), fmi3.1);
+            assert!(!fmi3.1.contains("fmi2"), "{}", fmi3.1);
+        }
         for category in LogCategory::ALL {
             assert_eq!(category.c_name().to_str(), Ok(category.name()));
             assert_eq!(

@@ -56,7 +56,7 @@ mod variables;
 pub use documentation::documentation_html;
 
 pub use fmi2::functions::Fmi2Function;
-pub use logging::{LogCategory, LOG_CATEGORIES};
+pub use logging::{LogCategory, LOG_CATEGORIES, LOG_CATEGORIES_FMI3};
 pub use model::{
     DefaultExperiment, EnumerationType, FmuModel, ParameterRule, StepLog, StepOutcome,
 };

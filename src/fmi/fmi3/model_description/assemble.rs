@@ -13,7 +13,7 @@ use crate::fmi::description::declarations::{
 };
 use crate::fmi::description::rules::{classify, Classified};
 use crate::fmi::shapes::{array_description, fmi3_variables, time_value_reference, Fmi3Variable};
-use crate::fmi::{Causality, FmuModel, Variability, Variable, VariableKind, LOG_CATEGORIES};
+use crate::fmi::{Causality, FmuModel, Variability, Variable, VariableKind, LOG_CATEGORIES_FMI3};
 
 use super::schema as xml;
 use super::DescriptionError;
@@ -131,7 +131,7 @@ pub fn assemble<M: FmuModel>() -> Result<xml::FmiModelDescription, DescriptionEr
         unit_definitions: definitions.unit_definitions()?,
         type_definitions: type_definitions(&definitions),
         log_categories: xml::LogCategories {
-            categories: LOG_CATEGORIES
+            categories: LOG_CATEGORIES_FMI3
                 .iter()
                 .map(|&(name, description)| xml::Category { name, description })
                 .collect(),
