@@ -1,6 +1,6 @@
 """Runs the paper's experiments through the FMUs and checks the minimum results of docs/specification.md §6.
 
-    platform-cosim run [--fmu-dir dist] [--out out] [--cli target/release/platform]
+    platform-cosim run [--fmu-dir dist] [--fmi 2|3] [--out out] [--cli target/release/platform]
         [--runs pulse sine] [--modes joint cascade cascade_ff]
         [--motion-system-step 0.01 | --no-motion-system] [--duration SECONDS]
 
@@ -33,7 +33,7 @@ from pathlib import Path
 from ..reports import plots
 from ..errors import ArgumentError, FmuNotFoundError, PlatformError
 from ..fmu_files import FMU_DIR_HELP, find_fmu_dir
-from ..masters.fmu import load_fmu
+from ..masters.fmu import load_fmu, standard_dir
 from ..masters.closed_loop import simulate
 from .metrics import compute_metrics, minimum_results
 from ..masters.motion_system import MOTION_SYSTEM_FILE, simulate_motion_system
@@ -140,6 +140,10 @@ def build_parser(prog: str = "platform-cosim run") -> argparse.ArgumentParser:
     parser.add_argument("--fmu-dir", type=Path, default=None,
                         help=f"directory with {PLANT_FILE}, {CONTROLLER_FILE} and {MOTION_SYSTEM_FILE}; "
                              + FMU_DIR_HELP.replace("directory with the FMUs ", ""))
+    parser.add_argument("--fmi", type=int, choices=(2, 3), default=None,
+                        help="the FMI standard of the FMUs: 3 takes them from FMU_DIR/fmi3/ when that folder exists "
+                             "(fmu-build's layout), else from FMU_DIR; refused if a file is of the other standard "
+                             "(default: whichever the files in FMU_DIR are)")
     parser.add_argument("--out", type=Path, default=Path("out"), help="output directory, created if missing (default: out)")
     parser.add_argument("--cli", type=Path, default=None,
                         help="the Rust CLI (target/release/platform) to compare every two-FMU run against (optional)")
@@ -164,6 +168,8 @@ def _check_args(parser: argparse.ArgumentParser, args) -> None:
             args.fmu_dir = find_fmu_dir(wanted)
         except FmuNotFoundError as e:
             parser.error(f"--fmu-dir not given and {e}")
+    if args.fmi == 3 and standard_dir(args.fmu_dir, 3).is_dir():
+        args.fmu_dir = standard_dir(args.fmu_dir, 3)
     if not args.fmu_dir.is_dir():
         parser.error(f"--fmu-dir: {args.fmu_dir} is not a directory (build the FMUs into dist/ first)")
     missing = [name for name in wanted if not (args.fmu_dir / name).is_file()]
@@ -207,15 +213,15 @@ def run_experiments(args) -> int:
     plant_path = args.fmu_dir / PLANT_FILE
     controller_path = args.fmu_dir / CONTROLLER_FILE
     ms_path = args.fmu_dir / MOTION_SYSTEM_FILE
-    plant = load_fmu(plant_path)
-    controller = load_fmu(controller_path)
+    plant = load_fmu(plant_path, fmi_version=args.fmi)
+    controller = load_fmu(controller_path, fmi_version=args.fmi)
     out = args.out
     out.mkdir(parents=True, exist_ok=True)
     written: list[Path] = []
     trajs = {}
     metrics = {}
     cli_report = {}
-    ms_fmu = None if args.no_motion_system else load_fmu(ms_path)
+    ms_fmu = None if args.no_motion_system else load_fmu(ms_path, fmi_version=args.fmi)
     ms_trajs, ms_metrics, ms_report = {}, {}, {}
     ok = True
 

@@ -154,6 +154,72 @@ def run_ecos(ssp: str | Path, stop_time: float | None = None, external: External
     return Record(times, columns, data)
 
 
+def ecos_scalar_outputs(path: str | Path) -> list[str]:
+    """The outputs of an FMU that ECOS can read: every Float64 output that is not an array.
+
+    Why not the arrays: ECOS 0.7.2 (fmilibcpp on fmi4c) sees every FMI 3 variable as a scalar,
+    ignoring ``<Dimension>``, and calls ``fmi3GetFloat64(vrs, nvr, values, nValues = nvr)``
+    (measured: on the Reference FMU StateSpace, "ss::y" reads 0.0 and "ss::y[1]" does not
+    exist). For a 3-array that is one value where three are needed; our FMUs refuse the call
+    with fmi3Error and log why, and ECOS fetches all marked variables in one call, so asking for
+    one array would spoil every value of the step. The FMI 2 names of those outputs are the
+    same (a scalar's name is its FMI 2 name)."""
+    from fmpy import read_model_description
+
+    md = read_model_description(str(path), validate=False)
+    return [v.name for v in md.modelVariables
+            if v.causality == "output" and v.type in ("Float64", "Real") and not v.dimensions]
+
+
+def run_ecos_fmi3(models: Mapping[str, str | Path], step: float, stop_time: float,
+                  connections: list[tuple[str, str, str, str]] = (),
+                  parameters: Mapping[str, object] | None = None,
+                  external: External | None = None,
+                  outputs: Mapping[str, list[str]] | None = None) -> Record:
+    """ECOS on FMUs directly (no SSP: ``EcosSimulationStructure.add_model`` loads FMI 3, which
+    ECOS's SSP loader cannot be given here), stepped ``round(stop_time / step)`` times.
+
+    ``models``: component name → FMU path. ``connections``: (component, output, component,
+    input) by FMI 3 names, made with ``make_real_connection``. ``parameters``:
+    ``"component.variable"`` → value, applied as the parameter set "initial" (``init(parameter_set=
+    "initial")``: an ``int`` goes through ECOS's set_integer, i.e. fmi3SetInt32 for an Int32
+    such as ``mode``). ``external(t_k)`` sets inputs by (component, variable) before each step.
+    ``outputs``: component → the outputs to record (default: :func:`ecos_scalar_outputs`).
+    Columns "component.variable" as the other runners'."""
+    from ecospy import EcosSimulation, EcosSimulationStructure
+
+    outs = [(c, list(outputs[c]) if outputs is not None else ecos_scalar_outputs(p)) for c, p in models.items()]
+    columns = tuple(f"{c}.{v}" for c, vs in outs for v in vs)
+    ids = [f"{c}::{v}" for c, vs in outs for v in vs]
+    structure = EcosSimulationStructure()
+    for name, path in models.items():
+        structure.add_model(name, str(Path(path).resolve()))
+    for sc, so, ec, ei in connections:
+        structure.make_real_connection(f"{sc}::{so}", f"{ec}::{ei}")
+    if parameters:
+        values = {k.replace(".", "::", 1): v for k, v in parameters.items()}
+        structure.add_parameter_set("initial", values)
+    sim = EcosSimulation(structure=structure, step_size=step)
+    try:
+        if not sim.init(start_time=0, parameter_set="initial" if parameters else None):
+            raise RuntimeError("ECOS: init failed")
+        n = int(round(stop_time / step))
+        data = np.empty((n, len(columns)))
+        times = np.empty(n)
+        get = sim.get_real
+        for k in range(n):
+            if external is not None:
+                for (comp, var), value in external(k * step).items():
+                    sim.set_real(f"{comp}::{var}", value)
+            times[k] = sim.step(1)
+            data[k] = [get(i) for i in ids]
+        sim.terminate()
+    finally:
+        sim.free()
+        structure.free()
+    return Record(times, columns, data)
+
+
 def _element_sources(ssp) -> list[tuple[str, str]]:
     import zipfile
     from xml.etree import ElementTree as ET

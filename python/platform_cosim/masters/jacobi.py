@@ -121,15 +121,7 @@ class Record:
 
 
 def _initialize(inst: FmuInstance, params: Mapping[str, object], before_init: bool, start_time: float) -> None:
-    if not before_init:
-        inst.initialize(params, start_time=start_time)
-        return
-    inst.slave.setupExperiment(startTime=start_time)
-    if params:
-        inst.set(params)
-    inst.slave.enterInitializationMode()
-    inst.slave.exitInitializationMode()
-    inst._initialized = True  # so that leaving the context terminates it
+    inst.initialize(params, start_time=start_time, set_before_init=before_init)
 
 
 def simulate_jacobi(

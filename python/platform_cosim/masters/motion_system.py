@@ -35,6 +35,7 @@ from typing import Mapping, Sequence
 import numpy as np
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2ValueReference
+from fmpy.fmi3 import fmi3Boolean, fmi3Float64, fmi3ValueReference
 
 from ..errors import ArgumentError
 from .fmu import FmuArchive, open_pair
@@ -219,33 +220,17 @@ def simulate_motion_system(
     data = np.frombuffer(buffer, dtype=np.float64).reshape(n, ncol)
     with inst:
         inst.initialize(params)
-        slave = inst.slave
-        component = slave.component
-        get_real, set_real, do_step = slave.fmi2GetReal, slave.fmi2SetReal, slave.fmi2DoStep
-        out_vrs = (fmi2ValueReference * len(OUTPUTS))(*motion_system.vrs(OUTPUTS))
-        ref_vrs = (fmi2ValueReference * 3)(*motion_system.vrs(REFERENCE_INPUTS))
         n_out = len(OUTPUTS)
         out_row = ctypes.c_double * n_out
         ref_row = ctypes.c_double * 3
         times = pts.tolist()
-        warnings = 0
         log_before = inst.log.count()
         started = _time.perf_counter()
-        try:
-            for j in range(n):
-                t = times[j]
-                base = j * ncol
-                buffer[base] = t
-                buffer[base + 1], buffer[base + 2], buffer[base + 3] = reference(t)
-                get_real(component, out_vrs, n_out, out_row.from_buffer(buffer, 8 * (base + 4)))
-                set_real(component, ref_vrs, 3, ref_row.from_buffer(buffer, 8 * (base + 1)))
-                if do_step(component, t, times[j + 1] - t, 1) == 1:  # fmi2Warning
-                    warnings += 1
-        except FMICallException as e:
-            raise inst.call_error(e, log_before) from None
+        if inst.fmi_major == 2:
+            warnings, end_values = _run_fmi2(inst, reference, times, buffer, ncol, out_row, ref_row, log_before)
+        else:
+            warnings, end_values = _run_fmi3(inst, reference, times, buffer, ncol, out_row, ref_row, log_before)
         wall = _time.perf_counter() - started
-        end_values = (ctypes.c_double * n_out)()
-        get_real(component, out_vrs, n_out, end_values)
         end = dict(zip(OUTPUTS, list(end_values)))
         log = [str(r) for r in inst.log.records[:20]]
     data = data.copy()  # detach from the ctypes buffer
@@ -264,6 +249,69 @@ def simulate_motion_system(
         extra={c: data[:, len(COLUMNS) + i].copy() for i, c in enumerate(TASK_COMMANDS)},
     )
     return traj
+
+
+def _run_fmi2(inst, reference, times, buffer, ncol, out_row, ref_row, log_before):
+    """The stepping loop of :func:`simulate_motion_system` through fmi2GetReal, fmi2SetReal,
+    fmi2DoStep on the row buffer; (warnings, outputs at the last point)."""
+    archive = inst.archive
+    slave = inst.slave
+    component = slave.component
+    get_real, set_real, do_step = slave.fmi2GetReal, slave.fmi2SetReal, slave.fmi2DoStep
+    n_out = len(OUTPUTS)
+    out_vrs = (fmi2ValueReference * n_out)(*archive.vrs(OUTPUTS))
+    ref_vrs = (fmi2ValueReference * 3)(*archive.vrs(REFERENCE_INPUTS))
+    warnings = 0
+    try:
+        for j in range(len(times) - 1):
+            t = times[j]
+            base = j * ncol
+            buffer[base] = t
+            buffer[base + 1], buffer[base + 2], buffer[base + 3] = reference(t)
+            get_real(component, out_vrs, n_out, out_row.from_buffer(buffer, 8 * (base + 4)))
+            set_real(component, ref_vrs, 3, ref_row.from_buffer(buffer, 8 * (base + 1)))
+            if do_step(component, t, times[j + 1] - t, 1) == 1:  # fmi2Warning
+                warnings += 1
+        end_values = (ctypes.c_double * n_out)()
+        get_real(component, out_vrs, n_out, end_values)
+    except FMICallException as e:
+        raise inst.call_error(e, log_before) from None
+    return warnings, end_values
+
+
+def _run_fmi3(inst, reference, times, buffer, ncol, out_row, ref_row, log_before):
+    """The same loop through fmi3GetFloat64, fmi3SetFloat64, fmi3DoStep: the outputs'
+    arrays (``q``, ``q_ref``, ``u``) are read whole, which lays their values out in
+    ``OUTPUTS``' order (checked), so they land in the row exactly as FMI 2's scalars do."""
+    archive = inst.archive
+    slave = inst.slave
+    component = slave.component
+    get, set_, do_step = slave.fmi3GetFloat64, slave.fmi3SetFloat64, slave.fmi3DoStep
+    out_layout = archive.float64_layout(OUTPUTS)
+    ref_layout = archive.float64_layout(REFERENCE_INPUTS)
+    if not (out_layout.identity and ref_layout.identity):
+        raise ArgumentError(f"{archive.model_identifier}: its FMI 3 arrays do not lay out {OUTPUTS} in this order")
+    out_vrs = (fmi3ValueReference * len(out_layout.vrs))(*out_layout.vrs)
+    ref_vrs = (fmi3ValueReference * len(ref_layout.vrs))(*ref_layout.vrs)
+    n_out_vrs, n_out = len(out_layout.vrs), out_layout.n_values
+    outs = (fmi3Boolean(), fmi3Boolean(), fmi3Boolean(), fmi3Float64())
+    refs = tuple(ctypes.byref(x) for x in outs)
+    warnings = 0
+    try:
+        for j in range(len(times) - 1):
+            t = times[j]
+            base = j * ncol
+            buffer[base] = t
+            buffer[base + 1], buffer[base + 2], buffer[base + 3] = reference(t)
+            get(component, out_vrs, n_out_vrs, out_row.from_buffer(buffer, 8 * (base + 4)), n_out)
+            set_(component, ref_vrs, 3, ref_row.from_buffer(buffer, 8 * (base + 1)), 3)
+            if do_step(component, t, times[j + 1] - t, True, *refs) == 1:  # fmi3Warning
+                warnings += 1
+        end_values = (ctypes.c_double * n_out)()
+        get(component, out_vrs, n_out_vrs, end_values, n_out)
+    except FMICallException as e:
+        raise inst.call_error(e, log_before) from None
+    return warnings, end_values
 
 
 def simulate_two_fmu_held(
