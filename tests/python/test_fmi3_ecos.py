@@ -9,9 +9,10 @@ What ECOS cannot do, measured and asserted here so that a newer ECOS that can is
 ECOS 0.7.2 sees every FMI 3 variable as a scalar (its model description ignores
 ``<Dimension>``) and gets and sets with ``nValues`` = the number of value references. Our
 arrays (``q``, ``u``, ``q_ref`` of 3) are therefore read with one value where three are needed;
-the FMU refuses with fmi3Error and logs why. So ECOS records MotionSystem's scalar outputs
-(pose, true pose, task command), and a PlatformLoop, whose connections are the arrays ``q`` and
-``u``, cannot be wired in ECOS at all (the first array exchange is refused).
+the FMU refuses the whole call with fmi3Error and logs why. So ECOS records MotionSystem's
+scalar outputs (pose, true pose, task command; the references are scalars too), and a
+PlatformLoop, whose connections include the arrays ``q`` and ``u``, runs in ECOS without any
+value crossing (every recorded value 0 from the second step on).
 
 ECOS runs in a child process: a crash of the native master fails a test, not the session.
 """
@@ -40,11 +41,16 @@ H_LOOP = 1e-3
 PYTHON_DIR = Path(__file__).resolve().parents[2] / "python"
 
 
-def _run_ecos_isolated(tmp_path: Path, kwargs: dict, pulse_component: str | None, timeout: float = 180.0):
-    """``external.run_ecos_fmi3(**kwargs)`` in a child python; (record, stderr) or raises."""
+def _run_ecos_isolated(tmp_path: Path, kwargs: dict, pulse_component: str | None, timeout: float = 180.0,
+                       log_level: str | None = None):
+    """``external.run_ecos_fmi3(**kwargs)`` in a child python; (record, its stdout + stderr) or
+    raises. ``log_level="debug"`` makes ECOS print the FMUs' log messages (on stdout)."""
     out = tmp_path / "ecos.npz"
     script = textwrap.dedent(f"""
         import json, numpy as np
+        from ecospy.lib import EcosLib
+        if {log_level!r}:
+            EcosLib.set_log_level({log_level!r})
         from platform_cosim.masters.external import run_ecos_fmi3, pulse_heave
         kwargs = json.loads({json.dumps(json.dumps(kwargs))})
         kwargs["connections"] = [tuple(c) for c in kwargs.get("connections", [])]
@@ -59,7 +65,7 @@ def _run_ecos_isolated(tmp_path: Path, kwargs: dict, pulse_component: str | None
     if proc.returncode != 0 or not out.is_file():
         raise RuntimeError(f"ECOS exit status {proc.returncode}\nstderr:\n{proc.stderr[-3000:]}")
     with np.load(out) as z:
-        return jacobi.Record(z["time"], tuple(json.loads(str(z["columns"]))), z["data"]), proc.stderr
+        return jacobi.Record(z["time"], tuple(json.loads(str(z["columns"]))), z["data"]), proc.stdout + proc.stderr
 
 
 def _jacobi_motion_system(archive, mode: str, outputs: list[str]):
@@ -110,27 +116,33 @@ def test_ecos_mode_reaches_motion_system(tmp_path):
 
 
 def test_ecos_cannot_exchange_our_fmi3_arrays(tmp_path):
-    """The PlatformLoop through ECOS: its connections are the arrays q and u, which ECOS 0.7.2
-    reads with nValues = 1. Asserted as measured (ECOS's values of the connected inputs are not
-    the plant's, or the run fails): when this starts to pass through, ECOS learned FMI 3
-    arrays and this test should become the bit-for-bit comparison of the MotionSystem test."""
+    """The PlatformLoop through ECOS: its connections include the arrays q and u. ECOS 0.7.2
+    fetches a component's connected outputs in one fmi3GetFloat64 with nValues = the number of
+    value references (7 for the plant's q, roll, pitch, heave, … where they hold 9 values); the
+    FMU refuses it with fmi3Error, logs why, and changes nothing, so from the second step on
+    every value ECOS records is 0 while the same loop through fmpy moves. Asserted as measured: when this fails, ECOS
+    learned FMI 3 arrays and this should become the bit-for-bit comparison of the MotionSystem
+    test."""
     plant, controller = fmi3_fmu("PneumaticPlatform"), fmi3_fmu("CascadeController")
     connections = [("plant", "q", "controller", "q"), ("controller", "u", "plant", "u")]
     connections += [("plant", v, "controller", v) for v in ("roll", "pitch", "heave")]
-    try:
-        rec, stderr = _run_ecos_isolated(tmp_path, {
-            "models": {"controller": str(controller), "plant": str(plant)}, "step": H_LOOP, "stop_time": STOP,
-            "connections": connections, "parameters": {"controller.mode": MODES["cascade"]},
-        }, pulse_component="controller")
-    except RuntimeError as e:
-        pytest.xfail(f"ECOS fails on the FMI 3 array connections (as expected): {str(e)[-300:]}")
-    # ECOS ran: then the loop cannot have closed through q and u; compare with fmpy's Jacobi loop
+    rec, output = _run_ecos_isolated(tmp_path, {
+        "models": {"controller": str(controller), "plant": str(plant)}, "step": H_LOOP, "stop_time": STOP,
+        "connections": connections, "parameters": {"controller.mode": MODES["cascade"]},
+    }, pulse_component="controller", log_level="debug")
+    refusals = [line for line in output.splitlines() if "fmi3GetFloat64" in line and "nValues" in line]
+    assert refusals, "the FMUs logged no nValues refusal: " + output[-1000:]
+    for component in ("[plant]", "[controller]"):
+        assert any(component in line for line in refusals), f"{component} logged no refusal"
+    # after the first step (whose values ECOS read one variable at a time, when it first asked
+    # for them) every recorded value is 0: nothing read, nothing crossed
+    assert rec.data.shape[0] == int(round(STOP / H_LOOP))
+    assert np.all(rec.data[1:] == 0.0)
     comps, conns = jacobi.platform_loop_components(load_fmu(plant, 3), load_fmu(controller, 3), {"mode": MODES["cascade"]})
 
     def external(t):
         r, p, z = pulse_reference(t)
         return {("controller", "roll_ref"): r, ("controller", "pitch_ref"): p, ("controller", "heave_ref"): z}
 
-    ref = jacobi.simulate_jacobi(comps, conns, H_LOOP, STOP, jacobi.ECOS, external=external)
-    same = np.array_equal(rec["plant.heave"], ref["plant.heave"])
-    assert not same, "ECOS closed the loop through FMI 3 arrays: make this the bit-for-bit comparison"
+    fmpy_loop = jacobi.simulate_jacobi(comps, conns, H_LOOP, STOP, jacobi.ECOS, external=external)
+    assert np.ptp(fmpy_loop["plant.heave"]) > 0.01, "through fmpy the same FMI 3 loop closes and moves"
