@@ -10,6 +10,8 @@ round) is refused; a wrong ``nValues`` raises ``FMICallException`` and the FMU l
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from fmpy.fmi1 import FMICallException
@@ -45,8 +47,8 @@ def test_an_fmi3_file_asked_for_as_fmi2_is_refused(state_space):
         FmuArchive(state_space.path, fmi_version=2)
     with pytest.raises(ParameterError, match="2 or 3"):
         load_fmu(state_space.path, fmi_version=4)
-    assert standard_dir("dist", 3) == REPO_ROOT.__class__("dist") / "fmi3"
-    assert standard_dir("dist", 2) == REPO_ROOT.__class__("dist")
+    assert standard_dir("dist", 3) == Path("dist") / "fmi3"
+    assert standard_dir("dist", 2) == standard_dir("dist", None) == Path("dist")
 
 
 def test_values_by_fmi2_name_read_and_write_the_array_elements(state_space):
