@@ -149,3 +149,18 @@ def test_a_bad_vehicle_csv_is_a_clear_error(tmp_path):
     with pytest.raises(ArgumentError, match="not found"):
         read_vehicle_csv(tmp_path / "none.csv")
     assert math.isfinite(sum(read_vehicle_csv(DRIVE_CSV)["f_z"]))
+
+
+def test_the_cueing_report_puts_the_bound_beside_the_washout():
+    from platform_cosim.cueing.manoeuvres import bound_markdown, summed_ratio
+
+    axes = {a: {"rms_perceived_error": 0.1 * (i + 1), "correlation": 0.5} for i, a in enumerate(cm.AXES)}
+    none = {a: {"rms_perceived_error": 0.4 * (i + 1), "correlation": float("nan")} for i, a in enumerate(cm.AXES)}
+    result = {"platform": axes, "no_motion": none}
+    expected = sum(0.1 * (i + 1) / THRESHOLDS[a] for i, a in enumerate(cm.AXES)) / sum(
+        0.4 * (i + 1) / THRESHOLDS[a] for i, a in enumerate(cm.AXES))
+    assert summed_ratio(result) == pytest.approx(expected)
+    bound = {"ratio": 0.125, "safe": True, "axes": {a: {"rms_perceived_error": 0.01, "correlation": 0.99} for a in cm.AXES}}
+    md = bound_markdown({"braking": result}, {"braking": bound})
+    assert f"| braking | {expected:.3f} | 0.125 | {expected / 0.125:.1f}× | yes |" in md
+    assert md.count("| braking | ") == 1 + len(cm.AXES)

@@ -152,7 +152,64 @@ def _jsonable(x):
     return x
 
 
+def summed_ratio(result: dict, label: str = "platform") -> float:
+    """The summed perceived error over the axes in threshold units (0.1 m/s², 3°/s), as a
+    ratio to no motion's: the figure the bound (docs/cueing-bound.md) is compared on."""
+    from .optimal.problem import THRESHOLDS
+
+    total = sum(result[label][a]["rms_perceived_error"] / THRESHOLDS[a] for a in cm.AXES)
+    base = sum(result["no_motion"][a]["rms_perceived_error"] / THRESHOLDS[a] for a in cm.AXES)
+    return total / base
+
+
+def bound_markdown(results: dict, bounds: dict) -> str:
+    """The bound beside the washout: summed ratio, and per axis RMS and r."""
+    lines = ["", "## Beside the bound (the best any cueing could do, docs/cueing-bound.md)", "",
+             "Summed perceived error over the five axes in threshold units, as a ratio to no motion; the bound "
+             "verified through MotionSystem.fmu at 1 ms (`platform-cosim cueing --optimal`).", "",
+             "| manoeuvre | classical washout | bound | classical / bound | bound safe |", "|---|---:|---:|---:|---|"]
+    for name, b in bounds.items():
+        c = summed_ratio(results[name])
+        safe = "yes" if b["safe"] else "**no**"
+        lines.append(f"| {name} | {c:.3f} | {b['ratio']:.3f} | {c / b['ratio']:.1f}× | {safe} |")
+    lines += ["", "| manoeuvre | axis | classical RMS | classical r | bound RMS | bound r |", "|---|---|---:|---:|---:|---:|"]
+    for name, b in bounds.items():
+        for axis in cm.AXES:
+            p, q = results[name]["platform"][axis], b["axes"][axis]
+            lines.append(f"| {name} | {axis} [{UNITS[axis]}] | {_num(p['rms_perceived_error'])} | {_num(p['correlation'], 2)} | "
+                         f"{_num(q['rms_perceived_error'])} | {_num(q['correlation'], 2)} |")
+    return "\n".join(lines) + "\n"
+
+
+def compute_bounds(runs: dict, names, dist: Path, head_height: float, cache=None) -> dict:
+    """The bound of each manoeuvre (not ``constant``: no cue), on the chain's own vehicle cues,
+    from the cache when it holds them (a solve is minutes; see docs/cueing-bound.md)."""
+    from .optimal.cli import Progress
+    from .optimal.bound import REFINEMENTS
+    from .optimal.store import bound_for
+
+    names = [n for n in names if n != "constant"]
+    bar = Progress(len(names) * (REFINEMENTS + 1))
+    bounds = {}
+    for name in names:
+        seen = [0]
+
+        def tick(done, total, text):
+            bar(text)
+            seen[0] = done
+
+        vehicle = {c: runs[name][f"vehicle.{c}"] for c in cm.ALL_CUES}
+        bounds[name] = bound_for(name, vehicle, dist / MOTION_FILE, head_height, cache_dir=cache, progress=tick)
+        bar(f"{name}: bound {bounds[name]['ratio']:.3f}", advance=(REFINEMENTS + 1) - seen[0])
+    return bounds
+
+
 def main(argv=None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if "--optimal" in argv:
+        from .optimal.cli import main as optimal_main
+
+        return optimal_main(argv)
     ap = argparse.ArgumentParser(prog="platform-cosim cueing", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--dist", default=None, help=FMU_DIR_HELP)
     ap.add_argument("--out", default="out", help="directory of cueing_metrics.md/.json and the figures (default: out)")
@@ -160,6 +217,11 @@ def main(argv=None) -> int:
     ap.add_argument("--manoeuvres", nargs="+", default=list(MANOEUVRES), choices=list(DURATION), help="manoeuvres to run (default: the four of docs/specification.md §9)")
     ap.add_argument("--jobs", type=int, default=None, help="chains run at once (default: CPU count)")
     ap.add_argument("--no-plots", action="store_true", help="write the metrics only")
+    ap.add_argument("--no-bound", action="store_true", help="leave the bound out (docs/cueing-bound.md; minutes a "
+                    "manoeuvre the first time, cached by content after)")
+    ap.add_argument("--bound-cache", default=None, help="the bound's cache directory (default: $XDG_CACHE_HOME/platform-cosim/cueing-bound)")
+    ap.add_argument("--optimal", action="store_true", help="only the bound, for the manoeuvres or --vehicle CSV files "
+                    "(`platform-cosim cueing --optimal --help`)")
     args = ap.parse_args(argv)
     args.dist = runner_fmu_dir(args.dist, (VEHICLE_FILE, CUEING_FILE, MOTION_FILE))
     dist, out = Path(args.dist), Path(args.out)
@@ -181,7 +243,21 @@ def main(argv=None) -> int:
     report = {"meta": meta, "manoeuvres": {
         name: {k: r[k] for k in ("platform", "references", "no_motion", "workspace")} for name, r in results.items()}}
     (out / "cueing_metrics.json").write_text(json.dumps(_jsonable(report), indent=1) + "\n")
-    md = markdown(results, meta)
+    bounds = {}
+    if not args.no_bound:
+        try:
+            import cvxpy  # noqa: F401  (the bound's solver: the optional dependency group "bound")
+        except ImportError:
+            print("note: the bound is left out: cvxpy is not installed (pip install 'platform-cosim[bound]')", file=sys.stderr)
+        else:
+            bounds = compute_bounds(runs, args.manoeuvres, dist, head_height, args.bound_cache)
+    if bounds:
+        report["bound"] = {n: {k: v for k, v in b.items() if not hasattr(v, "shape")} for n, b in bounds.items()}
+        for name, b in bounds.items():
+            report["manoeuvres"][name]["summed_ratio"] = summed_ratio(results[name])
+            report["manoeuvres"][name]["bound_ratio"] = b["ratio"]
+        (out / "cueing_metrics.json").write_text(json.dumps(_jsonable(report), indent=1) + "\n")
+    md = markdown(results, meta) + (bound_markdown(results, bounds) if bounds else "")
     (out / "cueing_metrics.md").write_text(md)
     print(md)
     if not args.no_plots:
@@ -189,6 +265,13 @@ def main(argv=None) -> int:
 
         for name in args.manoeuvres:
             path = manoeuvre_figure(runs[name], results[name], out / f"cueing_{name}.png", TITLES.get(name, name))
+            print(f"wrote {path}")
+        from .optimal.plots import bound_figure
+
+        for name, b in bounds.items():
+            felt = {a: results[name]["platform_felt"][a][1] for a in cm.AXES}
+            path = bound_figure(b, out / f"cueing_bound_{name}.png", TITLES.get(name, name), classical=felt,
+                                classical_ratio=summed_ratio(results[name]))
             print(f"wrote {path}")
     from ..viewer.study_runs import write_cueing_runs  # the platform's trajectories, for the results page
 

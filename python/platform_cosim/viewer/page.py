@@ -275,7 +275,10 @@ class PageBuilder:
                             body.append(f"<p>{markdown.inline(caption)}</p>")
                         body.append(markdown.table_html(block.content.where_first(lambda c: c == name)))
                         caption = None
-            body.append(self.figures([(f"cueing_{name}.png", f"{name}: perceived cues")]))
+            figures = [(f"cueing_{name}.png", f"{name}: perceived cues")]
+            if (self.out / f"cueing_bound_{name}.png").is_file():  # the bound beside it (docs/cueing-bound.md)
+                figures.append((f"cueing_bound_{name}.png", f"{name}: vehicle, classical washout and the bound, perceived"))
+            body.append(self.figures(figures))
             body.append(self.files([f"cueing_{name}.csv", f"cueing_{name}.png"]))
             self.sections.append(Section(f"cueing_{name}", "Motion cueing", name.replace("_", " "), "\n".join(body), None, runs))
 

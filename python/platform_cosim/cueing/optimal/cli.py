@@ -100,7 +100,8 @@ def main(argv=None) -> int:
         bar(f"{name}: verified {results[name]['ratio']:.3f}", advance=(REFINEMENTS + 1) - passes_seen[0])
         if (dist / CUEING_FILE).is_file():  # the classical washout on the same drive, beside it
             results[name]["classical"] = classical(vehicle, dist / CUEING_FILE, dist / MOTION_FILE, head_height)
-    meta = {"command": "platform-cosim cueing --optimal " + " ".join(argv if argv is not None else sys.argv[1:]),
+    given = [a for a in (argv if argv is not None else sys.argv[1:]) if a != "--optimal"]
+    meta = {"command": "platform-cosim cueing --optimal " + " ".join(given),
             "head_height": head_height, "objective": args.objective, "wall_time": time.perf_counter() - t0}
     report = {"meta": meta, "drives": results}
     (out / "cueing_bound.json").write_text(json.dumps(_jsonable(report), indent=1) + "\n")
