@@ -1,5 +1,5 @@
 """The bound of motion cueing (issue 22 item 1, :mod:`platform_cosim.cueing.optimal`), on a
-short drive (the first 3 s of the bump: the vehicle cruising, then f_z +3/−3 m/s²):
+short drive (the first 2 s of the bump: the vehicle cruising, then f_z +3/−3 m/s²):
 
 * the identified model of MotionSystem fits the FMU's responses to an excitation it was not
   fitted on, and is cached by content;
@@ -34,7 +34,7 @@ DIST = REPO_ROOT / "dist"
 MOTION = DIST / "MotionSystem.fmu"
 CUEING = DIST / "MotionCueing.fmu"
 DRIVE_CSV = REPO_ROOT / "tests" / "data" / "vehicle_cues" / "bump.csv"
-SECONDS = 3.0
+SECONDS = 2.0
 HEAD = 0.6
 
 

@@ -44,7 +44,9 @@ MARGIN = 0.01  # m, SPEC §9: strokes within 10 mm of the end stops
 STROKE_GUARD = 0.003  # m, kept beyond the margin in the program
 RATE_FRACTION = 0.8  # of v_max
 SPEED_SHARE = 0.9
-#: Clarabel settings (see the module doc)
+#: Clarabel (qdldl) at gap 1e-6 / feasibility 1e-7 rather than its default 1e-8: measured on a 4 s
+#: drive, 3.1 s of CPU against 13 s for faer at the defaults (and 27 s wall for qdldl at the
+#: defaults, machine loaded), the same objective to 8 digits.
 SOLVER_OPTIONS: dict = {"direct_solve_method": "qdldl", "tol_gap_rel": 1e-6, "tol_gap_abs": 1e-6, "tol_feas": 1e-7}
 
 
@@ -209,7 +211,6 @@ def solve(model: LinearModel, vehicle: dict, head_height: float, lin: Linearisat
         raise ValueError(f"objective must be 'rms' or 'squared', not {objective!r}")
     prob = cp.Problem(cp.Minimize(cp.sum(terms)), cons)
     prob.solve(solver=cp.CLARABEL, verbose=verbose, **SOLVER_OPTIONS)
-    iterations = prob.solver_stats.num_iters
     if c.value is None:
         raise RuntimeError(f"the cueing program has no solution: {prob.status}")
     pp = np.column_stack([p.value.ravel() for p in perceived])
