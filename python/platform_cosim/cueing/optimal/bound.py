@@ -4,7 +4,8 @@
 small-angle head cues, the identified model as it is), verifies its optimum through the FMU
 (:mod:`.verify`), and refines: it linearises the exact head cues around the FMU's own motion
 and adds what the FMU did beyond the model (pose and stroke residuals), solves again, verifies
-again, until the verified figure stops improving. The result is the best *verified* safe
+again, until the verified figure settles (changes by less than :data:`CONVERGED`) or gets
+worse. The result is the best *verified* safe
 optimum, with the program's prediction beside it.
 """
 
@@ -91,6 +92,10 @@ def optimal_cueing(vehicle: dict, fmu: str | Path, head_height: float = 0.6, nam
         if safe and (best is None or ver.summed_error < best[0].summed_error):
             best = (ver, predicted, sol.control_points)
         if last is not None and abs(last - ver.summed_error) < CONVERGED * last:
+            break
+        if last is not None and ver.summed_error > last:
+            # worse than the pass it was linearised around: the re-linearisation is no
+            # contraction here (measured on the bump: 0.058, then 0.071, 0.087, 0.116)
             break
         last = ver.summed_error
         # re-linearise around the FMU's own motion; the residual: what the FMU did beyond the model
