@@ -1,10 +1,18 @@
-//! Reads every binary in the packaged FMUs (`dist/*.fmu`: the linux64 ELF, the win64 PE and
-//! both slices of the darwin64 universal Mach-O) and checks what SPEC §10 promises: each
-//! exports exactly the 34 fmi2 functions of FMI 2.0 Co-Simulation, depends only on the
-//! platform's system libraries, is stripped, and runs on the oldest system promised (glibc
-//! 2.17, macOS 10.12 on x86_64 and 11.0 on arm64); the arm64 slice carries a valid ad-hoc
-//! code signature (macOS on Apple silicon refuses to load code without one); each FMU is at
-//! most 4 MB. darwin64 cannot run here, so this is all that is checked of it.
+//! Reads every binary in the packaged FMUs and checks what SPEC §10 promises, in both
+//! standards:
+//!
+//! - FMI 2.0 (`dist/*.fmu`: the linux64 ELF, the win64 PE and both slices of the darwin64
+//!   universal Mach-O): each exports exactly the 34 fmi2 functions of FMI 2.0 Co-Simulation;
+//! - FMI 3.0 (`dist/fmi3/*.fmu`: the x86_64-linux and aarch64-linux ELFs, the x86_64-windows
+//!   PE, the x86_64-darwin and aarch64-darwin thin Mach-O dylibs): each exports exactly the 75
+//!   functions declared in `third_party/fmi3/headers/fmi3Functions.h`, read from the header
+//!   here, not listed by hand;
+//!
+//! and every binary depends only on the platform's system libraries, is stripped, and runs on
+//! the oldest system promised (glibc 2.17 on both Linux architectures, macOS 10.12 on x86_64
+//! and 11.0 on arm64); every arm64 Mach-O carries a valid ad-hoc code signature (macOS on
+//! Apple silicon refuses to load code without one); each FMU is at most 4 MB. The darwin
+//! binaries cannot run here, so this is all that is checked of them.
 //!
 //! Parsing is done with the `object` crate (ELF, PE and Mach-O, including the dyld exports
 //! trie and the ELF version-needs table), the code signature by hand below (a SuperBlob and
@@ -20,7 +28,7 @@ mod fmu_files;
 
 use std::collections::BTreeSet;
 
-use fmu_files::{fmu_binary, fmu_entries, fmu_path, MODEL_IDENTIFIERS, PLATFORMS};
+use fmu_files::{fmu_binary, fmu_path, Standard, MODEL_IDENTIFIERS};
 use object::macho;
 use object::read::elf::{Dyn, ElfFile64, FileHeader, SectionHeader};
 use object::read::macho::{
@@ -79,6 +87,65 @@ fn expected_exports(prefix: &str) -> BTreeSet<String> {
         .collect()
 }
 
+/// The functions `fmi3Functions.h` declares: its `#define fmi3X fmi3FullName(fmi3X)` lines,
+/// one per function of the standard (the header's own list, which masters look names up by).
+fn header_functions(header: &str) -> BTreeSet<String> {
+    header
+        .lines()
+        .filter_map(|line| {
+            let mut words = line.split_whitespace();
+            if words.next()? != "#define" {
+                return None;
+            }
+            let name = words.next()?;
+            let full = words.next()?;
+            (full == format!("fmi3FullName({name})")).then(|| name.to_owned())
+        })
+        .collect()
+}
+
+/// The fmi3 functions every FMI 3 binary exports, read from the vendored FMI 3.0.2 header.
+fn fmi3_functions() -> BTreeSet<String> {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("third_party/fmi3/headers/fmi3Functions.h");
+    let header =
+        std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    header_functions(&header)
+}
+
+fn expected_fmi3_exports(prefix: &str) -> BTreeSet<String> {
+    fmi3_functions()
+        .iter()
+        .map(|f| format!("{prefix}{f}"))
+        .collect()
+}
+
+#[test]
+fn the_fmi3_header_declares_75_functions() {
+    let functions = fmi3_functions();
+    assert_eq!(functions.len(), 75, "{functions:?}");
+    for name in [
+        "fmi3GetVersion",
+        "fmi3InstantiateCoSimulation",
+        "fmi3InstantiateModelExchange",
+        "fmi3GetFloat64",
+        "fmi3DoStep",
+        "fmi3GetIntervalFraction",
+        "fmi3SerializeFMUState",
+    ] {
+        assert!(functions.contains(name), "{name}");
+    }
+    // The macro that builds the names, and other defines, are not functions.
+    assert!(!functions.contains("fmi3FullName"));
+    let parsed = header_functions(
+        "#define fmi3DoStep   fmi3FullName(fmi3DoStep)\n\
+         #define fmi3FullName(name) name\n\
+         #define fmi3True true\n\
+         /* #define fmi3Old fmi3FullName(fmi3Other) */",
+    );
+    assert_eq!(parsed, BTreeSet::from(["fmi3DoStep".to_owned()]));
+}
+
 fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
 }
@@ -92,13 +159,12 @@ fn export_name(export: object::Export) -> String {
     }
 }
 
-#[test]
-#[ignore = "needs dist/*.fmu built for every platform; run by scripts/test-platforms"]
-fn every_fmu_carries_every_platform_within_the_size_limit() {
-    // Every FMU crate of the workspace (fmus/*, one cdylib each) is one this test knows, so
-    // a new FMU is not shipped unchecked. (dist/ may hold FMUs other tools made.)
-    let crates = std::fs::read_dir(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fmus"))
-        .expect("fmus/")
+/// Every FMU crate of the workspace (one cdylib each, FMI 2 in `fmus/*`, FMI 3 in
+/// `fmus/fmi3/*`) is one this test knows, so a new FMU is not shipped unchecked. (dist/ may
+/// hold FMUs other tools made.)
+fn assert_every_crate_is_known(dir: &std::path::Path) {
+    let crates = std::fs::read_dir(dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
         .filter(|e| {
             e.as_ref()
                 .is_ok_and(|e| e.path().join("Cargo.toml").is_file())
@@ -107,17 +173,26 @@ fn every_fmu_carries_every_platform_within_the_size_limit() {
     assert_eq!(
         crates,
         MODEL_IDENTIFIERS.len(),
-        "FMU crates in fmus/ vs {MODEL_IDENTIFIERS:?}"
+        "FMU crates in {} vs {MODEL_IDENTIFIERS:?}",
+        dir.display()
     );
+}
+
+/// Each FMU of `standard` holds its description, its documentation and one binary per
+/// platform of the standard, nothing else, within the size limit.
+fn assert_every_fmu_carries_every_platform(standard: Standard) {
     for identifier in MODEL_IDENTIFIERS {
-        let size = std::fs::metadata(fmu_path(identifier))
-            .unwrap_or_else(|e| panic!("{identifier}.fmu: {e}"))
+        let path = standard.fmu_path(identifier);
+        let size = std::fs::metadata(&path)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
             .len();
         assert!(
             size <= MAX_FMU_BYTES,
-            "{identifier}.fmu is {size} bytes, over {MAX_FMU_BYTES}"
+            "{} is {size} bytes, over {MAX_FMU_BYTES}",
+            path.display()
         );
-        let names: BTreeSet<String> = fmu_entries(identifier)
+        let names: BTreeSet<String> = standard
+            .fmu_entries(identifier)
             .into_iter()
             .map(|(n, _)| n)
             .collect();
@@ -125,10 +200,40 @@ fn every_fmu_carries_every_platform_within_the_size_limit() {
             .iter()
             .map(|s| s.to_string())
             .collect();
-        for (platform, suffix) in PLATFORMS {
+        for (platform, suffix) in standard.platforms() {
             expected.insert(format!("binaries/{platform}/{identifier}.{suffix}"));
         }
-        assert_eq!(names, expected, "{identifier}.fmu entries");
+        assert_eq!(names, expected, "{} entries", path.display());
+    }
+}
+
+#[test]
+#[ignore = "needs dist/*.fmu built for every platform; run by scripts/test-platforms"]
+fn every_fmu_carries_every_platform_within_the_size_limit() {
+    let fmus = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fmus");
+    assert_every_crate_is_known(&fmus);
+    assert_every_fmu_carries_every_platform(Standard::Fmi2);
+    // The FMI 2 files stay where users have them.
+    assert_eq!(fmu_path("MotionSystem"), fmu_files::dist_dir().join("MotionSystem.fmu"));
+}
+
+#[test]
+#[ignore = "needs dist/fmi3/*.fmu built for every platform; run by scripts/test-platforms"]
+fn every_fmi3_fmu_carries_every_fmi3_platform_within_the_size_limit() {
+    let fmus = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fmus/fmi3");
+    assert_every_crate_is_known(&fmus);
+    assert_every_fmu_carries_every_platform(Standard::Fmi3);
+    for identifier in MODEL_IDENTIFIERS {
+        let xml = Standard::Fmi3.fmu_entry(identifier, "modelDescription.xml");
+        let xml = String::from_utf8(xml).expect("UTF-8 modelDescription.xml");
+        assert!(
+            xml.contains("fmiVersion=\"3.0\""),
+            "{identifier}: not an FMI 3.0 description"
+        );
+        assert!(
+            xml.contains(&format!("modelIdentifier=\"{identifier}\"")),
+            "{identifier}: modelIdentifier"
+        );
     }
 }
 
@@ -153,6 +258,16 @@ fn glibc_version(name: &str) -> Option<(u32, u32)> {
     Some((major, minor))
 }
 
+/// The same for aarch64 Linux, whose dynamic loader has its own name.
+const AARCH64_GLIBC_LIBRARIES: [&str; 6] = [
+    "libc.so.6",
+    "libm.so.6",
+    "libpthread.so.0",
+    "libdl.so.2",
+    "librt.so.1",
+    "ld-linux-aarch64.so.1",
+];
+
 #[test]
 fn glibc_versions_are_parsed() {
     assert_eq!(glibc_version("GLIBC_2.17"), Some((2, 17)));
@@ -163,19 +278,51 @@ fn glibc_versions_are_parsed() {
     assert_eq!(glibc_version("GCC_3.0"), None);
 }
 
+/// A Linux architecture: its ELF machine and the shared objects of its glibc.
+struct LinuxArch {
+    machine: object::elf::Machine,
+    glibc_libraries: &'static [&'static str],
+}
+
+const X86_64_LINUX: LinuxArch = LinuxArch {
+    machine: object::elf::EM_X86_64,
+    glibc_libraries: &GLIBC_LIBRARIES,
+};
+
+const AARCH64_LINUX: LinuxArch = LinuxArch {
+    machine: object::elf::EM_AARCH64,
+    glibc_libraries: &AARCH64_GLIBC_LIBRARIES,
+};
+
 #[test]
 #[ignore = "needs dist/*.fmu built for every platform; run by scripts/test-platforms"]
 fn linux64_exports_fmi2_only_needs_glibc_2_17_and_is_stripped() {
     for identifier in MODEL_IDENTIFIERS {
         let data = fmu_binary(identifier, "linux64");
-        let file = ElfFile64::<Endianness>::parse(&*data).expect("an ELF64 file");
-        let what = format!("{identifier}.so");
+        let what = format!("{identifier}.so (linux64)");
+        check_elf(&what, &data, &X86_64_LINUX, &expected_exports(""));
+    }
+}
+
+#[test]
+#[ignore = "needs dist/fmi3/*.fmu built for every platform; run by scripts/test-platforms"]
+fn fmi3_linux_binaries_export_fmi3_only_need_glibc_2_17_and_are_stripped() {
+    let expected = expected_fmi3_exports("");
+    for (platform, arch) in [("x86_64-linux", X86_64_LINUX), ("aarch64-linux", AARCH64_LINUX)] {
+        for identifier in MODEL_IDENTIFIERS {
+            let data = Standard::Fmi3.fmu_binary(identifier, platform);
+            let what = format!("{identifier}.so ({platform})");
+            check_elf(&what, &data, &arch, &expected);
+        }
+    }
+}
+
+/// A Linux shared object of `arch` that exports `expected` only, needs only glibc's own
+/// libraries at symbol versions of glibc 2.17 or older, and is stripped.
+fn check_elf(what: &str, data: &[u8], arch: &LinuxArch, expected: &BTreeSet<String>) {
+        let file = ElfFile64::<Endianness>::parse(data).expect("an ELF64 file");
         let endian = file.endian();
-        assert_eq!(
-            file.elf_header().e_machine(endian),
-            object::elf::EM_X86_64,
-            "{what}"
-        );
+        assert_eq!(file.elf_header().e_machine(endian), arch.machine, "{what}");
         assert_eq!(
             file.elf_header().e_type(endian),
             object::elf::ET_DYN,
@@ -187,15 +334,15 @@ fn linux64_exports_fmi2_only_needs_glibc_2_17_and_is_stripped() {
             .expect("exports")
             .map(|e| export_name(e.expect("export")))
             .collect();
-        assert_eq!(exports, expected_exports(""), "{what}: exported symbols");
+        assert_eq!(&exports, expected, "{what}: exported symbols");
 
         let sections = file.elf_section_table();
         let (dynamic, strings_index) = sections
-            .dynamic(endian, &*data)
+            .dynamic(endian, data)
             .expect("dynamic section")
             .expect("a shared object has a dynamic section");
         let strings = sections
-            .strings(endian, &*data, strings_index)
+            .strings(endian, data, strings_index)
             .expect("dynamic strings");
         let needed: Vec<String> = dynamic
             .iter()
@@ -208,24 +355,24 @@ fn linux64_exports_fmi2_only_needs_glibc_2_17_and_is_stripped() {
         );
         for library in &needed {
             assert!(
-                GLIBC_LIBRARIES.contains(&library.as_str()),
+                arch.glibc_libraries.contains(&library.as_str()),
                 "{what} needs {library}, which is not part of glibc"
             );
         }
 
         let (verneed, link) = sections
-            .gnu_verneed(endian, &*data)
+            .gnu_verneed(endian, data)
             .expect("version needs")
             .expect("a glibc library has version needs");
         let strings = sections
-            .strings(endian, &*data, link)
+            .strings(endian, data, link)
             .expect("verneed strings");
         let mut newest = (0, 0);
         for need in verneed {
             let (need, auxes) = need.expect("verneed entry");
             let library = text(need.file(endian, strings).expect("verneed file"));
             assert!(
-                GLIBC_LIBRARIES.contains(&library.as_str()),
+                arch.glibc_libraries.contains(&library.as_str()),
                 "{what}: versions of {library}"
             );
             for aux in auxes {
@@ -262,7 +409,6 @@ fn linux64_exports_fmi2_only_needs_glibc_2_17_and_is_stripped() {
                 "{what} is not stripped: it has a symbol table ({name})"
             );
         }
-    }
 }
 
 // ----- win64: PE -----------------------------------------------------------------------
@@ -302,8 +448,23 @@ fn windows_system_dlls_are_told_from_others() {
 fn win64_exports_fmi2_only_imports_system_dlls_and_is_stripped() {
     for identifier in MODEL_IDENTIFIERS {
         let data = fmu_binary(identifier, "win64");
-        let file = PeFile64::parse(&*data).expect("a PE32+ file");
-        let what = format!("{identifier}.dll");
+        check_pe(&format!("{identifier}.dll (win64)"), &data, &expected_exports(""));
+    }
+}
+
+#[test]
+#[ignore = "needs dist/fmi3/*.fmu built for every platform; run by scripts/test-platforms"]
+fn fmi3_windows_binaries_export_fmi3_only_import_system_dlls_and_are_stripped() {
+    let expected = expected_fmi3_exports("");
+    for identifier in MODEL_IDENTIFIERS {
+        let data = Standard::Fmi3.fmu_binary(identifier, "x86_64-windows");
+        check_pe(&format!("{identifier}.dll (x86_64-windows)"), &data, &expected);
+    }
+}
+
+/// An x86-64 DLL that exports `expected` only, imports only system DLLs and is stripped.
+fn check_pe(what: &str, data: &[u8], expected: &BTreeSet<String>) {
+        let file = PeFile64::parse(data).expect("a PE32+ file");
         let header = &file.nt_headers().file_header;
         assert_eq!(
             header.machine.get(LittleEndian),
@@ -321,7 +482,7 @@ fn win64_exports_fmi2_only_imports_system_dlls_and_is_stripped() {
             .expect("exports")
             .map(|e| export_name(e.expect("export")))
             .collect();
-        assert_eq!(exports, expected_exports(""), "{what}: exported functions");
+        assert_eq!(&exports, expected, "{what}: exported functions");
 
         let libraries: BTreeSet<String> = file
             .imports()
@@ -360,7 +521,6 @@ fn win64_exports_fmi2_only_imports_system_dlls_and_is_stripped() {
                 "{what} has {name}"
             );
         }
-    }
 }
 
 // ----- darwin64: universal Mach-O ------------------------------------------------------
@@ -409,14 +569,40 @@ fn darwin64_is_universal_exports_fmi2_only_and_links_libsystem_only() {
             "{identifier}.dylib: slices (x86_64, arm64)"
         );
         for (arch, slice) in fat.arches().iter().zip(&SLICES) {
-            let what = format!("{identifier}.dylib [{}]", slice.name);
+            let what = format!("{identifier}.dylib [{}] (darwin64)", slice.name);
             let bytes = arch.data(&*data).expect("slice data");
-            check_darwin_slice(&what, identifier, bytes, slice);
+            check_darwin_slice(&what, identifier, bytes, slice, &expected_exports("_"));
         }
     }
 }
 
-fn check_darwin_slice(what: &str, identifier: &str, bytes: &[u8], slice: &Slice) {
+#[test]
+#[ignore = "needs dist/fmi3/*.fmu built for every platform; run by scripts/test-platforms"]
+fn fmi3_darwin_binaries_are_thin_export_fmi3_only_and_link_libsystem_only() {
+    let expected = expected_fmi3_exports("_");
+    for (platform, slice) in [("x86_64-darwin", &SLICES[0]), ("aarch64-darwin", &SLICES[1])] {
+        for identifier in MODEL_IDENTIFIERS {
+            let data = Standard::Fmi3.fmu_binary(identifier, platform);
+            assert!(
+                MachOFatFile32::parse(&*data).is_err(),
+                "{identifier}.dylib ({platform}) is universal: FMI 3 wants one architecture per folder"
+            );
+            let what = format!("{identifier}.dylib ({platform})");
+            check_darwin_slice(&what, identifier, &data, slice, &expected);
+        }
+    }
+}
+
+/// One architecture's dylib (a slice of FMI 2's universal file, or an FMI 3 thin file): it
+/// exports `expected` only, loads libSystem only, is named `@rpath/<identifier>.dylib`,
+/// needs the slice's minimum macOS, is stripped and, on arm64, signed.
+fn check_darwin_slice(
+    what: &str,
+    identifier: &str,
+    bytes: &[u8],
+    slice: &Slice,
+    expected: &BTreeSet<String>,
+) {
     let file = MachOFile64::<Endianness>::parse(bytes).expect("a 64-bit Mach-O slice");
     let endian = file.endian();
     assert_eq!(
@@ -435,7 +621,7 @@ fn check_darwin_slice(what: &str, identifier: &str, bytes: &[u8], slice: &Slice)
         .expect("exports")
         .map(|e| export_name(e.expect("export")))
         .collect();
-    assert_eq!(exports, expected_exports("_"), "{what}: exports trie");
+    assert_eq!(&exports, expected, "{what}: exports trie");
 
     let mut dylibs = Vec::new();
     let mut install_name = None;

@@ -1,85 +1,285 @@
-//! The FMI platforms the FMUs carry (SPEC §10), the toolchain each needs and how each is
-//! built.
+//! The FMI platforms the FMUs carry (SPEC §10), in both standards, the toolchain each needs
+//! and how each is built.
 //!
-//! Every platform is a cross build with the `dist` profile (release without debug info,
-//! stripped), so none of them is the host's `release` build, which keeps its debug info for
-//! profiling and serves the Rust tests:
+//! A *target* is one Rust compilation target; a *platform* is a `binaries/<folder>/` of one
+//! standard. The two standards name the same machines differently, and FMI 2 has a universal
+//! darwin file where FMI 3 has one thin dylib per architecture:
 //!
-//! - `linux64`: cargo-zigbuild for `x86_64-unknown-linux-gnu.2.17`. zig links against glibc
-//!   2.17's symbol versions, so the library loads on RHEL 7/8 and Ubuntu 20.04, not only on
-//!   the build machine's glibc.
-//! - `win64`: plain cargo for `x86_64-pc-windows-gnu`, linked by MinGW-w64; Rust links the GNU
-//!   runtime statically, so the DLL needs only system DLLs.
-//! - `darwin64`: cargo for `x86_64-apple-darwin` (macOS 10.12+) and `aarch64-apple-darwin`
-//!   (macOS 11+), linked by rust-lld as ld64.lld (through [`link_darwin`]) against zig's
-//!   `libSystem.tbd` (there is no macOS SDK here), then joined into one universal file by
-//!   llvm-lipo. Not zig as the linker: it drops the exported-symbols list rustc gives it, and
-//!   the dylib then exports some 2,000 Rust symbols. ld64.lld signs the arm64 slice ad hoc,
-//!   as macOS on Apple silicon requires; nothing may change the file after linking.
+//! | target (FMI 3 folder) | Rust target | FMI 2 folder |
+//! |---|---|---|
+//! | `x86_64-linux` | `x86_64-unknown-linux-gnu`, glibc 2.17 | `linux64` |
+//! | `aarch64-linux` | `aarch64-unknown-linux-gnu`, glibc 2.17 | none (FMI 2 has no name for it) |
+//! | `x86_64-windows` | `x86_64-pc-windows-gnu` | `win64` |
+//! | `x86_64-darwin` | `x86_64-apple-darwin`, macOS 10.12+ | `darwin64` (x86_64 slice) |
+//! | `aarch64-darwin` | `aarch64-apple-darwin`, macOS 11+ | `darwin64` (arm64 slice) |
+//!
+//! Each target is compiled once for both standards: the FMI 2 and the FMI 3 cdylib crates
+//! of a target are built in the same cargo run, so they share every artifact but their own
+//! few lines and the link. Every target is a cross build with the `dist` profile (release
+//! without debug info, stripped), so none of them is the host's `release` build, which keeps
+//! its debug info for profiling and serves the Rust tests:
+//!
+//! - the two Linux targets: cargo-zigbuild for `<target>.2.17`, both in one run. zig links
+//!   against glibc 2.17's symbol versions, so the libraries load on RHEL 7/8 and Ubuntu 20.04,
+//!   not only on the build machine's glibc, and zig's own static libunwind stands in for
+//!   libgcc_s. Not Debian's `gcc-aarch64-linux-gnu` for aarch64: it links against Debian's
+//!   aarch64 glibc 2.36, whose pthread and other symbols carry `GLIBC_2.34` versions, so the
+//!   library would refuse to load on any glibc older than 2.34, and it needs libgcc_s.
+//! - `x86_64-windows`: plain cargo for `x86_64-pc-windows-gnu`, linked by MinGW-w64; Rust links
+//!   the GNU runtime statically, so the DLL needs only system DLLs.
+//! - the two darwin targets: cargo for `x86_64-apple-darwin` (macOS 10.12+) and
+//!   `aarch64-apple-darwin` (macOS 11+), linked by rust-lld as ld64.lld (through
+//!   [`link_darwin`]) against zig's `libSystem.tbd` (there is no macOS SDK here). FMI 3 ships
+//!   the thin dylibs; FMI 2's darwin64 is the two joined into one universal file by llvm-lipo.
+//!   Not zig as the linker: it drops the exported-symbols list rustc gives it, and the dylib
+//!   then exports some 2,000 Rust symbols. ld64.lld signs the arm64 file ad hoc, as macOS on
+//!   Apple silicon requires; nothing may change the file after linking.
+//!
+//! The Windows and darwin targets are one cargo run together: each target's dependency chain
+//! (wide → simba → nalgebra → this crate → the FMU crates, about a minute) is mostly serial,
+//! so one run builds two targets at once on two cores, where runs in a row would leave a core
+//! idle; the two Linux targets are one cargo-zigbuild run for the same reason.
 
 use std::ffi::OsStr;
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// The platforms, in the order they are built and listed.
-pub const ALL: [Platform; 3] = [Platform::Linux64, Platform::Win64, Platform::Darwin64];
-
+/// The two FMI standards the FMUs are packaged in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Platform {
-    Linux64,
-    Win64,
-    Darwin64,
+pub enum Standard {
+    Fmi2,
+    Fmi3,
 }
 
-impl Platform {
-    /// The FMI 2.0 platform folder name, `binaries/<name>/`.
+impl Standard {
+    pub const ALL: [Standard; 2] = [Standard::Fmi2, Standard::Fmi3];
+
     pub fn name(self) -> &'static str {
         match self {
-            Platform::Linux64 => "linux64",
-            Platform::Win64 => "win64",
-            Platform::Darwin64 => "darwin64",
+            Standard::Fmi2 => "fmi2",
+            Standard::Fmi3 => "fmi3",
+        }
+    }
+
+    /// "FMI 2.0", "FMI 3.0", for messages.
+    pub fn title(self) -> &'static str {
+        match self {
+            Standard::Fmi2 => "FMI 2.0",
+            Standard::Fmi3 => "FMI 3.0",
+        }
+    }
+
+    pub fn parse(name: &str) -> Option<Standard> {
+        Standard::ALL.into_iter().find(|s| s.name() == name)
+    }
+
+    /// The platforms of this standard, in the order they are listed.
+    pub fn platforms(self) -> &'static [Platform] {
+        match self {
+            Standard::Fmi2 => &FMI2_PLATFORMS,
+            Standard::Fmi3 => &FMI3_PLATFORMS,
+        }
+    }
+}
+
+impl fmt::Display for Standard {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// One Rust compilation target of the shipped binaries; named by its FMI 3 platform folder.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Target {
+    X86_64Linux,
+    Aarch64Linux,
+    X86_64Windows,
+    X86_64Darwin,
+    Aarch64Darwin,
+}
+
+/// Every target, in the order they are built and listed.
+pub const ALL_TARGETS: [Target; 5] = [
+    Target::X86_64Linux,
+    Target::Aarch64Linux,
+    Target::X86_64Windows,
+    Target::X86_64Darwin,
+    Target::Aarch64Darwin,
+];
+
+/// How a target is compiled and linked.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Builder {
+    /// cargo-zigbuild against glibc 2.17.
+    Zig,
+    /// Plain cargo with MinGW-w64 (Windows) or rust-lld (darwin) as the linker.
+    Cargo,
+}
+
+impl Target {
+    /// The FMI 3 platform folder, `binaries/<name>/`, which also names the target here.
+    pub fn name(self) -> &'static str {
+        match self {
+            Target::X86_64Linux => "x86_64-linux",
+            Target::Aarch64Linux => "aarch64-linux",
+            Target::X86_64Windows => "x86_64-windows",
+            Target::X86_64Darwin => "x86_64-darwin",
+            Target::Aarch64Darwin => "aarch64-darwin",
+        }
+    }
+
+    /// The Rust target triple.
+    pub fn triple(self) -> &'static str {
+        match self {
+            Target::X86_64Linux => "x86_64-unknown-linux-gnu",
+            Target::Aarch64Linux => "aarch64-unknown-linux-gnu",
+            Target::X86_64Windows => "x86_64-pc-windows-gnu",
+            Target::X86_64Darwin => "x86_64-apple-darwin",
+            Target::Aarch64Darwin => "aarch64-apple-darwin",
+        }
+    }
+
+    fn builder(self) -> Builder {
+        match self {
+            Target::X86_64Linux | Target::Aarch64Linux => Builder::Zig,
+            _ => Builder::Cargo,
+        }
+    }
+
+    /// cargo-zigbuild's spelling of "that target, linked against glibc 2.17".
+    fn zig_triple(self) -> String {
+        format!("{}.{GLIBC}", self.triple())
+    }
+
+    fn is_darwin(self) -> bool {
+        matches!(self, Target::X86_64Darwin | Target::Aarch64Darwin)
+    }
+
+    /// The file cargo writes for cdylib `library`.
+    fn library_file(self, library: &str) -> String {
+        match self {
+            Target::X86_64Linux | Target::Aarch64Linux => format!("lib{library}.so"),
+            Target::X86_64Windows => format!("{library}.dll"),
+            Target::X86_64Darwin | Target::Aarch64Darwin => format!("lib{library}.dylib"),
         }
     }
 
     /// What the binaries run on, for the build's report.
     pub fn description(self) -> &'static str {
         match self {
-            Platform::Linux64 => "x86-64 Linux, glibc 2.17 or newer",
-            Platform::Win64 => "x86-64 Windows, system DLLs only",
-            Platform::Darwin64 => "universal macOS: x86_64 10.12+ and arm64 11+",
+            Target::X86_64Linux => "x86-64 Linux, glibc 2.17 or newer",
+            Target::Aarch64Linux => "64-bit Arm Linux, glibc 2.17 or newer",
+            Target::X86_64Windows => "x86-64 Windows, system DLLs only",
+            Target::X86_64Darwin => "macOS 10.12+ on Intel",
+            Target::Aarch64Darwin => "macOS 11+ on Apple silicon",
         }
-    }
-
-    /// The shared-library suffix FMI 2.0 prescribes for the platform.
-    pub fn suffix(self) -> &'static str {
-        match self {
-            Platform::Linux64 => "so",
-            Platform::Win64 => "dll",
-            Platform::Darwin64 => "dylib",
-        }
-    }
-
-    pub fn parse(name: &str) -> Option<Platform> {
-        ALL.into_iter().find(|p| p.name() == name)
     }
 }
 
-impl fmt::Display for Platform {
+impl fmt::Display for Target {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
     }
 }
 
-/// The darwin slices, in the order of the universal file.
-const DARWIN_TARGETS: [&str; 2] = ["x86_64-apple-darwin", "aarch64-apple-darwin"];
-/// The oldest macOS the darwin64 binaries run on: the oldest Rust's standard library
-/// supports on x86_64. rustc raises it to 11.0, the first macOS on arm64, for that slice.
+/// A `binaries/<folder>/` of one standard.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Platform {
+    pub standard: Standard,
+    /// The folder name the standard prescribes.
+    pub folder: &'static str,
+    /// The shared-library suffix the standard prescribes for it.
+    pub suffix: &'static str,
+    /// The targets its file is made of: one, or darwin64's two slices.
+    pub targets: &'static [Target],
+}
+
+/// FMI 2.0's platforms (its standard names, section 2.4).
+pub const FMI2_PLATFORMS: [Platform; 3] = [
+    Platform {
+        standard: Standard::Fmi2,
+        folder: "linux64",
+        suffix: "so",
+        targets: &[Target::X86_64Linux],
+    },
+    Platform {
+        standard: Standard::Fmi2,
+        folder: "win64",
+        suffix: "dll",
+        targets: &[Target::X86_64Windows],
+    },
+    Platform {
+        standard: Standard::Fmi2,
+        folder: "darwin64",
+        suffix: "dylib",
+        targets: &DARWIN_SLICES,
+    },
+];
+
+/// FMI 3.0's platforms (its `<arch>-<sys>` tuples, section 2.5.1.4): one target each.
+pub const FMI3_PLATFORMS: [Platform; 5] = [
+    fmi3_platform(Target::X86_64Linux, "so"),
+    fmi3_platform(Target::Aarch64Linux, "so"),
+    fmi3_platform(Target::X86_64Windows, "dll"),
+    fmi3_platform(Target::X86_64Darwin, "dylib"),
+    fmi3_platform(Target::Aarch64Darwin, "dylib"),
+];
+
+const fn fmi3_platform(target: Target, suffix: &'static str) -> Platform {
+    let targets: &'static [Target] = match target {
+        Target::X86_64Linux => &[Target::X86_64Linux],
+        Target::Aarch64Linux => &[Target::Aarch64Linux],
+        Target::X86_64Windows => &[Target::X86_64Windows],
+        Target::X86_64Darwin => &[Target::X86_64Darwin],
+        Target::Aarch64Darwin => &[Target::Aarch64Darwin],
+    };
+    let folder = match target {
+        Target::X86_64Linux => "x86_64-linux",
+        Target::Aarch64Linux => "aarch64-linux",
+        Target::X86_64Windows => "x86_64-windows",
+        Target::X86_64Darwin => "x86_64-darwin",
+        Target::Aarch64Darwin => "aarch64-darwin",
+    };
+    Platform {
+        standard: Standard::Fmi3,
+        folder,
+        suffix,
+        targets,
+    }
+}
+
+impl Platform {
+    /// Whether every target it is made of is among `targets`.
+    pub fn is_made_of(&self, targets: &[Target]) -> bool {
+        self.targets.iter().all(|t| targets.contains(t))
+    }
+}
+
+impl fmt::Display for Platform {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.folder)
+    }
+}
+
+/// The targets a `--platforms` name stands for: an FMI 3 folder name is its target, an FMI 2
+/// name the targets of its file (`darwin64` is both darwin targets). `None` for a name of
+/// neither standard.
+pub fn targets_named(name: &str) -> Option<&'static [Target]> {
+    Standard::ALL
+        .iter()
+        .flat_map(|s| s.platforms())
+        .find(|p| p.folder == name)
+        .map(|p| p.targets)
+}
+
+/// The darwin slices, in the order of FMI 2's universal file.
+const DARWIN_SLICES: [Target; 2] = [Target::X86_64Darwin, Target::Aarch64Darwin];
+/// The oldest macOS the darwin binaries run on: the oldest Rust's standard library supports
+/// on x86_64. rustc raises it to 11.0, the first macOS on arm64, for that target.
 const MACOS_DEPLOYMENT_TARGET: &str = "10.12";
-const LINUX_TARGET: &str = "x86_64-unknown-linux-gnu";
-/// cargo-zigbuild's spelling of "that target, linked against glibc 2.17".
-const LINUX_ZIG_TARGET: &str = "x86_64-unknown-linux-gnu.2.17";
-const WINDOWS_TARGET: &str = "x86_64-pc-windows-gnu";
+/// The glibc whose symbol versions the Linux binaries need at most.
+const GLIBC: &str = "2.17";
 const MINGW_LINKER: &str = "x86_64-w64-mingw32-gcc";
 /// The profile of every shipped binary (Cargo.toml: release without debug info, stripped).
 pub const PROFILE: &str = "dist";
@@ -88,9 +288,9 @@ const LINKER_ENV: &str = "FMU_BUILD_RUST_LLD";
 /// `library=ModelIdentifier,…`: the install name of each dylib, for the darwin linker.
 const INSTALL_NAMES_ENV: &str = "FMU_BUILD_INSTALL_NAMES";
 
-/// Something a platform needs that this machine lacks, and the command that installs it.
+/// Something a target needs that this machine lacks, and the command that installs it.
 pub struct Missing {
-    pub platform: Platform,
+    pub target: Target,
     pub what: String,
     pub install: String,
 }
@@ -103,7 +303,7 @@ pub struct Crate<'a> {
 }
 
 /// Where the tools are. Found once, before anything is built, so a machine that lacks one
-/// learns it at once and not after minutes of other platforms' builds.
+/// learns it at once and not after minutes of other targets' builds.
 pub struct Toolchain {
     root: PathBuf,
     target_dir: PathBuf,
@@ -183,26 +383,27 @@ impl Toolchain {
         self.search_path.iter().any(|d| d.join(name).is_file())
     }
 
-    /// What `platform` needs and this machine lacks, with the command that installs each.
-    pub fn missing(&self, platform: Platform) -> Vec<Missing> {
+    /// What building `target` needs and this machine lacks, with the command that installs
+    /// each; `lipo` when FMI 2's universal darwin64 file is to be made of it.
+    pub fn missing(&self, target: Target, lipo: bool) -> Vec<Missing> {
         let mut missing = Vec::new();
         let mut need = |what: &str, install: &str| {
             missing.push(Missing {
-                platform,
+                target,
                 what: what.into(),
                 install: install.into(),
             })
         };
         let pip =
             "scripts/setup-python && .venv/bin/python -m pip install -r requirements-cross.txt";
-        match platform {
-            Platform::Linux64 => {
-                if !self.has_std(LINUX_TARGET) {
-                    need(
-                        "the Rust standard library for x86_64-unknown-linux-gnu",
-                        "rustup target add x86_64-unknown-linux-gnu",
-                    );
-                }
+        if !self.has_std(target.triple()) {
+            need(
+                &format!("the Rust standard library for {}", target.triple()),
+                &format!("rustup target add {}", target.triple()),
+            );
+        }
+        match target {
+            Target::X86_64Linux | Target::Aarch64Linux => {
                 if self.cargo_zigbuild.is_none() {
                     need("cargo-zigbuild (links against glibc 2.17)", pip);
                 }
@@ -210,13 +411,7 @@ impl Toolchain {
                     need("zig (the PyPI package ziglang)", pip);
                 }
             }
-            Platform::Win64 => {
-                if !self.has_std(WINDOWS_TARGET) {
-                    need(
-                        "the Rust standard library for x86_64-pc-windows-gnu",
-                        "rustup target add x86_64-pc-windows-gnu",
-                    );
-                }
+            Target::X86_64Windows => {
                 if !self.on_path(MINGW_LINKER) {
                     need(
                         "x86_64-w64-mingw32-gcc (MinGW-w64, the linker)",
@@ -224,15 +419,7 @@ impl Toolchain {
                     );
                 }
             }
-            Platform::Darwin64 => {
-                for target in DARWIN_TARGETS {
-                    if !self.has_std(target) {
-                        need(
-                            &format!("the Rust standard library for {target}"),
-                            &format!("rustup target add {target}"),
-                        );
-                    }
-                }
+            Target::X86_64Darwin | Target::Aarch64Darwin => {
                 if !self.rust_lld.is_file() {
                     need(
                         &format!("rust-lld (looked for {})", self.rust_lld.display()),
@@ -242,9 +429,9 @@ impl Toolchain {
                 if self.zig.is_none() {
                     need("zig (its libSystem.tbd stands in for the macOS SDK)", pip);
                 }
-                if self.lipo.is_none() {
+                if lipo && self.lipo.is_none() {
                     need(
-                        "llvm-lipo-14 (joins the two slices)",
+                        "llvm-lipo-14 (joins the two slices of FMI 2's darwin64)",
                         "apt-get update && apt-get install -y llvm-14",
                     );
                 }
@@ -253,96 +440,99 @@ impl Toolchain {
         missing
     }
 
-    /// Builds the cdylibs `crates` for `platforms` and returns, for each platform in that
-    /// order, each library's file in the order of `crates`.
-    ///
-    /// linux64 is one cargo-zigbuild run. win64 and both darwin slices are one cargo run
-    /// with three targets: each target's dependency chain (wide → simba → nalgebra → this
-    /// crate → the FMU crates, about a minute) is mostly serial, so one run builds two
-    /// targets at once on two cores, where three runs in a row would leave a core idle.
+    /// Builds the cdylibs `crates` for `targets`, grouped into as few cargo runs as the
+    /// linkers allow (the Linux targets in one cargo-zigbuild run, the others in one cargo
+    /// run), and returns, for each target in the order given, each library's file in the
+    /// order of `crates`. `report` is called after each run with its targets and seconds.
     pub fn build(
         &self,
-        platforms: &[Platform],
+        targets: &[Target],
         crates: &[Crate],
+        mut report: impl FnMut(&[Target], f64),
     ) -> Result<Vec<Vec<PathBuf>>, String> {
-        let library_files = |target: &str, prefix: &str, suffix: &str| -> Vec<PathBuf> {
-            let dir = self.target_dir.join(target).join(PROFILE);
-            crates
+        for builder in [Builder::Zig, Builder::Cargo] {
+            let group: Vec<Target> = targets
                 .iter()
-                .map(|c| dir.join(format!("{prefix}{}.{suffix}", c.library)))
-                .collect()
-        };
-        if platforms.contains(&Platform::Linux64) {
-            let zigbuild = self.cargo_zigbuild.as_ref().ok_or("no cargo-zigbuild")?;
-            let mut command = self.cargo_command(zigbuild.as_os_str());
-            command
-                .args(["zigbuild", "--quiet", "--profile", PROFILE])
-                .args(["--target", LINUX_ZIG_TARGET]);
-            for c in crates {
-                command.args(["-p", c.package]);
-            }
-            run(&mut command, "cargo zigbuild (linux64)")?;
-        }
-        let cargo_targets: Vec<&str> = platforms
-            .iter()
-            .flat_map(|p| match p {
-                Platform::Linux64 => vec![],
-                Platform::Win64 => vec![WINDOWS_TARGET],
-                Platform::Darwin64 => DARWIN_TARGETS.to_vec(),
-            })
-            .collect();
-        if !cargo_targets.is_empty() {
-            let mut command = self.cargo_command(self.cargo.as_ref());
-            command.args(["build", "--quiet", "--profile", PROFILE]);
-            for target in &cargo_targets {
-                command.args(["--target", target]);
-            }
-            for c in crates {
-                command.args(["-p", c.package]);
-            }
-            if platforms.contains(&Platform::Darwin64) {
-                let sdk = self.darwin_sdk()?;
-                let this = std::env::current_exe()
-                    .map_err(|e| format!("cannot find fmu-build's own executable: {e}"))?;
-                for target in DARWIN_TARGETS {
-                    let variable = target.to_uppercase().replace('-', "_");
-                    command
-                        // This program is the linker (`link_darwin`), to give each dylib
-                        // its install name; it runs rust-lld as ld64.lld.
-                        .env(format!("CARGO_TARGET_{variable}_LINKER"), &this)
-                        .env(
-                            format!("CARGO_TARGET_{variable}_RUSTFLAGS"),
-                            "-C linker-flavor=ld64.lld",
-                        );
-                }
-                let names: Vec<String> = crates
-                    .iter()
-                    .map(|c| format!("{}={}", c.library, c.model_identifier))
-                    .collect();
-                command
-                    .env(LINKER_ENV, &self.rust_lld)
-                    .env(INSTALL_NAMES_ENV, names.join(","))
-                    // rustc hands SDKROOT to ld64 as -syslibroot, and the deployment target
-                    // as -platform_version, the minimum macOS in the load commands.
-                    .env("SDKROOT", &sdk)
-                    .env("MACOSX_DEPLOYMENT_TARGET", MACOS_DEPLOYMENT_TARGET);
-            }
-            let names: Vec<&str> = platforms
-                .iter()
-                .filter(|p| **p != Platform::Linux64)
-                .map(|p| p.name())
+                .copied()
+                .filter(|t| t.builder() == builder)
                 .collect();
-            run(&mut command, &format!("cargo build ({})", names.join(", ")))?;
+            if group.is_empty() {
+                continue;
+            }
+            let start = std::time::Instant::now();
+            let mut command = match builder {
+                Builder::Zig => self.zig_command(&group)?,
+                Builder::Cargo => self.cargo_build_command(&group, crates)?,
+            };
+            for c in crates {
+                command.args(["-p", c.package]);
+            }
+            let names: Vec<&str> = group.iter().map(|t| t.name()).collect();
+            let what = match builder {
+                Builder::Zig => "cargo zigbuild",
+                Builder::Cargo => "cargo build",
+            };
+            run(&mut command, &format!("{what} ({})", names.join(", ")))?;
+            report(&group, start.elapsed().as_secs_f64());
         }
-        let mut files = Vec::new();
-        for platform in platforms {
-            files.push(match platform {
-                Platform::Linux64 => library_files(LINUX_TARGET, "lib", "so"),
-                Platform::Win64 => library_files(WINDOWS_TARGET, "", "dll"),
-                Platform::Darwin64 => self.lipo(crates, &library_files)?,
-            });
+        Ok(targets
+            .iter()
+            .map(|t| {
+                let dir = self.target_dir.join(t.triple()).join(PROFILE);
+                crates
+                    .iter()
+                    .map(|c| dir.join(t.library_file(c.library)))
+                    .collect()
+            })
+            .collect())
+    }
+
+    /// cargo-zigbuild for the Linux targets `group`, against glibc 2.17.
+    fn zig_command(&self, group: &[Target]) -> Result<Command, String> {
+        let zigbuild = self.cargo_zigbuild.as_ref().ok_or("no cargo-zigbuild")?;
+        let mut command = self.cargo_command(zigbuild.as_os_str());
+        command.args(["zigbuild", "--quiet", "--profile", PROFILE]);
+        for target in group {
+            command.args(["--target", &target.zig_triple()]);
         }
-        Ok(files)
+        Ok(command)
+    }
+
+    /// Plain cargo for the Windows and darwin targets `group`.
+    fn cargo_build_command(&self, group: &[Target], crates: &[Crate]) -> Result<Command, String> {
+        let mut command = self.cargo_command(self.cargo.as_ref());
+        command.args(["build", "--quiet", "--profile", PROFILE]);
+        for target in group {
+            command.args(["--target", target.triple()]);
+        }
+        if group.iter().any(|t| t.is_darwin()) {
+            let sdk = self.darwin_sdk()?;
+            let this = std::env::current_exe()
+                .map_err(|e| format!("cannot find fmu-build's own executable: {e}"))?;
+            for target in group.iter().filter(|t| t.is_darwin()) {
+                let variable = target.triple().to_uppercase().replace('-', "_");
+                command
+                    // This program is the linker (`link_darwin`), to give each dylib its
+                    // install name; it runs rust-lld as ld64.lld.
+                    .env(format!("CARGO_TARGET_{variable}_LINKER"), &this)
+                    .env(
+                        format!("CARGO_TARGET_{variable}_RUSTFLAGS"),
+                        "-C linker-flavor=ld64.lld",
+                    );
+            }
+            let names: Vec<String> = crates
+                .iter()
+                .map(|c| format!("{}={}", c.library, c.model_identifier))
+                .collect();
+            command
+                .env(LINKER_ENV, &self.rust_lld)
+                .env(INSTALL_NAMES_ENV, names.join(","))
+                // rustc hands SDKROOT to ld64 as -syslibroot, and the deployment target as
+                // -platform_version, the minimum macOS in the load commands.
+                .env("SDKROOT", &sdk)
+                .env("MACOSX_DEPLOYMENT_TARGET", MACOS_DEPLOYMENT_TARGET);
+        }
+        Ok(command)
     }
 
     /// A cargo (or cargo-zigbuild) command for a shipped build (the caller adds the
@@ -363,17 +553,11 @@ impl Toolchain {
         command
     }
 
-    /// The universal darwin64 files: llvm-lipo joins each library's two slices.
-    fn lipo(
-        &self,
-        crates: &[Crate],
-        library_files: &dyn Fn(&str, &str, &str) -> Vec<PathBuf>,
-    ) -> Result<Vec<PathBuf>, String> {
+    /// FMI 2's universal darwin64 file of each library: llvm-lipo joins `slices` (per
+    /// darwin target in [`DARWIN_SLICES`] order, each library's thin dylib in the order of
+    /// `crates`).
+    pub fn lipo(&self, crates: &[Crate], slices: &[&[PathBuf]]) -> Result<Vec<PathBuf>, String> {
         let lipo = self.lipo.as_ref().ok_or("no llvm-lipo")?;
-        let slices: Vec<Vec<PathBuf>> = DARWIN_TARGETS
-            .iter()
-            .map(|target| library_files(target, "lib", "dylib"))
-            .collect();
         let universal_dir = self.target_dir.join("darwin64").join(PROFILE);
         std::fs::create_dir_all(&universal_dir)
             .map_err(|e| format!("cannot create {}: {e}", universal_dir.display()))?;
@@ -391,7 +575,6 @@ impl Toolchain {
         }
         Ok(universal)
     }
-
     /// A stand-in for the macOS SDK that ld64 needs: `usr/lib/libSystem.tbd` (the text stub
     /// of libSystem, whose symbols every Mach-O program imports) from zig, with its
     /// `arm64e.x1` targets renamed `arm64`, which lld refuses otherwise; `libc.tbd` and
@@ -517,6 +700,45 @@ fn install_name<'a>(names: &'a str, output: &str) -> Option<&'a str> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_platform_is_named_once_and_made_of_its_standard_targets() {
+        let mut folders: Vec<&str> = Standard::ALL
+            .iter()
+            .flat_map(|s| s.platforms())
+            .map(|p| p.folder)
+            .collect();
+        let count = folders.len();
+        folders.sort();
+        folders.dedup();
+        assert_eq!(folders.len(), count, "a folder name in both standards");
+        // FMI 3: one folder per target, named as the target.
+        for (platform, target) in FMI3_PLATFORMS.iter().zip(ALL_TARGETS) {
+            assert_eq!(platform.targets, [target]);
+            assert_eq!(platform.folder, target.name());
+            assert_eq!(platform.standard, Standard::Fmi3);
+        }
+        assert_eq!(targets_named("linux64"), Some(&[Target::X86_64Linux][..]));
+        assert_eq!(targets_named("darwin64"), Some(&DARWIN_SLICES[..]));
+        assert_eq!(
+            targets_named("aarch64-linux"),
+            Some(&[Target::Aarch64Linux][..])
+        );
+        assert_eq!(targets_named("linux32"), None);
+        // Every target but aarch64-linux has an FMI 2 platform.
+        for target in ALL_TARGETS {
+            let fmi2 = FMI2_PLATFORMS.iter().any(|p| p.targets.contains(&target));
+            assert_eq!(fmi2, target != Target::Aarch64Linux, "{target}");
+        }
+        assert_eq!(
+            Target::Aarch64Linux.zig_triple(),
+            "aarch64-unknown-linux-gnu.2.17"
+        );
+        assert_eq!(
+            Target::X86_64Windows.library_file("motion_system_fmi3"),
+            "motion_system_fmi3.dll"
+        );
+    }
 
     #[test]
     fn each_dylib_is_named_after_its_model() {

@@ -52,8 +52,8 @@ pub const NOISE: [(&str, f64); 4] = [
 ];
 
 /// MotionCueing's inputs, and its run's length.
-const CUEING_INPUTS: [&str; 6] = ["f_x", "f_y", "f_z", "omega_x", "omega_y", "omega_z"];
-const CUEING_DURATION: f64 = 15.0;
+pub const CUEING_INPUTS: [&str; 6] = ["f_x", "f_y", "f_z", "omega_x", "omega_y", "omega_z"];
+pub const CUEING_DURATION: f64 = 15.0;
 
 impl Case {
     /// Every case: both platform loops × three modes × noise off and on, and MotionCueing.
@@ -161,7 +161,7 @@ fn set_noise<M: FmuModel>(instance: &Instance, noise: bool) {
 /// The vehicle at `t` for the MotionCueing case, ISO 8855 axes: braking at 3 m/s² from 1 to
 /// 4 s, a left curve at 2 m/s² with a yaw rate from 5 to 8 s, a bump of 1 m/s² upwards from
 /// 9 to 10 s, a roll-rate and a pitch-rate pulse after it.
-fn vehicle(t: f64) -> [f64; 6] {
+pub fn vehicle(t: f64) -> [f64; 6] {
     let within = |from: f64, to: f64| (from..to).contains(&t);
     let pick = |on: bool, value: f64| if on { value } else { 0.0 };
     [
