@@ -214,7 +214,10 @@ fn every_fmu_carries_every_platform_within_the_size_limit() {
     assert_every_crate_is_known(&fmus);
     assert_every_fmu_carries_every_platform(Standard::Fmi2);
     // The FMI 2 files stay where users have them.
-    assert_eq!(fmu_path("MotionSystem"), fmu_files::dist_dir().join("MotionSystem.fmu"));
+    assert_eq!(
+        fmu_path("MotionSystem"),
+        fmu_files::dist_dir().join("MotionSystem.fmu")
+    );
 }
 
 #[test]
@@ -308,7 +311,10 @@ fn linux64_exports_fmi2_only_needs_glibc_2_17_and_is_stripped() {
 #[ignore = "needs dist/fmi3/*.fmu built for every platform; run by scripts/test-platforms"]
 fn fmi3_linux_binaries_export_fmi3_only_need_glibc_2_17_and_are_stripped() {
     let expected = expected_fmi3_exports("");
-    for (platform, arch) in [("x86_64-linux", X86_64_LINUX), ("aarch64-linux", AARCH64_LINUX)] {
+    for (platform, arch) in [
+        ("x86_64-linux", X86_64_LINUX),
+        ("aarch64-linux", AARCH64_LINUX),
+    ] {
         for identifier in MODEL_IDENTIFIERS {
             let data = Standard::Fmi3.fmu_binary(identifier, platform);
             let what = format!("{identifier}.so ({platform})");
@@ -320,95 +326,95 @@ fn fmi3_linux_binaries_export_fmi3_only_need_glibc_2_17_and_are_stripped() {
 /// A Linux shared object of `arch` that exports `expected` only, needs only glibc's own
 /// libraries at symbol versions of glibc 2.17 or older, and is stripped.
 fn check_elf(what: &str, data: &[u8], arch: &LinuxArch, expected: &BTreeSet<String>) {
-        let file = ElfFile64::<Endianness>::parse(data).expect("an ELF64 file");
-        let endian = file.endian();
-        assert_eq!(file.elf_header().e_machine(endian), arch.machine, "{what}");
-        assert_eq!(
-            file.elf_header().e_type(endian),
-            object::elf::ET_DYN,
-            "{what}"
-        );
+    let file = ElfFile64::<Endianness>::parse(data).expect("an ELF64 file");
+    let endian = file.endian();
+    assert_eq!(file.elf_header().e_machine(endian), arch.machine, "{what}");
+    assert_eq!(
+        file.elf_header().e_type(endian),
+        object::elf::ET_DYN,
+        "{what}"
+    );
 
-        let exports: BTreeSet<String> = file
-            .exports()
-            .expect("exports")
-            .map(|e| export_name(e.expect("export")))
-            .collect();
-        assert_eq!(&exports, expected, "{what}: exported symbols");
+    let exports: BTreeSet<String> = file
+        .exports()
+        .expect("exports")
+        .map(|e| export_name(e.expect("export")))
+        .collect();
+    assert_eq!(&exports, expected, "{what}: exported symbols");
 
-        let sections = file.elf_section_table();
-        let (dynamic, strings_index) = sections
-            .dynamic(endian, data)
-            .expect("dynamic section")
-            .expect("a shared object has a dynamic section");
-        let strings = sections
-            .strings(endian, data, strings_index)
-            .expect("dynamic strings");
-        let needed: Vec<String> = dynamic
-            .iter()
-            .filter(|d| d.tag(endian) == object::elf::DT_NEEDED)
-            .map(|d| text(strings.get(d.val(endian) as u32).expect("NEEDED name")))
-            .collect();
+    let sections = file.elf_section_table();
+    let (dynamic, strings_index) = sections
+        .dynamic(endian, data)
+        .expect("dynamic section")
+        .expect("a shared object has a dynamic section");
+    let strings = sections
+        .strings(endian, data, strings_index)
+        .expect("dynamic strings");
+    let needed: Vec<String> = dynamic
+        .iter()
+        .filter(|d| d.tag(endian) == object::elf::DT_NEEDED)
+        .map(|d| text(strings.get(d.val(endian) as u32).expect("NEEDED name")))
+        .collect();
+    assert!(
+        needed.iter().any(|l| l == "libc.so.6"),
+        "{what}: {needed:?}"
+    );
+    for library in &needed {
         assert!(
-            needed.iter().any(|l| l == "libc.so.6"),
-            "{what}: {needed:?}"
+            arch.glibc_libraries.contains(&library.as_str()),
+            "{what} needs {library}, which is not part of glibc"
         );
-        for library in &needed {
-            assert!(
-                arch.glibc_libraries.contains(&library.as_str()),
-                "{what} needs {library}, which is not part of glibc"
-            );
-        }
+    }
 
-        let (verneed, link) = sections
-            .gnu_verneed(endian, data)
-            .expect("version needs")
-            .expect("a glibc library has version needs");
-        let strings = sections
-            .strings(endian, data, link)
-            .expect("verneed strings");
-        let mut newest = (0, 0);
-        for need in verneed {
-            let (need, auxes) = need.expect("verneed entry");
-            let library = text(need.file(endian, strings).expect("verneed file"));
-            assert!(
-                arch.glibc_libraries.contains(&library.as_str()),
-                "{what}: versions of {library}"
-            );
-            for aux in auxes {
-                let name = text(
-                    aux.expect("vernaux")
-                        .name(endian, strings)
-                        .expect("version name"),
-                );
-                let version = glibc_version(&name)
-                    .unwrap_or_else(|| panic!("{what} needs {library} version {name}"));
-                assert!(
-                    version <= (2, 17),
-                    "{what} needs {name} of {library}: newer than glibc 2.17"
-                );
-                newest = newest.max(version);
-            }
-        }
-        // It does use versioned glibc symbols, so the check above had something to check.
-        assert!(newest >= (2, 2), "{what}: newest glibc version {newest:?}");
-
-        for section in sections.iter() {
+    let (verneed, link) = sections
+        .gnu_verneed(endian, data)
+        .expect("version needs")
+        .expect("a glibc library has version needs");
+    let strings = sections
+        .strings(endian, data, link)
+        .expect("verneed strings");
+    let mut newest = (0, 0);
+    for need in verneed {
+        let (need, auxes) = need.expect("verneed entry");
+        let library = text(need.file(endian, strings).expect("verneed file"));
+        assert!(
+            arch.glibc_libraries.contains(&library.as_str()),
+            "{what}: versions of {library}"
+        );
+        for aux in auxes {
             let name = text(
-                sections
-                    .section_name(endian, section)
-                    .expect("section name"),
+                aux.expect("vernaux")
+                    .name(endian, strings)
+                    .expect("version name"),
             );
+            let version = glibc_version(&name)
+                .unwrap_or_else(|| panic!("{what} needs {library} version {name}"));
             assert!(
-                !name.starts_with(".debug") && !name.starts_with(".zdebug"),
-                "{what} is not stripped: it has {name}"
+                version <= (2, 17),
+                "{what} needs {name} of {library}: newer than glibc 2.17"
             );
-            assert_ne!(
-                section.sh_type(endian),
-                object::elf::SHT_SYMTAB,
-                "{what} is not stripped: it has a symbol table ({name})"
-            );
+            newest = newest.max(version);
         }
+    }
+    // It does use versioned glibc symbols, so the check above had something to check.
+    assert!(newest >= (2, 2), "{what}: newest glibc version {newest:?}");
+
+    for section in sections.iter() {
+        let name = text(
+            sections
+                .section_name(endian, section)
+                .expect("section name"),
+        );
+        assert!(
+            !name.starts_with(".debug") && !name.starts_with(".zdebug"),
+            "{what} is not stripped: it has {name}"
+        );
+        assert_ne!(
+            section.sh_type(endian),
+            object::elf::SHT_SYMTAB,
+            "{what} is not stripped: it has a symbol table ({name})"
+        );
+    }
 }
 
 // ----- win64: PE -----------------------------------------------------------------------
@@ -448,7 +454,11 @@ fn windows_system_dlls_are_told_from_others() {
 fn win64_exports_fmi2_only_imports_system_dlls_and_is_stripped() {
     for identifier in MODEL_IDENTIFIERS {
         let data = fmu_binary(identifier, "win64");
-        check_pe(&format!("{identifier}.dll (win64)"), &data, &expected_exports(""));
+        check_pe(
+            &format!("{identifier}.dll (win64)"),
+            &data,
+            &expected_exports(""),
+        );
     }
 }
 
@@ -458,69 +468,73 @@ fn fmi3_windows_binaries_export_fmi3_only_import_system_dlls_and_are_stripped() 
     let expected = expected_fmi3_exports("");
     for identifier in MODEL_IDENTIFIERS {
         let data = Standard::Fmi3.fmu_binary(identifier, "x86_64-windows");
-        check_pe(&format!("{identifier}.dll (x86_64-windows)"), &data, &expected);
+        check_pe(
+            &format!("{identifier}.dll (x86_64-windows)"),
+            &data,
+            &expected,
+        );
     }
 }
 
 /// An x86-64 DLL that exports `expected` only, imports only system DLLs and is stripped.
 fn check_pe(what: &str, data: &[u8], expected: &BTreeSet<String>) {
-        let file = PeFile64::parse(data).expect("a PE32+ file");
-        let header = &file.nt_headers().file_header;
-        assert_eq!(
-            header.machine.get(LittleEndian),
-            object::pe::IMAGE_FILE_MACHINE_AMD64,
-            "{what}"
-        );
-        assert_ne!(
-            header.characteristics.get(LittleEndian).0 & object::pe::IMAGE_FILE_DLL.0,
-            0,
-            "{what} is not a DLL"
-        );
+    let file = PeFile64::parse(data).expect("a PE32+ file");
+    let header = &file.nt_headers().file_header;
+    assert_eq!(
+        header.machine.get(LittleEndian),
+        object::pe::IMAGE_FILE_MACHINE_AMD64,
+        "{what}"
+    );
+    assert_ne!(
+        header.characteristics.get(LittleEndian).0 & object::pe::IMAGE_FILE_DLL.0,
+        0,
+        "{what} is not a DLL"
+    );
 
-        let exports: BTreeSet<String> = file
-            .exports()
-            .expect("exports")
-            .map(|e| export_name(e.expect("export")))
-            .collect();
-        assert_eq!(&exports, expected, "{what}: exported functions");
+    let exports: BTreeSet<String> = file
+        .exports()
+        .expect("exports")
+        .map(|e| export_name(e.expect("export")))
+        .collect();
+    assert_eq!(&exports, expected, "{what}: exported functions");
 
-        let libraries: BTreeSet<String> = file
-            .imports()
-            .expect("imports")
-            .map(|i| text(i.expect("import").library()))
-            .collect();
+    let libraries: BTreeSet<String> = file
+        .imports()
+        .expect("imports")
+        .map(|i| text(i.expect("import").library()))
+        .collect();
+    assert!(
+        libraries
+            .iter()
+            .any(|l| l.eq_ignore_ascii_case("kernel32.dll")),
+        "{what}: {libraries:?}"
+    );
+    for library in &libraries {
         assert!(
-            libraries
-                .iter()
-                .any(|l| l.eq_ignore_ascii_case("kernel32.dll")),
-            "{what}: {libraries:?}"
+            is_windows_system_dll(library),
+            "{what} imports {library}, not a system DLL"
         );
-        for library in &libraries {
-            assert!(
-                is_windows_system_dll(library),
-                "{what} imports {library}, not a system DLL"
-            );
-        }
+    }
 
-        // Stripped: no COFF symbol table and no DWARF sections (MinGW's debug format, whose
-        // long section names show as "/4", "/19", …).
-        assert_eq!(
-            header.pointer_to_symbol_table.get(LittleEndian),
-            0,
-            "{what}: COFF symbols"
+    // Stripped: no COFF symbol table and no DWARF sections (MinGW's debug format, whose
+    // long section names show as "/4", "/19", …).
+    assert_eq!(
+        header.pointer_to_symbol_table.get(LittleEndian),
+        0,
+        "{what}: COFF symbols"
+    );
+    assert_eq!(
+        header.number_of_symbols.get(LittleEndian),
+        0,
+        "{what}: COFF symbols"
+    );
+    for section in file.sections() {
+        let name = section.name().expect("section name");
+        assert!(
+            !name.starts_with(".debug") && !name.starts_with('/'),
+            "{what} has {name}"
         );
-        assert_eq!(
-            header.number_of_symbols.get(LittleEndian),
-            0,
-            "{what}: COFF symbols"
-        );
-        for section in file.sections() {
-            let name = section.name().expect("section name");
-            assert!(
-                !name.starts_with(".debug") && !name.starts_with('/'),
-                "{what} has {name}"
-            );
-        }
+    }
 }
 
 // ----- darwin64: universal Mach-O ------------------------------------------------------
@@ -580,7 +594,10 @@ fn darwin64_is_universal_exports_fmi2_only_and_links_libsystem_only() {
 #[ignore = "needs dist/fmi3/*.fmu built for every platform; run by scripts/test-platforms"]
 fn fmi3_darwin_binaries_are_thin_export_fmi3_only_and_link_libsystem_only() {
     let expected = expected_fmi3_exports("_");
-    for (platform, slice) in [("x86_64-darwin", &SLICES[0]), ("aarch64-darwin", &SLICES[1])] {
+    for (platform, slice) in [
+        ("x86_64-darwin", &SLICES[0]),
+        ("aarch64-darwin", &SLICES[1]),
+    ] {
         for identifier in MODEL_IDENTIFIERS {
             let data = Standard::Fmi3.fmu_binary(identifier, platform);
             assert!(

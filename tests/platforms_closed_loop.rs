@@ -353,7 +353,10 @@ fn the_instantiation_token_is_read_from_the_description() {
         fmi3_host::instantiation_token(xml),
         Some("{0a1b2c3d-0000-4000-8000-00000000abcd}")
     );
-    assert_eq!(fmi3_host::instantiation_token("<fmiModelDescription guid=\"x\">"), None);
+    assert_eq!(
+        fmi3_host::instantiation_token("<fmiModelDescription guid=\"x\">"),
+        None
+    );
 }
 
 #[test]

@@ -129,10 +129,7 @@ fn fmu_targets(standard: Standard) -> Vec<FmuTarget> {
         ],
         Standard::Fmi3 => vec![
             fmi3_target::<PlantFmu>("pneumatic-platform-fmi3-fmu", "pneumatic_platform_fmi3"),
-            fmi3_target::<ControllerFmu>(
-                "cascade-controller-fmi3-fmu",
-                "cascade_controller_fmi3",
-            ),
+            fmi3_target::<ControllerFmu>("cascade-controller-fmi3-fmu", "cascade_controller_fmi3"),
             fmi3_target::<MotionSystemFmu>("motion-system-fmi3-fmu", "motion_system_fmi3"),
             fmi3_target::<CueingFmu>("motion-cueing-fmi3-fmu", "motion_cueing_fmi3"),
         ],
@@ -195,9 +192,9 @@ fn parse_options(args: &[String]) -> Result<Option<Options>, String> {
         match option {
             "--standards" => {
                 standards = Some(parse_list(value, "standards", |name| {
-                    Standard::parse(name).map(|s| vec![s]).ok_or_else(|| {
-                        format!("unknown standard {name:?}: expected fmi2 or fmi3")
-                    })
+                    Standard::parse(name)
+                        .map(|s| vec![s])
+                        .ok_or_else(|| format!("unknown standard {name:?}: expected fmi2 or fmi3"))
                 })?)
             }
             "--platforms" => {
@@ -317,7 +314,10 @@ fn run() -> Result<(), String> {
         .targets
         .iter()
         .copied()
-        .filter(|t| plan.iter().any(|(_, ps)| ps.iter().any(|p| p.targets.contains(t))))
+        .filter(|t| {
+            plan.iter()
+                .any(|(_, ps)| ps.iter().any(|p| p.targets.contains(t)))
+        })
         .collect();
     let universal = plan
         .iter()
@@ -392,8 +392,7 @@ fn run() -> Result<(), String> {
             ),
         };
         for dir in [&dist, &descriptions] {
-            fs::create_dir_all(dir)
-                .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+            fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
         }
         for (f, fmu) in fmus.iter().enumerate() {
             if fmu.standard != *standard {
@@ -536,7 +535,10 @@ mod tests {
         };
         assert_eq!(targets("linux64"), targets("x86_64-linux"));
         assert_eq!(targets("win64"), [Target::X86_64Windows]);
-        assert_eq!(targets("win64,linux64,x86_64-windows"), targets("linux64,win64"));
+        assert_eq!(
+            targets("win64,linux64,x86_64-windows"),
+            targets("linux64,win64")
+        );
         assert_eq!(
             targets("darwin64"),
             [Target::X86_64Darwin, Target::Aarch64Darwin]
@@ -567,7 +569,10 @@ mod tests {
             .unwrap()
             .unwrap();
         let refused = plan(&options).unwrap_err();
-        assert!(refused.contains("FMI 2.0 FMUs would carry no binaries"), "{refused}");
+        assert!(
+            refused.contains("FMI 2.0 FMUs would carry no binaries"),
+            "{refused}"
+        );
         let options = parse_options(&args(&[
             "--platforms",
             "aarch64-linux",
@@ -583,8 +588,14 @@ mod tests {
     #[test]
     fn unknown_names_and_arguments_are_refused() {
         let unknown = parse_options(&args(&["--platforms", "linux32"])).unwrap_err();
-        assert!(unknown.contains("unknown platform \"linux32\""), "{unknown}");
-        assert!(unknown.contains("aarch64-linux") && unknown.contains("win64"), "{unknown}");
+        assert!(
+            unknown.contains("unknown platform \"linux32\""),
+            "{unknown}"
+        );
+        assert!(
+            unknown.contains("aarch64-linux") && unknown.contains("win64"),
+            "{unknown}"
+        );
         let unknown = parse_options(&args(&["--standards", "fmi1"])).unwrap_err();
         assert!(unknown.contains("unknown standard \"fmi1\""), "{unknown}");
         assert!(parse_options(&args(&["--platforms", ","])).is_err());
@@ -625,9 +636,8 @@ mod tests {
             "{message}"
         );
         assert!(
-            message.ends_with(
-                "--platforms x86_64-linux,aarch64-linux,x86_64-darwin,aarch64-darwin"
-            ),
+            message
+                .ends_with("--platforms x86_64-linux,aarch64-linux,x86_64-darwin,aarch64-darwin"),
             "{message}"
         );
         let only = missing_message(&[Target::X86_64Windows], &missing);

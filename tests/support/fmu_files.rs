@@ -105,10 +105,7 @@ impl Standard {
 
     /// The binary of `identifier` for `platform`, from its FMU.
     pub fn fmu_binary(self, identifier: &str, platform: &str) -> Vec<u8> {
-        let name = format!(
-            "binaries/{platform}/{identifier}.{}",
-            self.suffix(platform)
-        );
+        let name = format!("binaries/{platform}/{identifier}.{}", self.suffix(platform));
         self.fmu_entry(identifier, &name)
     }
 

@@ -66,11 +66,10 @@ pub fn run_fmi3(case: Case, libraries: &Fmi3Libraries) -> Vec<f64> {
             let plant = Instance3::initialized(&libraries.plant, &format!("{name}-plant"), |p| {
                 set_noise::<PlantFmu>(p, case.noise)
             });
-            let controller = Instance3::initialized(
-                &libraries.controller,
-                &format!("{name}-controller"),
-                |c| c.set_int32::<ControllerFmu>("mode", case.mode),
-            );
+            let controller =
+                Instance3::initialized(&libraries.controller, &format!("{name}-controller"), |c| {
+                    c.set_int32::<ControllerFmu>("mode", case.mode)
+                });
             let plant_outputs = Access::new::<PlantFmu>(&PLANT_OUTPUTS);
             let plant_inputs = Access::new::<PlantFmu>(&CONTROL_OUTPUTS);
             let controller_inputs = Access::new::<ControllerFmu>(&CONTROLLER_INPUTS);
