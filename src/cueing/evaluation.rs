@@ -16,8 +16,9 @@ pub const THRESHOLDS: [f64; 5] = [
     FALSE_CUE_RATE,
     FALSE_CUE_RATE,
 ];
+use super::algorithm::Cueing;
 use super::params::CueingParams;
-use super::washout::{MotionCueing, VehicleCues};
+use super::washout::VehicleCues;
 use crate::closed_loop::ClosedLoop;
 use crate::control::CascadeParams;
 use crate::plant::PlantParams;
@@ -31,7 +32,7 @@ pub struct Manoeuvre {
 
 impl Manoeuvre {
     /// The cue in force at `t`: the last sample at or before it (the first before the first).
-    fn at(&self, t: f64, cursor: &mut usize) -> VehicleCues {
+    pub(crate) fn at(&self, t: f64, cursor: &mut usize) -> VehicleCues {
         while *cursor + 1 < self.samples.len() && self.samples[*cursor + 1].0 <= t + 1e-12 {
             *cursor += 1;
         }
@@ -65,6 +66,9 @@ pub struct ManoeuvreMetrics {
     pub guard_active_fraction: f64,
     /// Samples at which a piston touched an end stop (must be 0).
     pub end_stop_contacts: u32,
+    /// Predictive cueing: re-plans whose solve gave no plan (the fallback ran); 0 for the
+    /// washout.
+    pub solver_fallbacks: u64,
 }
 
 impl ManoeuvreMetrics {
@@ -186,12 +190,35 @@ pub fn evaluate_against(
             manoeuvre.name
         ));
     }
+    evaluate_with(manoeuvre, chain, no_motion, false)
+}
+
+/// [`evaluate_against`], the predictive planner given the drive ahead as its preview when
+/// `preview` (a scripted or recorded drive; the washout ignores it).
+pub fn evaluate_with(
+    manoeuvre: &Manoeuvre,
+    chain: &Chain,
+    no_motion: &NoMotion,
+    preview: bool,
+) -> Result<ManoeuvreMetrics, String> {
+    if !no_motion.fits(manoeuvre, chain) {
+        return Err(format!(
+            "{}: the no-motion cues given are of another chain or manoeuvre",
+            manoeuvre.name
+        ));
+    }
     let period = chain.cueing.period;
-    let mut cueing = MotionCueing::new(chain.cueing, 0.0).map_err(|e| e.to_string())?;
+    let mut cueing = Cueing::new(chain.cueing, 0.0).map_err(|e| e.to_string())?;
     let mut platform =
         ClosedLoop::new(chain.plant, chain.controller, period).map_err(|e| e.to_string())?;
     let steps = (manoeuvre.duration() / period).floor() as u64;
     let warmup = (chain.warmup / period).round() as u64;
+    if preview {
+        cueing.set_preview(
+            Some(std::sync::Arc::new(manoeuvre.clone())),
+            warmup as f64 * period,
+        );
+    }
     let first = manoeuvre.samples.first().map_or(VehicleCues::REST, |s| s.1);
     for k in 0..warmup {
         let t = k as f64 * period;
@@ -250,6 +277,7 @@ pub fn evaluate_against(
         guard_active_time: guard_samples as f64 * period,
         guard_active_fraction: guard_samples as f64 / steps.max(1) as f64,
         end_stop_contacts: contacts,
+        solver_fallbacks: cueing.solver_fallbacks(),
     })
 }
 

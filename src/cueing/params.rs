@@ -13,9 +13,52 @@ pub const RANGE_PERIOD: (f64, f64) = (1e-5, 0.1);
 /// The highest filter frequency a user may choose, rad/s (and at most half Nyquist).
 pub const RANGE_FREQUENCY: f64 = 1e5;
 
+/// Which cueing algorithm turns the vehicle's cues into references (issue 22).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Algorithm {
+    /// The classical washout (Reid & Nahon), the default.
+    #[default]
+    Classical,
+    /// Predictive: a model-predictive planner against the driver's perception, with the
+    /// workspace as hard constraints (src/cueing/predictive/).
+    Predictive,
+}
+
+impl Algorithm {
+    /// The FMI Integer's values, `[min, max]`.
+    pub const FMI_RANGE: (i32, i32) = (1, 2);
+
+    pub fn to_fmi(self) -> i32 {
+        match self {
+            Algorithm::Classical => 1,
+            Algorithm::Predictive => 2,
+        }
+    }
+
+    pub fn from_fmi(value: i32) -> Option<Algorithm> {
+        match value {
+            1 => Some(Algorithm::Classical),
+            2 => Some(Algorithm::Predictive),
+            _ => None,
+        }
+    }
+}
+
 /// Every gain, frequency and limit of the washout, SI units (angles in rad).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CueingParams {
+    /// The algorithm (the washout's parameters below serve the classical one; the guard's,
+    /// the period, head height and gravity both).
+    pub algorithm: Algorithm,
+    /// Predictive: the time constant, s, with which the planner expects the vehicle's cue now
+    /// to decay to rest when it has no preview of the drive: for f_x, f_y and the rates, and
+    /// for f_z (road inputs are short: a bump's cue is over in a few tenths of a second).
+    pub forecast_decay: f64,
+    pub forecast_decay_heave: f64,
+    /// Predictive: the weights that pull the plan home (washout), per rad² of roll and pitch
+    /// and per m² of heave per second, beside the perceived errors' (1 per threshold² per s).
+    pub washout_tilt: f64,
+    pub washout_heave: f64,
     /// Scale of the longitudinal and lateral specific force.
     pub k_f: f64,
     /// Scale of the vertical specific force (heave channel).
@@ -102,6 +145,15 @@ impl CueingParams {
     /// compared with.
     pub fn issue_11() -> CueingParams {
         CueingParams {
+            algorithm: Algorithm::Classical,
+            // Predictive cueing's, measured on the four manoeuvres without preview (issue 22;
+            // docs/motion-cueing.md): a longer decay cues the braking and the step steer
+            // better and the lane change worse (0.3 s balances them); a bump is over at once
+            // (0.02 s), and a light heave washout (3) leaves it its cue.
+            forecast_decay: 0.3,
+            forecast_decay_heave: 0.02,
+            washout_tilt: 10.0,
+            washout_heave: 3.0,
             k_f: 0.62,
             k_z: 0.005,
             k_omega: 1.0,
@@ -160,12 +212,16 @@ impl CueingParams {
     pub const HEAD_HEIGHT: Range = Range::closed(-5.0, 5.0);
     /// `gravity`, m/s².
     pub const GRAVITY: Range = Range::closed(9.0, 10.5);
+    /// `forecast_decay`, s.
+    pub const FORECAST_DECAY: Range = Range::closed(1e-3, 100.0);
+    /// `washout_tilt`, `washout_heave`.
+    pub const WASHOUT_WEIGHT: Range = Range::closed(0.0, 1e6);
 
     /// The range each parameter must lie in, `(name, value, min, max)`: wide enough for any
     /// washout a user means, narrow enough that no filter, limit or finite difference can
     /// overflow (a damping of 1e300 rounds a Tustin denominator to 0; a period of 1e-12 s
     /// makes a heave acceleration infinite). The FMU declares the same ranges as min/max.
-    pub fn ranges(&self) -> [(&'static str, f64, f64, f64); 21] {
+    pub fn ranges(&self) -> [(&'static str, f64, f64, f64); 25] {
         let nyquist_half = 0.5 * std::f64::consts::PI / self.period.max(RANGE_PERIOD.0);
         let fixed = |name, value, range: Range| {
             (
@@ -206,6 +262,14 @@ impl CueingParams {
             fixed("guard_knee", self.guard_knee, Self::GUARD_KNEE),
             fixed("head_height", self.head_height, Self::HEAD_HEIGHT),
             fixed("gravity", self.gravity, Self::GRAVITY),
+            fixed("forecast_decay", self.forecast_decay, Self::FORECAST_DECAY),
+            fixed(
+                "forecast_decay_heave",
+                self.forecast_decay_heave,
+                Self::FORECAST_DECAY,
+            ),
+            fixed("washout_tilt", self.washout_tilt, Self::WASHOUT_WEIGHT),
+            fixed("washout_heave", self.washout_heave, Self::WASHOUT_WEIGHT),
         ]
     }
 

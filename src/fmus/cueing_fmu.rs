@@ -1,22 +1,22 @@
-//! `MotionCueing`: the classical washout as an FMU (SPEC §9), between an external vehicle
-//! model and `MotionSystem`.
+//! `MotionCueing`: the classical washout (SPEC §9) or predictive cueing (issue 22, parameter
+//! `algorithm`) as an FMU, between an external vehicle model and `MotionSystem`.
 
 use serde::{Deserialize, Serialize};
 
 use super::declare::{
-    concat, nominal_geometry, output, parameter, slot_input, within, NominalGeometry,
-    NOMINAL_GEOMETRY_LEN,
+    bounded_integer_parameter, concat, nominal_geometry, output, parameter, slot_input, within,
+    NominalGeometry, NOMINAL_GEOMETRY_LEN,
 };
-use crate::cueing::{CueingOutputs, CueingParams, MotionCueing, VehicleCues, G};
+use crate::cueing::{Algorithm, Cueing, CueingOutputs, CueingParams, VehicleCues, G};
 use crate::fmi::{DefaultExperiment, FmuModel, StepLog, StepOutcome, Variable};
 
 /// The FMU state: parameters as set, the six inputs (the FMI layer's slots, in the order of
-/// [`VehicleCues`]' fields), and the washout once initialized.
+/// [`VehicleCues`]' fields), and the algorithm once initialized.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct CueingFmu {
     params: CueingParams,
     inputs: [f64; 6],
-    cueing: Option<MotionCueing>,
+    cueing: Option<Cueing>,
 }
 
 /// The most washout samples one communication step may run (a mistyped 1e9 s step is
@@ -41,7 +41,7 @@ impl CueingFmu {
     fn simulator(&self) -> VehicleCues {
         self.cueing
             .as_ref()
-            .map_or(VehicleCues::REST, MotionCueing::simulator)
+            .map_or(VehicleCues::REST, Cueing::simulator)
     }
 
     /// One number of the outputs; before initialization those of a platform at home.
@@ -65,7 +65,9 @@ impl FmuModel for CueingFmu {
     const DESCRIPTION: &'static str = "Classical washout motion cueing (Reid & Nahon) for the \
         SIMPRO roll-pitch-heave platform: from the vehicle's specific force and angular \
         velocity at the driver's head to platform references inside the workspace (docs/specification.md §9)";
-    const STATE_VERSION: u32 = 1;
+    // 2: the algorithm (issue 22): the parameters gained `algorithm` and the predictive
+    // planner's, the state holds either algorithm.
+    const STATE_VERSION: u32 = 2;
     const NO_DIRECT_FEEDTHROUGH: bool = true;
 
     fn documentation() -> Vec<super::pages::Section> {
@@ -108,7 +110,7 @@ impl FmuModel for CueingFmu {
     }
 
     fn initialize(&mut self, start_time: f64) -> Result<(), String> {
-        self.cueing = Some(MotionCueing::new(self.params, start_time).map_err(|e| e.to_string())?);
+        self.cueing = Some(Cueing::new(self.params, start_time).map_err(|e| e.to_string())?);
         Ok(())
     }
 
@@ -117,7 +119,7 @@ impl FmuModel for CueingFmu {
     }
 
     /// A decoded washout must run with the parameters the FMU reports and be one its
-    /// computations can produce (see [`MotionCueing::check_consistent`]).
+    /// computations can produce (see [`Cueing::check_consistent`]).
     fn check_deserialized(&self) -> Result<(), String> {
         match &self.cueing {
             Some(cueing) if *cueing.params() != self.params => {
@@ -140,12 +142,16 @@ impl FmuModel for CueingFmu {
         Ok(())
     }
 
-    fn do_step(&mut self, t: f64, h: f64, _log: &mut dyn StepLog) -> StepOutcome {
+    fn do_step(&mut self, t: f64, h: f64, log: &mut dyn StepLog) -> StepOutcome {
         let cues = self.cues();
         let Some(cueing) = self.cueing.as_mut() else {
             return StepOutcome::Discarded("the washout was not initialized".into());
         };
-        cueing.do_step(t, h, &cues);
+        // The planner's first fallback of the run is logged (once; solver_fallbacks counts
+        // every one).
+        if let Some(message) = cueing.do_step(t, h, &cues) {
+            log.event(format_args!("{message}"));
+        }
         StepOutcome::Completed
     }
 }
@@ -180,6 +186,7 @@ const CUEING_OWN: &[Variable<M>] = &[
     output("roll_rot", "Rotational (high-passed roll rate) part of the roll reference, before the guard", "rad", |m: &M| m.output(|o| o.rotation[0])),
     output("pitch_rot", "Rotational (high-passed pitch rate) part of the pitch reference, before the guard", "rad", |m: &M| m.output(|o| o.rotation[1])),
     output("heave_washout", "Heave the washout asks for, before the guard", "m", |m: &M| m.output(|o| o.heave)),
+    output("solver_fallbacks", "Predictive cueing (algorithm 2): re-plans whose QP solve gave no plan within its iteration budget, each replaced by the shifted previous plan (then a return home); the first is logged. 0 for the classical washout", "", |m: &M| m.cueing.as_ref().map_or(0.0, |c| c.solver_fallbacks() as f64)),
     output("guard_scale", "1 where the workspace guard passed the reference unchanged; below 1 where it scaled it back", "", |m: &M| m.output(|o| o.guard_scale)),
     output("f_sim_x", "Specific force the references give at the driver's head, x (forward)", "m/s2", |m: &M| m.simulator().specific_force[0]),
     output("f_sim_y", "Specific force the references give at the driver's head, y (left)", "m/s2", |m: &M| m.simulator().specific_force[1]),
@@ -187,6 +194,18 @@ const CUEING_OWN: &[Variable<M>] = &[
     output("omega_sim_x", "Angular velocity the references give, about x (forward)", "rad/s", |m: &M| m.simulator().angular_velocity[0]),
     output("omega_sim_y", "Angular velocity the references give, about y (left)", "rad/s", |m: &M| m.simulator().angular_velocity[1]),
     output("omega_sim_z", "Angular velocity the references give, about z (up)", "rad/s", |m: &M| m.simulator().angular_velocity[2]),
+    // The algorithm.
+    // An Integer, not an Enumeration: the OSP libcosim and ECOS masters drop FMI 2.0
+    // Enumeration variables (as the controller's `mode`).
+    bounded_integer_parameter("algorithm",
+        "The cueing algorithm: 1 the classical washout (Reid & Nahon; the parameters k_* to omega_heave_break), 2 predictive (issue 22: every 10 ms a model-predictive planner chooses the references over the next 1.09 s against the driver's perceived error through the vestibular models, with strokes and stroke rates as hard constraints; without preview it expects the cue now to decay with forecast_decay (f_z: forecast_decay_heave); washout_tilt and washout_heave pull its plan home). Both keep the workspace guard as the last line",
+        Algorithm::FMI_RANGE,
+        |m: &M| m.params.algorithm.to_fmi(),
+        |m: &mut M, v| m.params.algorithm = Algorithm::from_fmi(v).unwrap_or(m.params.algorithm)),
+    within(CueingParams::FORECAST_DECAY, parameter("forecast_decay", "Predictive cueing: the time constant with which the planner expects the vehicle's cue now to decay to rest over its horizon (it has no preview of the drive)", "s", |m: &M| m.params.forecast_decay, |m: &mut M, v| m.params.forecast_decay = v)),
+    within(CueingParams::FORECAST_DECAY, parameter("forecast_decay_heave", "Predictive cueing: the same for the vertical specific force f_z (road inputs are short)", "s", |m: &M| m.params.forecast_decay_heave, |m: &mut M, v| m.params.forecast_decay_heave = v)),
+    within(CueingParams::WASHOUT_WEIGHT, parameter("washout_tilt", "Predictive cueing: the weight that pulls the planned roll and pitch home: the cost of 1 rad^2 held for 1 s, where a perceived error of one threshold (0.1 m/s2, 3 deg/s) held for 1 s costs 1", "", |m: &M| m.params.washout_tilt, |m: &mut M, v| m.params.washout_tilt = v)),
+    within(CueingParams::WASHOUT_WEIGHT, parameter("washout_heave", "Predictive cueing: the weight that pulls the planned heave home: the cost of 1 m^2 held for 1 s, on the same scale", "", |m: &M| m.params.washout_heave, |m: &mut M, v| m.params.washout_heave = v)),
     // Scaling.
     within(CueingParams::SCALE, parameter("k_f", "Scale of the longitudinal and lateral specific force", "", |m: &M| m.params.k_f, |m: &mut M, v| m.params.k_f = v)),
     within(CueingParams::SCALE, parameter("k_z", "Scale of the vertical specific force (heave channel)", "", |m: &M| m.params.k_z, |m: &mut M, v| m.params.k_z = v)),

@@ -12,8 +12,8 @@ use clap::Args;
 
 use pneumatic_platform::control::{CascadeParams, ControlMode};
 use pneumatic_platform::cueing::evaluation::{
-    evaluate, evaluate_against, Chain, Manoeuvre, ManoeuvreMetrics, NoMotion, VEHICLE_CSV_HEADER,
-    WARMUP,
+    evaluate, evaluate_against, evaluate_with, Chain, Manoeuvre, ManoeuvreMetrics, NoMotion,
+    VEHICLE_CSV_HEADER, WARMUP,
 };
 use pneumatic_platform::cueing::metrics::AXES;
 use pneumatic_platform::cueing::tuning::{
@@ -115,6 +115,11 @@ pub struct CueingArgs {
     /// The metrics as JSON with units
     #[arg(long)]
     json: bool,
+
+    /// Predictive cueing (--set algorithm=2): give the planner each manoeuvre's cues ahead
+    /// (a scripted or recorded drive); without it the planner forecasts them
+    #[arg(long, conflicts_with = "objective")]
+    preview: bool,
 }
 
 fn parse_ratio(text: &str) -> Result<f64, String> {
@@ -361,7 +366,7 @@ pub fn run(args: CueingArgs) -> Outcome {
     }
     let results: Vec<ManoeuvreMetrics> = manoeuvres
         .iter()
-        .map(|m| evaluate(m, &chain))
+        .map(|m| evaluate_with(m, &chain, &NoMotion::of(m, &chain)?, args.preview))
         .collect::<Result<_, _>>()
         .map_err(|e| Failure::runtime(format!("the evaluation failed: {e}")))?;
     if args.json {
@@ -390,7 +395,7 @@ pub fn run(args: CueingArgs) -> Outcome {
         );
         let _ = writeln!(
             text,
-            "{}: summed perceived error {:.3} (no motion {:.3}, ratio {:.2}); peak stroke used {:.1} mm ({:.0} %), heave used {:.1} mm, guard active {:.2} s ({:.1} %), end-stop contacts {}",
+            "{}: summed perceived error {:.3} (no motion {:.3}, ratio {:.2}); peak stroke used {:.1} mm ({:.0} %), heave used {:.1} mm, guard active {:.2} s ({:.1} %), end-stop contacts {}, solver fallbacks {}",
             r.name,
             moving,
             still,
@@ -400,7 +405,8 @@ pub fn run(args: CueingArgs) -> Outcome {
             1e3 * r.peak_heave_used,
             r.guard_active_time,
             100.0 * r.guard_active_fraction,
-            r.end_stop_contacts
+            r.end_stop_contacts,
+            r.solver_fallbacks
         );
         for (axis, (c, n)) in AXES.iter().zip(r.cueing.iter().zip(&r.no_motion)) {
             let _ = writeln!(

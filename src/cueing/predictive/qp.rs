@@ -1,0 +1,241 @@
+//! The planner's quadratic program, built once: the horizon's blocks, the cost on the
+//! perceived errors and the workspace as linear constraints. Each update changes only the
+//! right-hand side of the dynamics (the state now and the forecast cues), written in place.
+//!
+//! Variables `z = [x₁ … x_N, u₀ … u_{N−1}]` (the sparse, uncondensed form: the KKT system is
+//! banded, so its factorisation costs O(N), where the condensed form's dense Hessian would
+//! cost O(N³)). Rows, in Clarabel's `A z + s = b`:
+//! - the dynamics `x_{k+1} − A_k x_k − B_k u_k = E_k w_k` (`+ A₀ x₀` for the first), zero cone;
+//! - the platform at rest at the end of the horizon (`θ̇ = φ̇ = ḣ = 0`), zero cone: what makes
+//!   the plan's tail a safe fallback (the shifted plan ends at rest, inside);
+//! - per block end and leg, the stroke within `[low, high]` and the stroke rate within
+//!   `±v_limit`, both through the strokes' Jacobian at home, nonnegative cone.
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::SupportedConeT;
+
+use super::model::{Continuous, Discrete, HEAVE, NU, NW, NX, NY, PITCH, ROLL};
+
+/// The plan's blocks, `(count, length in s)`: 10 ms first (the re-planning period), coarser
+/// further out (move blocking), 1.09 s in all (12 blocks: the solve time grows with
+/// their number; 20 blocks over 1.2 s cued the four manoeuvres no better and took twice as long).
+pub const BLOCKS: [(usize, f64); 4] = [(2, 0.01), (2, 0.03), (3, 0.07), (5, 0.16)];
+
+/// The weights of the cost, per second of horizon.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Weights {
+    /// The perceived errors, per axis, in units of their thresholds (squared).
+    pub error: [f64; NY],
+    /// Pose (washout towards home): roll and pitch per rad², heave per m².
+    pub tilt: f64,
+    pub heave: f64,
+    /// Rates, per (rad/s)² and (m/s)².
+    pub tilt_rate: f64,
+    pub heave_rate: f64,
+    /// Accelerations, per (rad/s²)² and (m/s²)².
+    pub tilt_acceleration: f64,
+    pub heave_acceleration: f64,
+}
+
+/// The workspace, linearised at home: per leg the stroke's change per (roll, pitch, heave),
+/// the room from the home stroke to each limit, and the stroke-rate limit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Workspace {
+    pub jacobian: [[f64; 3]; 3],
+    pub room_up: [f64; 3],
+    pub room_down: [f64; 3],
+    pub rate_limit: f64,
+}
+
+/// The program's fixed data and where each piece lies.
+pub struct Program {
+    pub p: CscMatrix<f64>,
+    pub q: Vec<f64>,
+    pub a: CscMatrix<f64>,
+    pub b: Vec<f64>,
+    pub cones: Vec<SupportedConeT<f64>>,
+    /// The discrete model of each block, and the blocks' lengths.
+    pub holds: Vec<Discrete>,
+    pub lengths: Vec<f64>,
+}
+
+/// Each block's samples of `period` (at least one) and its length, s: [`BLOCKS`] rounded to
+/// whole samples, so that the plan's holds are the samples' exactly.
+pub fn blocks_of(period: f64) -> (Vec<u32>, Vec<f64>) {
+    BLOCKS
+        .iter()
+        .flat_map(|&(count, length)| std::iter::repeat_n(length, count))
+        .map(|length| {
+            let samples = (length / period).round().clamp(1.0, 1e6) as u32;
+            (samples, samples as f64 * period)
+        })
+        .unzip()
+}
+
+pub const fn x_index(k: usize) -> usize {
+    k * NX
+}
+
+pub fn u_index(blocks: usize, k: usize) -> usize {
+    blocks * NX + k * NU
+}
+
+/// The rows of the dynamics (then the terminal rest, then the inequalities).
+pub const fn dynamics_rows(blocks: usize) -> usize {
+    blocks * NX
+}
+
+impl Program {
+    /// Built once, at initialisation (matrix indices as the program is written down).
+    #[allow(clippy::needless_range_loop)]
+    pub fn new(
+        model: &Continuous,
+        weights: &Weights,
+        workspace: &Workspace,
+        lengths: Vec<f64>,
+    ) -> Program {
+        let n_blocks = lengths.len();
+        let holds: Vec<Discrete> = lengths.iter().map(|&l| model.hold(l)).collect();
+        let n = n_blocks * (NX + NU);
+        // P: the cost's Hessian, upper triangle (½ zᵀ P z).
+        let mut output_weight = [[0.0; NX]; NX];
+        for (axis, &w) in weights.error.iter().enumerate() {
+            for i in 0..NX {
+                for j in 0..NX {
+                    output_weight[i][j] += w * model.c[(axis, i)] * model.c[(axis, j)];
+                }
+            }
+        }
+        let diagonal_state = {
+            let mut d = [0.0; NX];
+            d[PITCH] = weights.tilt;
+            d[ROLL] = weights.tilt;
+            d[HEAVE] = weights.heave;
+            d[PITCH + 1] = weights.tilt_rate;
+            d[ROLL + 1] = weights.tilt_rate;
+            d[HEAVE + 1] = weights.heave_rate;
+            d
+        };
+        let diagonal_input = [
+            weights.tilt_acceleration,
+            weights.tilt_acceleration,
+            weights.heave_acceleration,
+        ];
+        let (mut pi, mut pj, mut pv) = (Vec::new(), Vec::new(), Vec::new());
+        for (k, &length) in lengths.iter().enumerate() {
+            let base = x_index(k);
+            for i in 0..NX {
+                for j in i..NX {
+                    let mut value = output_weight[i][j];
+                    if i == j {
+                        value += diagonal_state[i];
+                    }
+                    if value != 0.0 {
+                        pi.push(base + i);
+                        pj.push(base + j);
+                        pv.push(2.0 * length * value);
+                    }
+                }
+            }
+            for (i, &w) in diagonal_input.iter().enumerate() {
+                let index = u_index(n_blocks, k) + i;
+                pi.push(index);
+                pj.push(index);
+                pv.push(2.0 * length * w);
+            }
+        }
+        let p = CscMatrix::new_from_triplets(n, n, pi, pj, pv);
+        // A and b.
+        let (mut ai, mut aj, mut av) = (Vec::new(), Vec::new(), Vec::new());
+        let mut push = |i: usize, j: usize, v: f64| {
+            if v != 0.0 {
+                ai.push(i);
+                aj.push(j);
+                av.push(v);
+            }
+        };
+        for (k, hold) in holds.iter().enumerate() {
+            let row = k * NX;
+            for i in 0..NX {
+                push(row + i, x_index(k) + i, 1.0);
+                if k > 0 {
+                    for j in 0..NX {
+                        push(row + i, x_index(k - 1) + j, -hold.a[i][j]);
+                    }
+                }
+                for j in 0..NU {
+                    push(row + i, u_index(n_blocks, k) + j, -hold.b[i][j]);
+                }
+            }
+        }
+        let mut row = dynamics_rows(n_blocks);
+        let last = x_index(n_blocks - 1);
+        for rate in [PITCH + 1, ROLL + 1, HEAVE + 1] {
+            push(row, last + rate, 1.0);
+            row += 1;
+        }
+        let equalities = row;
+        let mut b = vec![0.0; equalities];
+        // Pose (roll, pitch, heave) and rate indices in a block's state.
+        let pose = [ROLL, PITCH, HEAVE];
+        for k in 0..n_blocks {
+            for leg in 0..3 {
+                let j = workspace.jacobian[leg];
+                for (sign, limit) in [
+                    (1.0, workspace.room_up[leg]),
+                    (-1.0, workspace.room_down[leg]),
+                ] {
+                    for (axis, &index) in pose.iter().enumerate() {
+                        push(row, x_index(k) + index, sign * j[axis]);
+                    }
+                    b.push(limit);
+                    row += 1;
+                }
+                for sign in [1.0, -1.0] {
+                    for (axis, &index) in pose.iter().enumerate() {
+                        push(row, x_index(k) + index + 1, sign * j[axis]);
+                    }
+                    b.push(workspace.rate_limit);
+                    row += 1;
+                }
+            }
+        }
+        let a = CscMatrix::new_from_triplets(row, n, ai, aj, av);
+        Program {
+            p,
+            q: vec![0.0; n],
+            a,
+            cones: vec![
+                SupportedConeT::ZeroConeT(equalities),
+                SupportedConeT::NonnegativeConeT(row - equalities),
+            ],
+            b,
+            holds,
+            lengths,
+        }
+    }
+
+    pub fn blocks(&self) -> usize {
+        self.lengths.len()
+    }
+
+    /// Writes the dynamics' right-hand side for the state `x0` now and the cues `forecast`
+    /// over each block into `b` (the rest of `b` is constant).
+    pub fn write_dynamics(&self, b: &mut [f64], x0: &[f64; NX], forecast: &[[f64; NW]]) {
+        for (k, (hold, w)) in self.holds.iter().zip(forecast).enumerate() {
+            let row = k * NX;
+            for i in 0..NX {
+                let mut value = 0.0;
+                for (j, &wj) in w.iter().enumerate() {
+                    value += hold.e[i][j] * wj;
+                }
+                if k == 0 {
+                    for (j, &xj) in x0.iter().enumerate() {
+                        value += hold.a[i][j] * xj;
+                    }
+                }
+                b[row + i] = value;
+            }
+        }
+    }
+}

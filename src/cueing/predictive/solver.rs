@@ -1,0 +1,102 @@
+//! Clarabel, built once from the program and given a new right-hand side each update.
+//!
+//! Settings, and why: presolve and zero-dropping off (Clarabel refuses in-place data updates
+//! otherwise); no time limit (a time-dependent answer would break the same-bits guarantees);
+//! an iteration budget instead, beyond which the plan falls back (see `fallback`); quiet.
+//! (Chordal decomposition, which would forbid updates too, exists only with the `sdp`
+//! feature, not enabled.)
+
+use clarabel::solver::{
+    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus,
+};
+
+use super::qp::Program;
+
+/// The interior-point iterations one update may take.
+pub const ITERATION_BUDGET: u32 = 40;
+
+/// Clarabel's defaults are 1e-8 and 10 refinements: a plan needs far less (1e-6 of a cost
+/// in threshold units, 1e-7 of a stroke's metre), and each iteration and refinement is a
+/// solve of the KKT system, most of the time of an update.
+const GAP_TOLERANCE: f64 = 1e-6;
+const FEASIBILITY_TOLERANCE: f64 = 1e-7;
+const REFINEMENTS: u32 = 3;
+
+pub struct QpSolver {
+    solver: DefaultSolver<f64>,
+}
+
+/// Why a solve gave no plan.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SolveFailure {
+    /// Clarabel's status (not solved within the budget, infeasible, numerical trouble).
+    Status(SolverStatus),
+    /// Solved, but a number of the solution is not finite.
+    NotFinite,
+}
+
+impl std::fmt::Display for SolveFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SolveFailure::Status(status) => write!(f, "the QP solver ended with {status:?}"),
+            SolveFailure::NotFinite => write!(f, "the QP solution is not finite"),
+        }
+    }
+}
+
+fn settings(budget: u32) -> DefaultSettings<f64> {
+    DefaultSettingsBuilder::default()
+        .verbose(false)
+        .max_iter(budget)
+        .time_limit(f64::INFINITY)
+        .presolve_enable(false)
+        .input_sparse_dropzeros(false)
+        .tol_gap_abs(GAP_TOLERANCE)
+        .tol_gap_rel(GAP_TOLERANCE)
+        .tol_feas(FEASIBILITY_TOLERANCE)
+        .iterative_refinement_max_iter(REFINEMENTS)
+        .build()
+        .unwrap_or_default()
+}
+
+impl QpSolver {
+    /// The solver of `program` (its KKT buffers allocated here, once) with an iteration
+    /// budget.
+    pub fn new(program: &Program, budget: u32) -> Result<QpSolver, String> {
+        let solver = DefaultSolver::new(
+            &program.p,
+            &program.q,
+            &program.a,
+            &program.b,
+            &program.cones,
+            settings(budget),
+        )
+        .map_err(|e| format!("the QP solver refuses the program: {e}"))?;
+        if !solver.is_data_update_allowed() {
+            return Err("the QP solver would not take data updates".into());
+        }
+        Ok(QpSolver { solver })
+    }
+
+    /// Solves with the right-hand side `b`; the primal solution.
+    pub fn solve(&mut self, b: &Vec<f64>) -> Result<&[f64], SolveFailure> {
+        self.solver
+            .update_b(b)
+            .map_err(|_| SolveFailure::Status(SolverStatus::Unsolved))?;
+        self.solver.solve();
+        match self.solver.solution.status {
+            SolverStatus::Solved | SolverStatus::AlmostSolved => {}
+            status => return Err(SolveFailure::Status(status)),
+        }
+        let x = &self.solver.solution.x;
+        if !x.iter().all(|v| v.is_finite()) {
+            return Err(SolveFailure::NotFinite);
+        }
+        Ok(x)
+    }
+
+    /// The iterations of the last solve.
+    pub fn iterations(&self) -> u32 {
+        self.solver.info.iterations
+    }
+}
