@@ -39,8 +39,10 @@ use crate::params::{require_finite, ParamError};
 pub use self::solver::SolveFailure;
 
 /// The plan keeps every stroke this much further from its limits than the guard's margin:
-/// the strokes are linear in the pose only at home (2.3 mm off at the largest tilt the
-/// workspace allows, measured by the test `the_linearised_workspace_is_inside`).
+/// the strokes are linear in the pose only at home. On the linearised boundary the
+/// curvature uses 0.11 mm of it (sampled by the test `the_linearised_workspace_is_inside`);
+/// the rest covers the plan between block ends (constrained only there) and the solver's
+/// tolerance.
 pub const LINEARISATION_MARGIN: f64 = 0.005;
 /// The plan's stroke rates stay within this fraction of the guard's rate limit (the
 /// Jacobian at home is not the Jacobian away from it).
