@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="MotionCueing" instantiationToken="{01db17e4-f637-35aa-1075-f743758724a6}" description="Classical washout motion cueing (Reid &amp; Nahon) for the SIMPRO roll-pitch-heave platform: from the vehicle's specific force and angular velocity at the driver's head to platform references inside the workspace (docs/specification.md §9)" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="MotionCueing" instantiationToken="{ecd30c3d-1eeb-72fe-bc53-bf54ae531fe8}" description="Classical washout motion cueing (Reid &amp; Nahon) for the SIMPRO roll-pitch-heave platform: from the vehicle's specific force and angular velocity at the driver's head to platform references inside the workspace (docs/specification.md §9)" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="MotionCueing" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -40,7 +40,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.01"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="50" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="time" valueReference="56" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
     <Float64 name="f_x" valueReference="0" description="Specific force at the driver's head along x (forward), vehicle axes ISO 8855" causality="input" variability="continuous" unit="m/s2" start="0"/>
     <Float64 name="f_y" valueReference="1" description="Specific force at the driver's head along y (left)" causality="input" variability="continuous" unit="m/s2" start="0"/>
     <Float64 name="f_z" valueReference="2" description="Specific force at the driver's head along z (up); +9.81 at rest" causality="input" variability="continuous" unit="m/s2" start="9.80665"/>
@@ -55,42 +55,48 @@
     <Float64 name="roll_rot" valueReference="11" description="Rotational (high-passed roll rate) part of the roll reference, before the guard" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
     <Float64 name="pitch_rot" valueReference="12" description="Rotational (high-passed pitch rate) part of the pitch reference, before the guard" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
     <Float64 name="heave_washout" valueReference="13" description="Heave the washout asks for, before the guard" causality="output" variability="continuous" initial="calculated" unit="m"/>
-    <Float64 name="guard_scale" valueReference="14" description="1 where the workspace guard passed the reference unchanged; below 1 where it scaled it back" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="f_sim_x" valueReference="15" description="Specific force the references give at the driver's head, x (forward)" causality="output" variability="continuous" initial="calculated" unit="m/s2"/>
-    <Float64 name="f_sim_y" valueReference="16" description="Specific force the references give at the driver's head, y (left)" causality="output" variability="continuous" initial="calculated" unit="m/s2"/>
-    <Float64 name="f_sim_z" valueReference="17" description="Specific force the references give at the driver's head, z (up)" causality="output" variability="continuous" initial="calculated" unit="m/s2"/>
-    <Float64 name="omega_sim_x" valueReference="18" description="Angular velocity the references give, about x (forward)" causality="output" variability="continuous" initial="calculated" unit="rad/s" displayUnit="deg/s"/>
-    <Float64 name="omega_sim_y" valueReference="19" description="Angular velocity the references give, about y (left)" causality="output" variability="continuous" initial="calculated" unit="rad/s" displayUnit="deg/s"/>
-    <Float64 name="omega_sim_z" valueReference="20" description="Angular velocity the references give, about z (up)" causality="output" variability="continuous" initial="calculated" unit="rad/s" displayUnit="deg/s"/>
-    <Float64 name="k_f" valueReference="21" description="Scale of the longitudinal and lateral specific force" causality="parameter" variability="fixed" initial="exact" min="0" max="10" start="0.6175"/>
-    <Float64 name="k_z" valueReference="22" description="Scale of the vertical specific force (heave channel)" causality="parameter" variability="fixed" initial="exact" min="0" max="10" start="0.7792"/>
-    <Float64 name="k_omega" valueReference="23" description="Scale of the roll and pitch rates" causality="parameter" variability="fixed" initial="exact" min="0" max="10" start="1"/>
-    <Float64 name="omega_tilt" valueReference="24" description="Natural frequency of the tilt-coordination low-pass w^2/(s^2 + 2 zeta w s + w^2)" causality="parameter" variability="fixed" initial="exact" unit="1/s" min="0.001" max="100000" start="7.96"/>
-    <Float64 name="zeta_tilt" valueReference="25" description="Damping of the tilt-coordination low-pass" causality="parameter" variability="fixed" initial="exact" min="0.001" max="10" start="1"/>
-    <Float64 name="tilt_rate_max" valueReference="26" description="Tilt rate limit (below the perception threshold of rotation)" causality="parameter" variability="fixed" initial="exact" unit="rad/s" displayUnit="deg/s" min="1e-6" max="10" start="0.09356"/>
-    <Float64 name="tilt_acceleration_max" valueReference="27" description="Tilt acceleration limit, so that the rate limit does not jerk" causality="parameter" variability="fixed" initial="exact" unit="rad/s2" displayUnit="deg/s2" min="1e-6" max="1000" start="0.6977"/>
-    <Float64 name="tilt_max" valueReference="28" description="Tilt angle limit" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" min="1e-6" max="0.99" start="0.3442"/>
-    <Float64 name="omega_roll" valueReference="29" description="Natural frequency of the roll-rate high-pass s^2/(s^2 + 2 zeta w s + w^2)" causality="parameter" variability="fixed" initial="exact" unit="1/s" min="0.001" max="100000" start="0.2"/>
-    <Float64 name="omega_pitch" valueReference="30" description="Natural frequency of the pitch-rate high-pass" causality="parameter" variability="fixed" initial="exact" unit="1/s" min="0.001" max="100000" start="0.9133"/>
-    <Float64 name="zeta_rotation" valueReference="31" description="Damping of the rotation high-passes" causality="parameter" variability="fixed" initial="exact" min="0.001" max="10" start="1"/>
-    <Float64 name="omega_heave" valueReference="32" description="Natural frequency of the heave high-pass s^2/(s^2 + 2 zeta w s + w^2) * s/(s + w_b)" causality="parameter" variability="fixed" initial="exact" unit="1/s" min="0.001" max="100000" start="1.424"/>
-    <Float64 name="zeta_heave" valueReference="33" description="Damping of the heave high-pass" causality="parameter" variability="fixed" initial="exact" min="0.001" max="10" start="0.5002"/>
-    <Float64 name="omega_heave_break" valueReference="34" description="Break frequency w_b of the heave high-pass's first-order part (returns the heave home)" causality="parameter" variability="fixed" initial="exact" unit="1/s" min="0.001" max="100000" start="0.5332"/>
-    <Float64 name="T_cueing" valueReference="35" description="Sample period of the washout's own clock (Tustin with pre-warping)" causality="parameter" variability="fixed" initial="exact" unit="s" min="0.00001" max="0.1" start="0.001"/>
-    <Float64 name="stroke_margin" valueReference="36" description="The references keep every nominal stroke within [stroke_margin, stroke - stroke_margin]" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" max="1" start="0.01"/>
-    <Float64 name="v_max" valueReference="37" description="Piston speed limit of the platform" causality="parameter" variability="fixed" initial="exact" unit="m/s" min="0.001" max="100" start="0.6"/>
-    <Float64 name="rate_fraction" valueReference="38" description="The references keep every stroke rate within rate_fraction * v_max" causality="parameter" variability="fixed" initial="exact" min="0.001" max="1" start="0.8"/>
-    <Float64 name="guard_knee" valueReference="39" description="Fraction of the way to the workspace boundary that passes unchanged; beyond it the reference is scaled back smoothly" causality="parameter" variability="fixed" initial="exact" min="0.01" max="0.99" start="0.7"/>
-    <Float64 name="gravity" valueReference="40" description="Gravity in the vehicle model's specific force: a vehicle at rest reads f_z = gravity (set it to the vehicle model's value)" causality="parameter" variability="fixed" initial="exact" unit="m/s2" min="9" max="10.5" start="9.80665"/>
-    <Float64 name="head_height" valueReference="41" description="Height of the driver's head above the platform centre, where the simulator cues are computed" causality="parameter" variability="fixed" initial="exact" unit="m" min="-5" max="5" start="0.6"/>
-    <Float64 name="base_radius" valueReference="42" description="Nominal radius of the circle of base joints" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" start="0.55"/>
-    <Float64 name="platform_radius" valueReference="43" description="Nominal radius of the circle of platform joints" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" start="0.5"/>
-    <Float64 name="azimuth" valueReference="44" description="Azimuth of leg 1, 2, 3 about z" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" start="3.141592653589793 1.0471975511965976 -1.0471975511965976">
+    <Float64 name="solver_fallbacks" valueReference="14" description="Predictive cueing (algorithm 2): re-plans whose QP solve gave no plan within its iteration budget, each replaced by the shifted previous plan (then a return home); the first is logged. 0 for the classical washout" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="guard_scale" valueReference="15" description="1 where the workspace guard passed the reference unchanged; below 1 where it scaled it back" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="f_sim_x" valueReference="16" description="Specific force the references give at the driver's head, x (forward)" causality="output" variability="continuous" initial="calculated" unit="m/s2"/>
+    <Float64 name="f_sim_y" valueReference="17" description="Specific force the references give at the driver's head, y (left)" causality="output" variability="continuous" initial="calculated" unit="m/s2"/>
+    <Float64 name="f_sim_z" valueReference="18" description="Specific force the references give at the driver's head, z (up)" causality="output" variability="continuous" initial="calculated" unit="m/s2"/>
+    <Float64 name="omega_sim_x" valueReference="19" description="Angular velocity the references give, about x (forward)" causality="output" variability="continuous" initial="calculated" unit="rad/s" displayUnit="deg/s"/>
+    <Float64 name="omega_sim_y" valueReference="20" description="Angular velocity the references give, about y (left)" causality="output" variability="continuous" initial="calculated" unit="rad/s" displayUnit="deg/s"/>
+    <Float64 name="omega_sim_z" valueReference="21" description="Angular velocity the references give, about z (up)" causality="output" variability="continuous" initial="calculated" unit="rad/s" displayUnit="deg/s"/>
+    <Int32 name="algorithm" valueReference="22" description="The cueing algorithm: 1 the classical washout (Reid &amp; Nahon; the parameters k_* to omega_heave_break), 2 predictive (issue 22: every 10 ms a model-predictive planner chooses the references over the next 1.09 s against the driver's perceived error through the vestibular models, with strokes and stroke rates as hard constraints; without preview it expects the cue now to decay with forecast_decay (f_z: forecast_decay_heave); washout_tilt and washout_heave pull its plan home). Both keep the workspace guard as the last line" causality="parameter" variability="fixed" initial="exact" min="1" max="2" start="1"/>
+    <Float64 name="forecast_decay" valueReference="23" description="Predictive cueing: the time constant with which the planner expects the vehicle's cue now to decay to rest over its horizon (it has no preview of the drive)" causality="parameter" variability="fixed" initial="exact" unit="s" min="0.001" max="100" start="0.3"/>
+    <Float64 name="forecast_decay_heave" valueReference="24" description="Predictive cueing: the same for the vertical specific force f_z (road inputs are short)" causality="parameter" variability="fixed" initial="exact" unit="s" min="0.001" max="100" start="0.02"/>
+    <Float64 name="washout_tilt" valueReference="25" description="Predictive cueing: the weight that pulls the planned roll and pitch home: the cost of 1 rad^2 held for 1 s, where a perceived error of one threshold (0.1 m/s2, 3 deg/s) held for 1 s costs 1" causality="parameter" variability="fixed" initial="exact" min="0" max="1000000" start="10"/>
+    <Float64 name="washout_heave" valueReference="26" description="Predictive cueing: the weight that pulls the planned heave home: the cost of 1 m^2 held for 1 s, on the same scale" causality="parameter" variability="fixed" initial="exact" min="0" max="1000000" start="3"/>
+    <Float64 name="k_f" valueReference="27" description="Scale of the longitudinal and lateral specific force" causality="parameter" variability="fixed" initial="exact" min="0" max="10" start="0.6175"/>
+    <Float64 name="k_z" valueReference="28" description="Scale of the vertical specific force (heave channel)" causality="parameter" variability="fixed" initial="exact" min="0" max="10" start="0.7792"/>
+    <Float64 name="k_omega" valueReference="29" description="Scale of the roll and pitch rates" causality="parameter" variability="fixed" initial="exact" min="0" max="10" start="1"/>
+    <Float64 name="omega_tilt" valueReference="30" description="Natural frequency of the tilt-coordination low-pass w^2/(s^2 + 2 zeta w s + w^2)" causality="parameter" variability="fixed" initial="exact" unit="1/s" min="0.001" max="100000" start="7.96"/>
+    <Float64 name="zeta_tilt" valueReference="31" description="Damping of the tilt-coordination low-pass" causality="parameter" variability="fixed" initial="exact" min="0.001" max="10" start="1"/>
+    <Float64 name="tilt_rate_max" valueReference="32" description="Tilt rate limit (below the perception threshold of rotation)" causality="parameter" variability="fixed" initial="exact" unit="rad/s" displayUnit="deg/s" min="1e-6" max="10" start="0.09356"/>
+    <Float64 name="tilt_acceleration_max" valueReference="33" description="Tilt acceleration limit, so that the rate limit does not jerk" causality="parameter" variability="fixed" initial="exact" unit="rad/s2" displayUnit="deg/s2" min="1e-6" max="1000" start="0.6977"/>
+    <Float64 name="tilt_max" valueReference="34" description="Tilt angle limit" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" min="1e-6" max="0.99" start="0.3442"/>
+    <Float64 name="omega_roll" valueReference="35" description="Natural frequency of the roll-rate high-pass s^2/(s^2 + 2 zeta w s + w^2)" causality="parameter" variability="fixed" initial="exact" unit="1/s" min="0.001" max="100000" start="0.2"/>
+    <Float64 name="omega_pitch" valueReference="36" description="Natural frequency of the pitch-rate high-pass" causality="parameter" variability="fixed" initial="exact" unit="1/s" min="0.001" max="100000" start="0.9133"/>
+    <Float64 name="zeta_rotation" valueReference="37" description="Damping of the rotation high-passes" causality="parameter" variability="fixed" initial="exact" min="0.001" max="10" start="1"/>
+    <Float64 name="omega_heave" valueReference="38" description="Natural frequency of the heave high-pass s^2/(s^2 + 2 zeta w s + w^2) * s/(s + w_b)" causality="parameter" variability="fixed" initial="exact" unit="1/s" min="0.001" max="100000" start="1.424"/>
+    <Float64 name="zeta_heave" valueReference="39" description="Damping of the heave high-pass" causality="parameter" variability="fixed" initial="exact" min="0.001" max="10" start="0.5002"/>
+    <Float64 name="omega_heave_break" valueReference="40" description="Break frequency w_b of the heave high-pass's first-order part (returns the heave home)" causality="parameter" variability="fixed" initial="exact" unit="1/s" min="0.001" max="100000" start="0.5332"/>
+    <Float64 name="T_cueing" valueReference="41" description="Sample period of the washout's own clock (Tustin with pre-warping)" causality="parameter" variability="fixed" initial="exact" unit="s" min="0.00001" max="0.1" start="0.001"/>
+    <Float64 name="stroke_margin" valueReference="42" description="The references keep every nominal stroke within [stroke_margin, stroke - stroke_margin]" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" max="1" start="0.01"/>
+    <Float64 name="v_max" valueReference="43" description="Piston speed limit of the platform" causality="parameter" variability="fixed" initial="exact" unit="m/s" min="0.001" max="100" start="0.6"/>
+    <Float64 name="rate_fraction" valueReference="44" description="The references keep every stroke rate within rate_fraction * v_max" causality="parameter" variability="fixed" initial="exact" min="0.001" max="1" start="0.8"/>
+    <Float64 name="guard_knee" valueReference="45" description="Fraction of the way to the workspace boundary that passes unchanged; beyond it the reference is scaled back smoothly" causality="parameter" variability="fixed" initial="exact" min="0.01" max="0.99" start="0.7"/>
+    <Float64 name="gravity" valueReference="46" description="Gravity in the vehicle model's specific force: a vehicle at rest reads f_z = gravity (set it to the vehicle model's value)" causality="parameter" variability="fixed" initial="exact" unit="m/s2" min="9" max="10.5" start="9.80665"/>
+    <Float64 name="head_height" valueReference="47" description="Height of the driver's head above the platform centre, where the simulator cues are computed" causality="parameter" variability="fixed" initial="exact" unit="m" min="-5" max="5" start="0.6"/>
+    <Float64 name="base_radius" valueReference="48" description="Nominal radius of the circle of base joints" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" start="0.55"/>
+    <Float64 name="platform_radius" valueReference="49" description="Nominal radius of the circle of platform joints" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" start="0.5"/>
+    <Float64 name="azimuth" valueReference="50" description="Azimuth of leg 1, 2, 3 about z" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" start="3.141592653589793 1.0471975511965976 -1.0471975511965976">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="l_min" valueReference="47" description="Nominal pin-to-pin length at zero stroke" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" start="0.65"/>
-    <Float64 name="stroke" valueReference="48" description="Piston stroke" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" start="0.5"/>
-    <Float64 name="home_stroke" valueReference="49" description="Stroke of every leg at the home pose (heave = 0)" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" start="0.25"/>
+    <Float64 name="l_min" valueReference="53" description="Nominal pin-to-pin length at zero stroke" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" start="0.65"/>
+    <Float64 name="stroke" valueReference="54" description="Piston stroke" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" start="0.5"/>
+    <Float64 name="home_stroke" valueReference="55" description="Stroke of every leg at the home pose (heave = 0)" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" start="0.25"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="6" dependencies=""/>
@@ -108,6 +114,7 @@
     <Output valueReference="18" dependencies=""/>
     <Output valueReference="19" dependencies=""/>
     <Output valueReference="20" dependencies=""/>
+    <Output valueReference="21" dependencies=""/>
     <InitialUnknown valueReference="6"/>
     <InitialUnknown valueReference="7"/>
     <InitialUnknown valueReference="8"/>
@@ -123,5 +130,6 @@
     <InitialUnknown valueReference="18"/>
     <InitialUnknown valueReference="19"/>
     <InitialUnknown valueReference="20"/>
+    <InitialUnknown valueReference="21"/>
   </ModelStructure>
 </fmiModelDescription>
