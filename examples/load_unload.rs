@@ -1,5 +1,5 @@
-//! Load/unload cycles of the four FMU libraries (dlopen, fmi2Instantiate, one initialized
-//! step, fmi2FreeInstance, dlclose), as a master that loads an FMU once per run does: the
+//! Load/unload cycles of the eight FMU libraries, four FMI 2.0 and four FMI 3.0 (dlopen,
+//! fmi2Instantiate or fmi3InstantiateCoSimulation, one initialized step, free, dlclose), as a master that loads an FMU once per run does: the
 //! workload `scripts/memcheck` runs under valgrind with one cycle each, where everything a
 //! library allocated must be freed by the time it is closed (0 bytes definitely or
 //! indirectly lost). `tests/load_unload.rs` runs 2,000 cycles of each and bounds the

@@ -8,15 +8,11 @@
 mod fmi_host;
 
 use fmi_host::{CoSimulation, CueingRow, CueingRun, Library, Row, SystemRun};
-use pneumatic_platform::closed_loop::Run;
 
-const STEPS: usize = 3000;
-const MODES: [i32; 8] = [1, 2, 3, 2, 1, 3, 2, 3];
+#[path = "support/threads.rs"]
+mod threads;
 
-fn references(mode: i32) -> impl Iterator<Item = [f64; 3]> {
-    let run = if mode == 3 { Run::Sine } else { Run::Pulse };
-    (0..STEPS).map(move |k| run.reference(k as f64 * 0.001).to_array())
-}
+use threads::{references, threads_match_solo, STEPS};
 
 fn run(plant: &Library, controller: &Library, mode: i32, name: &str) -> Vec<Row> {
     let mut sim = CoSimulation::new(plant, controller, mode, name);
@@ -26,35 +22,6 @@ fn run(plant: &Library, controller: &Library, mode: i32, name: &str) -> Vec<Row>
 fn run_system(system: &Library, mode: i32, name: &str) -> Vec<Row> {
     let mut run = SystemRun::new(system, mode, name);
     references(mode).map(|r| run.step(r)).collect()
-}
-
-/// `run(mode, name)` once per mode on this thread, then on eight threads at once: each
-/// thread's rows equal the single-threaded ones of its mode.
-fn threads_match_solo<T: PartialEq + Send>(
-    what: &str,
-    run: impl Fn(i32, &str) -> Vec<T> + Sync,
-) -> Vec<Vec<T>> {
-    let solo: Vec<Vec<T>> = [1, 2, 3].iter().map(|&m| run(m, "solo")).collect();
-    let threaded: Vec<Vec<T>> = std::thread::scope(|scope| {
-        let handles: Vec<_> = MODES
-            .iter()
-            .enumerate()
-            .map(|(i, &mode)| {
-                let run = &run;
-                scope.spawn(move || run(mode, &format!("thread-{i}")))
-            })
-            .collect();
-        handles.into_iter().map(|h| h.join().unwrap()).collect()
-    });
-    for (i, rows) in threaded.iter().enumerate() {
-        let expected = &solo[(MODES[i] - 1) as usize];
-        assert!(
-            rows == expected,
-            "{what}: thread {i} (mode {}) differs from the single-threaded run",
-            MODES[i]
-        );
-    }
-    solo
 }
 
 #[test]

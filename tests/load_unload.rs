@@ -1,5 +1,5 @@
 //! Nothing an FMU library builds at run time outlives it: 2,000 load/unload cycles of each
-//! of the four libraries in one process leave the resident memory within 1 MB (a table
+//! of the eight libraries (four FMI 2.0, four FMI 3.0) in one process leave the resident memory within 1 MB (a table
 //! built into a static once per load grew it by ~21 KB per cycle, 43 MB over 2,000, for
 //! MotionSystem). `scripts/memcheck` runs one cycle of each under valgrind, which must
 //! report nothing lost.
@@ -30,7 +30,7 @@ fn two_thousand_load_unload_cycles_leave_less_than_a_megabyte() {
     }
     let growths: Vec<(&str, i64)> = subjects
         .iter()
-        .map(|subject| (subject.model, resident_growth(subject, CYCLES)))
+        .map(|subject| (subject.model.as_str(), resident_growth(subject, CYCLES)))
         .collect();
     for (model, growth) in &growths {
         eprintln!(

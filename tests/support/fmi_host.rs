@@ -138,7 +138,8 @@ functions! {
     deserialize: "fmi2DeSerializeFMUstate" => unsafe extern "C" fn(Component, *const c_char, usize, *mut FmuState) -> Status,
 }
 
-unsafe fn symbol<T: Copy>(handle: *mut c_void, name: &str) -> T {
+/// The exported function `name` of the library at `handle` (also used by `fmi3_host.rs`).
+pub unsafe fn symbol<T: Copy>(handle: *mut c_void, name: &str) -> T {
     let c_name = CString::new(name).expect("symbol name");
     let pointer = os::symbol(handle, &c_name);
     assert!(!pointer.is_null(), "symbol {name} is not exported");
@@ -147,7 +148,7 @@ unsafe fn symbol<T: Copy>(handle: *mut c_void, name: &str) -> T {
 
 /// Loading a shared library and finding its symbols: dlopen/dlsym.
 #[cfg(unix)]
-mod os {
+pub mod os {
     use std::ffi::{c_void, CStr, CString};
     use std::path::Path;
 
@@ -177,7 +178,7 @@ mod os {
 
 /// Loading a DLL and finding its exports: LoadLibraryW/GetProcAddress.
 #[cfg(windows)]
-mod os {
+pub mod os {
     use std::ffi::{c_char, c_void, CStr};
     use std::os::windows::ffi::OsStrExt;
     use std::path::{Path, PathBuf};

@@ -1,6 +1,6 @@
 //! Load/unload cycles of an FMU library, as a master that simulates one run per load does
-//! (fmpy's `simulate_fmu`): dlopen, fmi2Instantiate, one initialized step, fmi2FreeInstance,
-//! dlclose. Whatever the library builds at run time and keeps past its last instance stays
+//! (fmpy's `simulate_fmu`): dlopen, fmi2Instantiate (fmi3InstantiateCoSimulation for an
+//! FMI 3.0 library), one initialized step, fmi2FreeInstance (fmi3FreeInstance), dlclose. Whatever the library builds at run time and keeps past its last instance stays
 //! in the process once the library is gone, so a run of cycles shows it as resident memory
 //! that grows with every cycle, and valgrind shows it as lost after one.
 //!
@@ -13,6 +13,8 @@ use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::path::{Path, PathBuf};
 
 use pneumatic_platform::fmi::fmi2::model_description::model_guid;
+use pneumatic_platform::fmi::fmi3::abi::instantiation_token;
+use pneumatic_platform::fmi::fmi3::types::{Fmi3LogMessageCallback, Fmi3Status};
 use pneumatic_platform::fmi::FmuModel;
 use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
 
@@ -20,10 +22,20 @@ use super::fmi_host::{capturing_callbacks, library_path, status_name, LogSink, O
 
 type Component = *mut c_void;
 
+/// Which standard's functions a library exports.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Standard {
+    Fmi2,
+    Fmi3,
+}
+
 /// One FMU library and what instantiating its model takes.
 pub struct Subject {
-    pub model: &'static str,
+    /// The model identifier, with " (FMI 3.0)" for an FMI 3.0 library.
+    pub model: String,
     pub path: PathBuf,
+    pub standard: Standard,
+    /// The GUID (FMI 2.0) or instantiation token (FMI 3.0).
     guid: CString,
     step_size: f64,
 }
@@ -31,21 +43,37 @@ pub struct Subject {
 impl Subject {
     pub fn of<M: FmuModel>(library: &str) -> Self {
         Subject {
-            model: M::MODEL_IDENTIFIER,
+            model: M::MODEL_IDENTIFIER.to_owned(),
             path: library_path(library),
+            standard: Standard::Fmi2,
             guid: CString::new(model_guid::<M>().expect("model description")).expect("guid"),
+            step_size: M::default_experiment().step_size,
+        }
+    }
+
+    /// The FMI 3.0 library `library` of model `M`.
+    pub fn of_fmi3<M: FmuModel>(library: &str) -> Self {
+        Subject {
+            model: format!("{} (FMI 3.0)", M::MODEL_IDENTIFIER),
+            path: library_path(library),
+            standard: Standard::Fmi3,
+            guid: CString::new(instantiation_token::<M>().expect("token")).expect("token"),
             step_size: M::default_experiment().step_size,
         }
     }
 }
 
-/// The four FMU libraries of the host's release build.
+/// The eight FMU libraries of the host's release build: four FMI 2.0, four FMI 3.0.
 pub fn subjects() -> Vec<Subject> {
     vec![
         Subject::of::<PlantFmu>("pneumatic_platform_fmu"),
         Subject::of::<ControllerFmu>("cascade_controller_fmu"),
         Subject::of::<MotionSystemFmu>("motion_system_fmu"),
         Subject::of::<CueingFmu>("motion_cueing_fmu"),
+        Subject::of_fmi3::<PlantFmu>("pneumatic_platform_fmi3"),
+        Subject::of_fmi3::<ControllerFmu>("cascade_controller_fmi3"),
+        Subject::of_fmi3::<MotionSystemFmu>("motion_system_fmi3"),
+        Subject::of_fmi3::<CueingFmu>("motion_cueing_fmi3"),
     ]
 }
 
@@ -70,6 +98,13 @@ fn check(subject: &Subject, call: &str, status: c_int, log: &LogSink) {
 /// One cycle: load, instantiate, initialize, one step of the default size, terminate,
 /// free, unload. Panics on any failed call, and if the library cannot be closed.
 pub fn cycle(subject: &Subject) {
+    match subject.standard {
+        Standard::Fmi2 => cycle_fmi2(subject),
+        Standard::Fmi3 => cycle_fmi3(subject),
+    }
+}
+
+fn cycle_fmi2(subject: &Subject) {
     let log = LogSink::default();
     let callbacks = capturing_callbacks(&log);
     let name = CString::new("cycle").expect("name");
@@ -131,6 +166,114 @@ pub fn cycle(subject: &Subject) {
         );
         check(subject, "fmi2Terminate", terminate(component), &log);
         free(component);
+        assert_eq!(
+            libc::dlclose(handle),
+            0,
+            "{}: dlclose: {:?}",
+            subject.model,
+            CStr::from_ptr(libc::dlerror())
+        );
+    }
+}
+
+/// The FMI 3.0 log callback of the cycles: discards (the statuses say what failed).
+unsafe extern "C" fn ignore_log(
+    _environment: *mut c_void,
+    _status: Fmi3Status,
+    _category: *const c_char,
+    _message: *const c_char,
+) {
+}
+
+fn check3(subject: &Subject, call: &str, status: Fmi3Status) {
+    assert_eq!(
+        status,
+        Fmi3Status::Ok,
+        "{}: {call} returned {status:?}",
+        subject.model
+    );
+}
+
+/// [`cycle`] of an FMI 3.0 library.
+fn cycle_fmi3(subject: &Subject) {
+    type Instance = *mut c_void;
+    unsafe {
+        let handle = open(&subject.path);
+        let instantiate: unsafe extern "C" fn(
+            *const c_char,
+            *const c_char,
+            *const c_char,
+            u8,
+            u8,
+            u8,
+            u8,
+            *const u32,
+            usize,
+            *mut c_void,
+            Option<Fmi3LogMessageCallback>,
+            *const c_void,
+        ) -> Instance = symbol(handle, "fmi3InstantiateCoSimulation");
+        let enter: unsafe extern "C" fn(Instance, u8, f64, f64, u8, f64) -> Fmi3Status =
+            symbol(handle, "fmi3EnterInitializationMode");
+        let exit: unsafe extern "C" fn(Instance) -> Fmi3Status =
+            symbol(handle, "fmi3ExitInitializationMode");
+        #[allow(clippy::type_complexity)]
+        let do_step: unsafe extern "C" fn(
+            Instance,
+            f64,
+            f64,
+            u8,
+            *mut u8,
+            *mut u8,
+            *mut u8,
+            *mut f64,
+        ) -> Fmi3Status = symbol(handle, "fmi3DoStep");
+        let terminate: unsafe extern "C" fn(Instance) -> Fmi3Status =
+            symbol(handle, "fmi3Terminate");
+        let free: unsafe extern "C" fn(Instance) = symbol(handle, "fmi3FreeInstance");
+
+        let instance = instantiate(
+            c"cycle".as_ptr(),
+            subject.guid.as_ptr(),
+            c"file:///tmp/".as_ptr(),
+            0,
+            0,
+            0,
+            0,
+            std::ptr::null(),
+            0,
+            std::ptr::null_mut(),
+            Some(ignore_log),
+            std::ptr::null(),
+        );
+        assert!(
+            !instance.is_null(),
+            "{}: fmi3InstantiateCoSimulation failed",
+            subject.model
+        );
+        check3(
+            subject,
+            "fmi3EnterInitializationMode",
+            enter(instance, 0, 0.0, 0.0, 0, 0.0),
+        );
+        check3(subject, "fmi3ExitInitializationMode", exit(instance));
+        let (mut event, mut stop, mut early, mut last) = (0u8, 0u8, 0u8, 0.0);
+        check3(
+            subject,
+            "fmi3DoStep",
+            do_step(
+                instance,
+                0.0,
+                subject.step_size,
+                1,
+                &mut event,
+                &mut stop,
+                &mut early,
+                &mut last,
+            ),
+        );
+        check3(subject, "fmi3Terminate", terminate(instance));
+        free(instance);
         assert_eq!(
             libc::dlclose(handle),
             0,
