@@ -11,15 +11,19 @@
 //! `cargo bench --bench fmu_step -- NAME` runs only the rows whose name contains `NAME`
 //! (e.g. `plant`, `controller`, `loop`), which is what a profiler wants to look at.
 
+#[path = "../tests/support/fmi3_host.rs"]
+mod fmi3_host;
 #[path = "../tests/support/fmi_host.rs"]
 mod fmi_host;
 
 use std::ffi::c_int;
 use std::time::Instant;
 
+use fmi3_host::{fmi3_value_references, Instance3, Library3};
 use fmi_host::{value_references, CoSimulation, Instance, Library, OK};
 use pneumatic_platform::closed_loop::{ClosedLoop, Run};
 use pneumatic_platform::control::{CascadeParams, ControlMode};
+use pneumatic_platform::fmi::fmi3::types::{Fmi3Status, FMI3_TRUE};
 use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
 use pneumatic_platform::plant::PlantParams;
 
@@ -175,10 +179,20 @@ fn main() {
             harness.row_ns(&name, &figure, target);
         }
     }
+    let name = "MotionSystem cascade_ff FMI 3: SetFloat64 3 + DoStep 1 ms + GetFloat64 6";
+    if harness.wants(name) {
+        let figure = bench_motion_system3(&harness, &Library3::motion_system());
+        harness.row_ns(name, &figure, "as FMI 2 (+- 5 %)");
+    }
     let name = "MotionCueing: SetReal 6 + DoStep 1 ms + GetReal 3";
     if harness.wants(name) {
         let figure = bench_cueing(&harness, &Library::motion_cueing());
         harness.row_ns(name, &figure, "<= 100 ns");
+    }
+    let name = "MotionCueing FMI 3: SetFloat64 6 + DoStep 1 ms + GetFloat64 3";
+    if harness.wants(name) {
+        let figure = bench_cueing3(&harness, &Library3::motion_cueing());
+        harness.row_ns(name, &figure, "as FMI 2 (+- 5 %)");
     }
     let mode = ControlMode::CascadeFeedforward;
     let name = format!("loop in process: 40 s sine, {}", mode.name());
@@ -318,6 +332,45 @@ fn bench_motion_system(harness: &Harness, library: &Library, samples: usize) -> 
     figure
 }
 
+/// The vehicle cues of the MotionCueing rows, step after step (the tests' `vehicle_cues`:
+/// braking at 0.3 g, hard weaving at 0.6 g with its rates, a rough road), by rotation.
+struct CueProfile {
+    brake: Sine,
+    weave: Sine,
+    road: Sine,
+    swell: Sine,
+    phase: (f64, f64),
+}
+
+impl CueProfile {
+    fn new() -> Self {
+        CueProfile {
+            brake: Sine::new(0.7),
+            weave: Sine::new(1.3),
+            road: Sine::new(2.0),
+            swell: Sine::new(0.5),
+            phase: 0.4f64.sin_cos(),
+        }
+    }
+
+    fn next(&mut self) -> [f64; 6] {
+        let g = 9.80665;
+        let (b, cb) = self.brake.next_pair();
+        let (w, cw) = self.weave.next_pair();
+        let (r, _) = self.road.next_pair();
+        let (_, m) = self.swell.next_pair();
+        let (sin_phase, cos_phase) = self.phase;
+        [
+            -0.3 * g * b,
+            0.6 * g * w,
+            g + 5.0 * r * m,
+            0.6 * (cw * cos_phase - w * sin_phase),
+            0.3 * cb,
+            0.25 * w,
+        ]
+    }
+}
+
 /// MotionCueing fed a vehicle profile (the tests' `vehicle_cues`: braking at 0.3 g, hard
 /// weaving at 0.6 g with its rates, a rough road), so the tilt followers, the high-passes
 /// and the workspace guard do their normal work (the guard scales back now and then), one
@@ -327,26 +380,12 @@ fn bench_cueing(harness: &Harness, library: &Library) -> Figure {
     let cueing = Instance::initialized::<M>(library, "bench-cueing", |_| {});
     let inputs = value_references::<M>(&fmi_host::CUEING_INPUTS);
     let outputs = value_references::<M>(&["roll_ref", "pitch_ref", "heave_ref"]);
-    let g = 9.80665;
-    let (mut brake, mut weave) = (Sine::new(0.7), Sine::new(1.3));
-    let (mut road, mut swell) = (Sine::new(2.0), Sine::new(0.5));
-    let (sin_phase, cos_phase) = 0.4f64.sin_cos();
+    let mut profile = CueProfile::new();
     let mut y = [0.0f64; 3];
     let mut worst = OK;
     let figure = harness.per_call(|k| unsafe {
         let t = k as f64 * H;
-        let (b, cb) = brake.next_pair();
-        let (w, cw) = weave.next_pair();
-        let (r, _) = road.next_pair();
-        let (_, m) = swell.next_pair();
-        let cues = [
-            -0.3 * g * b,
-            0.6 * g * w,
-            g + 5.0 * r * m,
-            0.6 * (cw * cos_phase - w * sin_phase),
-            0.3 * cb,
-            0.25 * w,
-        ];
+        let cues = profile.next();
         let status = (library.set_real)(cueing.component, inputs.as_ptr(), 6, cues.as_ptr());
         let status = status.max((library.do_step)(cueing.component, t, H, 1));
         let status = status.max((library.get_real)(
@@ -437,4 +476,92 @@ fn fk_iterations(harness: &Harness, mode: ControlMode) -> (f64, u32, f64) {
         max,
         certified as f64 / steps as f64,
     )
+}
+
+/// [`bench_motion_system`] at 1 ms through the FMI 3.0 library: the same values, the q array
+/// read as one variable with nValues = 6 in all.
+fn bench_motion_system3(harness: &Harness, library: &Library3) -> Figure {
+    type M = MotionSystemFmu;
+    let mode_vr = fmi3_value_references::<M>(&["mode"]);
+    let fmi_mode = ControlMode::CascadeFeedforward.to_fmi();
+    let system = Instance3::initialized::<M>(library, "bench-motion-system-3", |c| {
+        assert_eq!(c.set_i32(&mode_vr, &[fmi_mode]), Fmi3Status::Ok);
+    });
+    let inputs = fmi3_value_references::<M>(&["roll_ref", "pitch_ref", "heave_ref"]);
+    let outputs = fmi3_value_references::<M>(&["q[1]", "q[2]", "q[3]", "roll", "pitch", "heave"]);
+    let mut y = [0.0f64; 6];
+    let mut worst = Fmi3Status::Ok;
+    let (mut event, mut terminate, mut early, mut last) = (0u8, 0u8, 0u8, 0.0);
+    let i = system.instance;
+    let figure = harness.per_call(|k| unsafe {
+        let t = k as f64 * H;
+        let r = Run::Sine.reference(t).to_array();
+        let s1 = (library.set_float64)(i, inputs.as_ptr(), inputs.len(), r.as_ptr(), 3);
+        let s2 = (library.do_step)(
+            i,
+            t,
+            H,
+            FMI3_TRUE,
+            &mut event,
+            &mut terminate,
+            &mut early,
+            &mut last,
+        );
+        let s3 = (library.get_float64)(i, outputs.as_ptr(), outputs.len(), y.as_mut_ptr(), 6);
+        for status in [s1, s2, s3] {
+            if status != Fmi3Status::Ok {
+                worst = status;
+            }
+        }
+        std::hint::black_box((s3, &y));
+    });
+    assert_eq!(
+        worst,
+        Fmi3Status::Ok,
+        "an FMI 3 MotionSystem call failed during the benchmark"
+    );
+    assert!(y.iter().all(|v| v.is_finite()));
+    figure
+}
+
+/// [`bench_cueing`] through the FMI 3.0 library: the same cues, the same three references.
+fn bench_cueing3(harness: &Harness, library: &Library3) -> Figure {
+    type M = CueingFmu;
+    let cueing = Instance3::initialized::<M>(library, "bench-cueing-3", |_| {});
+    let inputs = fmi3_value_references::<M>(&fmi_host::CUEING_INPUTS);
+    let outputs = fmi3_value_references::<M>(&["roll_ref", "pitch_ref", "heave_ref"]);
+    let mut profile = CueProfile::new();
+    let mut y = [0.0f64; 3];
+    let mut worst = Fmi3Status::Ok;
+    let (mut event, mut terminate, mut early, mut last) = (0u8, 0u8, 0u8, 0.0);
+    let i = cueing.instance;
+    let figure = harness.per_call(|k| unsafe {
+        let t = k as f64 * H;
+        let cues = profile.next();
+        let s1 = (library.set_float64)(i, inputs.as_ptr(), inputs.len(), cues.as_ptr(), 6);
+        let s2 = (library.do_step)(
+            i,
+            t,
+            H,
+            FMI3_TRUE,
+            &mut event,
+            &mut terminate,
+            &mut early,
+            &mut last,
+        );
+        let s3 = (library.get_float64)(i, outputs.as_ptr(), outputs.len(), y.as_mut_ptr(), 3);
+        for status in [s1, s2, s3] {
+            if status != Fmi3Status::Ok {
+                worst = status;
+            }
+        }
+        std::hint::black_box((s3, &y));
+    });
+    assert_eq!(
+        worst,
+        Fmi3Status::Ok,
+        "an FMI 3 MotionCueing call failed during the benchmark"
+    );
+    assert!(y.iter().all(|v| v.is_finite()));
+    figure
 }

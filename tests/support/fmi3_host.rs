@@ -335,6 +335,54 @@ impl<'a> Instance3<'a> {
         }
     }
 
+    /// A new FMU state of the instance's current state.
+    pub fn get_state(&self) -> Fmi3FmuState {
+        let mut state = std::ptr::null_mut();
+        let status = unsafe { (self.library.get_fmu_state)(self.instance, &mut state) };
+        assert_eq!(
+            status,
+            Fmi3Status::Ok,
+            "fmi3GetFMUState: {:?}",
+            self.log_lines()
+        );
+        state
+    }
+
+    pub fn set_state(&self, state: Fmi3FmuState) -> Fmi3Status {
+        unsafe { (self.library.set_fmu_state)(self.instance, state) }
+    }
+
+    pub fn free_state(&self, state: &mut Fmi3FmuState) -> Fmi3Status {
+        unsafe { (self.library.free_fmu_state)(self.instance, state) }
+    }
+
+    /// The serialized bytes of `state`.
+    pub fn serialize(&self, state: Fmi3FmuState) -> Vec<u8> {
+        let mut size = 0;
+        let status = unsafe { (self.library.serialized_size)(self.instance, state, &mut size) };
+        assert_eq!(status, Fmi3Status::Ok, "fmi3SerializedFMUStateSize");
+        let mut bytes = vec![0u8; size];
+        let status = unsafe {
+            (self.library.serialize)(self.instance, state, bytes.as_mut_ptr(), bytes.len())
+        };
+        assert_eq!(status, Fmi3Status::Ok, "fmi3SerializeFMUState");
+        bytes
+    }
+
+    /// A new FMU state from `bytes`, or the status of the refusal.
+    pub fn deserialize(&self, bytes: &[u8]) -> Result<Fmi3FmuState, Fmi3Status> {
+        let mut state = std::ptr::null_mut();
+        let status = unsafe {
+            (self.library.deserialize)(self.instance, bytes.as_ptr(), bytes.len(), &mut state)
+        };
+        if status == Fmi3Status::Ok {
+            Ok(state)
+        } else {
+            assert!(state.is_null(), "a refused state was written");
+            Err(status)
+        }
+    }
+
     /// fmi3FreeInstance now; the later drop then frees NULL, which is a no-op.
     pub fn free(&mut self) {
         let instance = std::mem::replace(&mut self.instance, std::ptr::null_mut());
