@@ -91,6 +91,10 @@ pub struct Fmi3Data {
     elements: Vec<u32>,
     /// The Int32, Int64 and Boolean values of the last get or set in the neutral C form.
     ints: Vec<c_int>,
+    /// 0, 1, …, table length − 1: the table indices of a run of consecutive variables are a
+    /// slice of it, so the usual get and set (an array and the scalars after it) hands the
+    /// neutral accessors its indices without building a list (see [`Fmi3Data::float64_run`]).
+    identity: Box<[u32]>,
 }
 
 impl Fmi3Data {
@@ -130,7 +134,27 @@ impl Fmi3Data {
             event_mode_used,
             elements: Vec::with_capacity(table.len()),
             ints: Vec::with_capacity(table.len()),
+            identity: (0..index(table.len())?).collect(),
         })
+    }
+
+    /// The table indices of `vrs` as one range when the list is the usual one: Float64
+    /// variables (no `time`, no element of an array) that follow each other in the table
+    /// without gap and hold `n_values` values. `None` otherwise, and then
+    /// [`Fmi3Data::check_list`] says what is wrong, or the list is read or written in pieces.
+    /// One pass, so the usual get and set cost what FMI 2.0's do.
+    #[inline]
+    fn float64_run(&self, vrs: &[u32], n_values: usize) -> Option<std::ops::Range<usize>> {
+        let start = self.entries.get(*vrs.first()? as usize)?.first;
+        let mut end = start;
+        for &vr in vrs {
+            let entry = self.entries.get(vr as usize)?;
+            if entry.role != Role::Variable || entry.ty != Fmi3Type::Float64 || entry.first != end {
+                return None;
+            }
+            end += entry.len;
+        }
+        (end as usize - start as usize == n_values).then_some(start as usize..end as usize)
     }
 
     fn entry(&self, vr: u32) -> Result<Entry, CallError> {
@@ -223,6 +247,13 @@ fn expand(entries: &[Entry], vrs: &[u32], elements: &mut Vec<u32>) {
 impl<M: FmuModel> Instance<M, Fmi3> {
     /// fmi3GetFloat64: `time` reads the instance's time; arrays give their elements in order.
     pub fn get_float64(&mut self, vrs: &[u32], values: &mut [f64]) -> CallResult {
+        if let Some(run) = self.data.float64_run(vrs, values.len()) {
+            // The usual case, at FMI 2.0's cost: one neutral get of consecutive indices.
+            let identity = mem::take(&mut self.data.identity);
+            let result = self.get_values::<f64>("fmi3GetFloat64", &identity[run], values);
+            self.data.identity = identity;
+            return result;
+        }
         self.data
             .check_list(Fmi3Type::Float64, vrs, values.len(), None)?;
         let mut elements = mem::take(&mut self.data.elements);
@@ -264,6 +295,14 @@ impl<M: FmuModel> Instance<M, Fmi3> {
 
     /// fmi3SetFloat64: all values checked before any is written, as every set.
     pub fn set_float64(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
+        if let Some(run) = self.data.float64_run(vrs, values.len()) {
+            // As in fmi3GetFloat64: one neutral set of consecutive indices, all checked
+            // before any is written (`time` is never in such a run).
+            let identity = mem::take(&mut self.data.identity);
+            let result = self.set_values::<f64>("fmi3SetFloat64", &identity[run], values);
+            self.data.identity = identity;
+            return result;
+        }
         let state = Fmi3::state_name(self.state());
         self.data
             .check_list(Fmi3Type::Float64, vrs, values.len(), Some(state))?;
