@@ -641,3 +641,172 @@ fn logging_on_reports_calls_through_the_fmi3_callback() {
     );
     assert!(lines.iter().all(|l| l.status == Fmi3Status::Ok));
 }
+
+// ----- the shipped descriptions, panics, the stop time -----------------------------------
+
+/// The token a master reads from the committed FMI 3.0 modelDescription.xml.
+fn shipped_token(model_identifier: &str) -> std::ffi::CString {
+    let path = format!(
+        "{}/modelDescription/fmi3/{model_identifier}.xml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let xml = std::fs::read_to_string(&path).expect("committed FMI 3.0 description");
+    let start = xml.find("instantiationToken=\"").expect("a token") + 20;
+    let end = start + xml[start..].find('"').expect("closing quote");
+    std::ffi::CString::new(&xml[start..end]).expect("no NUL")
+}
+
+fn starts_with_the_shipped_token<M: FmuModel>() {
+    let log = Capture::default();
+    let token = shipped_token(M::MODEL_IDENTIFIER);
+    let instance = instantiate::<M>(
+        c"m".as_ptr(),
+        token.as_ptr(),
+        ptr::null(),
+        &log,
+        false,
+        false,
+    );
+    assert!(
+        !instance.is_null(),
+        "{}: {:?}",
+        M::MODEL_IDENTIFIER,
+        log.lines()
+    );
+    unsafe {
+        assert_eq!(
+            abi::fmi3EnterInitializationMode::<M>(instance, FMI3_FALSE, 0.0, 0.0, FMI3_FALSE, 0.0),
+            Fmi3Status::Ok
+        );
+        assert_eq!(
+            abi::fmi3ExitInitializationMode::<M>(instance),
+            Fmi3Status::Ok
+        );
+        abi::fmi3FreeInstance::<M>(instance);
+    }
+    assert!(log.lines().is_empty(), "{:?}", log.lines());
+}
+
+#[test]
+fn every_fmu_instantiates_with_the_token_of_its_shipped_description() {
+    use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, PlantFmu};
+    starts_with_the_shipped_token::<PlantFmu>();
+    starts_with_the_shipped_token::<ControllerFmu>();
+    starts_with_the_shipped_token::<MotionSystemFmu>();
+    starts_with_the_shipped_token::<CueingFmu>();
+}
+
+#[test]
+fn a_panic_gives_fatal_and_only_freeing_is_left() {
+    let s = Session::<Toy>::new();
+    assert_eq!(s.set_i32(&[tvr::PANIC_AT_STEP], &[1]), Fmi3Status::Ok);
+    assert_eq!(s.enter_init(0.0, None), Fmi3Status::Ok);
+    assert_eq!(s.exit_init(), Fmi3Status::Ok);
+    assert_eq!(s.step(0.0, H).status, Fmi3Status::Ok);
+    let step = s.step(H, H);
+    assert_eq!(step.status, Fmi3Status::Fatal);
+    let lines = s.log.take();
+    assert_eq!(lines.len(), 1, "{lines:?}");
+    assert_eq!(lines[0].status, Fmi3Status::Fatal);
+    assert!(lines[0]
+        .message
+        .starts_with("fmi3DoStep: internal error (panic: toy panic"));
+    assert_eq!(s.get_f64(&[tvr::X], 1).0, Fmi3Status::Error);
+    assert_one_error(
+        &s.log,
+        "after fatal",
+        &["illegal call sequence (state Fatal)"],
+    );
+    assert_eq!(s.reset(), Fmi3Status::Error);
+    s.log.clear();
+    // Dropping the session frees it (fmi3FreeInstance works in Fatal).
+}
+
+#[test]
+fn a_failed_initialization_enters_error_where_fmu_states_still_work() {
+    let s = Session::<Toy>::new();
+    let mut saved = s.get_state();
+    assert_eq!(s.set_f64(&[tvr::K], &[0.0]), Fmi3Status::Ok);
+    assert_eq!(s.enter_init(0.0, None), Fmi3Status::Ok);
+    assert_eq!(s.exit_init(), Fmi3Status::Error);
+    assert_one_error(
+        &s.log,
+        "init",
+        &["fmi3ExitInitializationMode", "k must be > 0"],
+    );
+    assert_eq!(s.step(0.0, H).status, Fmi3Status::Error);
+    assert_one_error(
+        &s.log,
+        "step in error",
+        &["illegal call sequence (state Error)"],
+    );
+    // Back to the stored state (Instantiated, default k) and on.
+    assert_eq!(s.set_state(saved), Fmi3Status::Ok);
+    assert_eq!(s.enter_init(0.0, None), Fmi3Status::Ok);
+    assert_eq!(s.exit_init(), Fmi3Status::Ok);
+    assert_eq!(s.free_state(&mut saved), Fmi3Status::Ok);
+}
+
+#[test]
+fn the_stop_time_of_fmi3_enter_initialization_mode_bounds_the_steps() {
+    let s = Session::<Toy>::new();
+    assert_eq!(s.enter_init(0.0, Some(2.0 * H)), Fmi3Status::Ok);
+    assert_eq!(s.exit_init(), Fmi3Status::Ok);
+    assert_eq!(s.step(0.0, H).status, Fmi3Status::Ok);
+    let step = s.step(H, 2.0 * H);
+    assert_eq!(step.status, Fmi3Status::Error);
+    // A refused step reports the unchanged time.
+    assert_eq!(step.last_successful_time.to_bits(), H.to_bits());
+    assert_one_error(
+        &s.log,
+        "past stop",
+        &["after the stopTime 0.02 set by fmi3EnterInitializationMode"],
+    );
+    assert_eq!(s.step(H, H).status, Fmi3Status::Ok);
+}
+
+#[test]
+fn debug_logging_categories_are_chosen_by_name() {
+    let s = Session::<ArrayToy>::new();
+    let calls = c"logCalls".as_ptr();
+    let status = unsafe { abi::fmi3SetDebugLogging::<ArrayToy>(s.instance, FMI3_TRUE, 1, &calls) };
+    assert_eq!(status, Fmi3Status::Ok);
+    assert_eq!(s.enter_init(0.0, None), Fmi3Status::Ok);
+    let lines = s.log.take();
+    assert!(
+        lines
+            .iter()
+            .any(|l| l.message.starts_with("fmi3EnterInitializationMode(")),
+        "{lines:?}"
+    );
+    let unknown = c"logEverything".as_ptr();
+    let status =
+        unsafe { abi::fmi3SetDebugLogging::<ArrayToy>(s.instance, FMI3_TRUE, 1, &unknown) };
+    assert_eq!(status, Fmi3Status::Error);
+    assert_one_error(
+        &s.log,
+        "unknown category",
+        &["fmi3SetDebugLogging", "logEverything"],
+    );
+}
+
+#[test]
+fn a_too_small_serialization_buffer_names_the_fmi3_size_function() {
+    let s = Session::<ArrayToy>::started(0.0);
+    let mut state = s.get_state();
+    let size = s.serialize(state).len();
+    let mut bytes = vec![0u8; size - 1];
+    let status = unsafe {
+        abi::fmi3SerializeFMUState::<ArrayToy>(s.instance, state, bytes.as_mut_ptr(), bytes.len())
+    };
+    assert_eq!(status, Fmi3Status::Error);
+    assert_one_error(
+        &s.log,
+        "small buffer",
+        &[
+            &format!("holds {} bytes", size - 1),
+            "see fmi3SerializedFMUStateSize",
+        ],
+    );
+    assert_eq!(s.free_state(&mut state), Fmi3Status::Ok);
+}

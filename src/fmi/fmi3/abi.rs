@@ -23,6 +23,7 @@ use std::path::Path;
 use std::ptr;
 
 use super::functions::{Fmi3, Fmi3Function as F};
+use super::model_description;
 use super::modes::StepReport;
 use super::types::*;
 use super::values::{boolean, Fmi3Data, Fmi3Type};
@@ -89,14 +90,10 @@ fn fmi3_logger(
     Logger::new(sink, instance_name, logging_on)
 }
 
-/// The instantiation token fmi3InstantiateCoSimulation expects.
-///
-/// PROVISIONAL: the token is fmi3-xml's
-/// `crate::fmi::fmi3::model_description::instantiation_token::<M>()` (the fingerprint of the
-/// FMI 3.0 description, formatted as a GUID); until that lands, this body gives the FMI 2.0
-/// GUID of the same model, so tests and callers go through this one function either way.
+/// The instantiation token fmi3InstantiateCoSimulation expects: the fingerprint of the FMI 3.0
+/// description ([`model_description::try_instantiation_token`]), or why `M` has none.
 pub fn instantiation_token<M: FmuModel>() -> Result<String, String> {
-    crate::fmi::fmi2::model_description::model_guid::<M>().map_err(|e| e.to_string())
+    model_description::try_instantiation_token::<M>().map_err(|e| e.to_string())
 }
 
 // ----- functions without an instance ---------------------------------------------------
