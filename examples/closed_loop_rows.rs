@@ -15,7 +15,7 @@
 //! modelDescription.xml beside it as `<identifier>.xml` (for the instantiation token). A
 //! failed run panics, naming the case.
 
-#[path = "../tests/support/fmi3_host.rs"]
+#[path = "../tests/support/fmi3_packaged_host.rs"]
 mod fmi3_host;
 #[path = "../tests/support/fmi_host.rs"]
 mod fmi_host;

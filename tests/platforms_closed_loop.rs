@@ -23,7 +23,7 @@
 //! open by wineserver, which outlives the program).
 #![cfg(all(target_os = "linux", target_arch = "x86_64"))]
 
-#[path = "support/fmi3_host.rs"]
+#[path = "support/fmi3_packaged_host.rs"]
 mod fmi3_host;
 #[path = "support/fmi_host.rs"]
 mod fmi_host;

@@ -1,398 +1,569 @@
-//! A minimal FMI 3.0 Co-Simulation host for the platform tests: it loads a packaged FMI 3
-//! binary (dlopen, or LoadLibraryW on Windows) and calls its exported fmi3 functions as an
-//! FMI 3 master does, with the instantiation token read from the FMU's own
-//! modelDescription.xml.
+//! A minimal FMI 3.0 host for tests, benchmarks and the memcheck run, beside the FMI 2.0 one
+//! (`fmi_host.rs`): it loads an FMI 3.0 FMU library (`lib*_fmi3.so`) and calls its exported
+//! fmi3 functions, as an FMI 3.0 master does (value references of arrays with `nValues`,
+//! Integers through fmi3SetInt32, fmi3DoStep's four outputs).
 //!
-//! The FMI 3 counterpart of the parts of `fmi_host.rs` that `platform_runs.rs` needs, so the
-//! closed-loop cases run through either standard's binaries with the same calls in the same
-//! order. Variables are named by their FMI 2 names (`q[2]`, `roll`, …) and mapped to the FMI 3
-//! variables through `pneumatic_platform::fmi::shapes`, so both standards' runs record the
-//! same columns: an FMI 3 array is read and written whole (`nValues` values at its value
-//! reference). Shared through `#[path]` by `tests/platforms_closed_loop.rs` and
-//! `examples/closed_loop_rows.rs` (cross-compiled for x86_64-pc-windows-gnu, run under wine,
-//! and for aarch64-unknown-linux-gnu, run under qemu-aarch64); each takes what it needs.
+//! It shares the FMI 2.0 host's loading (`os`, `library_path`), its signals and its row
+//! layouts, so a test can compare the two standards row for row: include both,
+//! `#[path = "support/fmi_host.rs"] mod fmi_host;` and
+//! `#[path = "support/fmi3_host.rs"] mod fmi3_host;`, side by side in the crate root.
 #![allow(dead_code)]
 
-use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::ffi::{c_char, c_void, CStr, CString};
 use std::path::Path;
 use std::sync::Mutex;
 
-use pneumatic_platform::fmi::shapes::{fmi3_variables, Fmi3Variable};
+use pneumatic_platform::fmi::fmi3::types::{
+    Fmi3Boolean, Fmi3FmuState, Fmi3Instance, Fmi3InstanceEnvironment, Fmi3LogMessageCallback,
+    Fmi3Status, FMI3_FALSE, FMI3_TRUE,
+};
+use pneumatic_platform::fmi::shapes::fmi3_variables;
 use pneumatic_platform::fmi::{FmuModel, Variable};
 
-pub type Fmi3Instance = *mut c_void;
-pub type Fmi3Status = c_int;
-pub type ValueReference = u32;
-pub const OK: Fmi3Status = 0;
-pub const WARNING: Fmi3Status = 1;
+use super::fmi_host::{
+    library_path, os, symbol, vehicle_cues, CueingRow, Row, CONTROLLER_INPUTS, CONTROL_OUTPUTS,
+    CUEING_INPUTS, CUEING_OUTPUTS, PLANT_OUTPUTS, REFERENCE_INPUTS,
+};
 
-/// `fmi3LogMessageCallback`: not variadic in FMI 3.
-type LogMessage = unsafe extern "C" fn(*mut c_void, Fmi3Status, *const c_char, *const c_char);
+/// What the FMU logged: `(status, category, message)`.
+#[derive(Default)]
+pub struct Log3 {
+    pub lines: Mutex<Vec<(Fmi3Status, String, String)>>,
+}
 
-macro_rules! functions {
-    ($($field:ident : $name:literal => $ty:ty),* $(,)?) => {
-        /// The fmi3 functions of one loaded FMI 3 library that the platform runs call, and
-        /// the instantiation token of its model.
-        pub struct Fmi3Library {
-            $(pub $field: $ty,)*
-            pub instantiation_token: String,
+unsafe extern "C" fn capture3(
+    environment: Fmi3InstanceEnvironment,
+    status: Fmi3Status,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    if environment.is_null() {
+        return;
+    }
+    let log = unsafe { &*(environment as *const Log3) };
+    let text = |p: *const c_char| {
+        if p.is_null() {
+            String::new()
+        } else {
+            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
         }
-        impl Fmi3Library {
-            unsafe fn resolve(handle: *mut c_void, instantiation_token: String) -> Self {
-                Self { $($field: symbol(handle, $name),)* instantiation_token }
+    };
+    if let Ok(mut lines) = log.lines.lock() {
+        lines.push((status, text(category), text(message)));
+    }
+}
+
+type Vr = u32;
+
+macro_rules! functions3 {
+    ($($field:ident : $name:literal => $ty:ty),* $(,)?) => {
+        /// The fmi3 functions of one loaded FMI 3.0 FMU library.
+        pub struct Library3 {
+            $(pub $field: $ty,)*
+            pub handle: *mut c_void,
+        }
+        // SAFETY: the handle is only a token for dlclose; the functions are thread-safe per
+        // instance (the FMUs share no state between instances).
+        unsafe impl Send for Library3 {}
+        unsafe impl Sync for Library3 {}
+        impl Library3 {
+            unsafe fn resolve(handle: *mut c_void) -> Self {
+                Self { $($field: unsafe { symbol(handle, $name) },)* handle }
             }
         }
     };
 }
 
-functions! {
+functions3! {
+    get_version: "fmi3GetVersion" => unsafe extern "C" fn() -> *const c_char,
     instantiate: "fmi3InstantiateCoSimulation" => unsafe extern "C" fn(
-        *const c_char, *const c_char, *const c_char, bool, bool, bool, bool,
-        *const ValueReference, usize, *mut c_void, Option<LogMessage>, *const c_void,
-    ) -> Fmi3Instance,
+        *const c_char, *const c_char, *const c_char, Fmi3Boolean, Fmi3Boolean, Fmi3Boolean,
+        Fmi3Boolean, *const Vr, usize, Fmi3InstanceEnvironment, Option<Fmi3LogMessageCallback>,
+        *const c_void) -> Fmi3Instance,
     free_instance: "fmi3FreeInstance" => unsafe extern "C" fn(Fmi3Instance),
-    enter_initialization_mode: "fmi3EnterInitializationMode" => unsafe extern "C" fn(Fmi3Instance, bool, f64, f64, bool, f64) -> Fmi3Status,
+    enter_initialization_mode: "fmi3EnterInitializationMode" => unsafe extern "C" fn(
+        Fmi3Instance, Fmi3Boolean, f64, f64, Fmi3Boolean, f64) -> Fmi3Status,
     exit_initialization_mode: "fmi3ExitInitializationMode" => unsafe extern "C" fn(Fmi3Instance) -> Fmi3Status,
     terminate: "fmi3Terminate" => unsafe extern "C" fn(Fmi3Instance) -> Fmi3Status,
-    get_float64: "fmi3GetFloat64" => unsafe extern "C" fn(Fmi3Instance, *const ValueReference, usize, *mut f64, usize) -> Fmi3Status,
-    set_float64: "fmi3SetFloat64" => unsafe extern "C" fn(Fmi3Instance, *const ValueReference, usize, *const f64, usize) -> Fmi3Status,
-    set_int32: "fmi3SetInt32" => unsafe extern "C" fn(Fmi3Instance, *const ValueReference, usize, *const i32, usize) -> Fmi3Status,
-    do_step: "fmi3DoStep" => unsafe extern "C" fn(Fmi3Instance, f64, f64, bool, *mut bool, *mut bool, *mut bool, *mut f64) -> Fmi3Status,
+    reset: "fmi3Reset" => unsafe extern "C" fn(Fmi3Instance) -> Fmi3Status,
+    get_float64: "fmi3GetFloat64" => unsafe extern "C" fn(Fmi3Instance, *const Vr, usize, *mut f64, usize) -> Fmi3Status,
+    set_float64: "fmi3SetFloat64" => unsafe extern "C" fn(Fmi3Instance, *const Vr, usize, *const f64, usize) -> Fmi3Status,
+    get_int32: "fmi3GetInt32" => unsafe extern "C" fn(Fmi3Instance, *const Vr, usize, *mut i32, usize) -> Fmi3Status,
+    set_int32: "fmi3SetInt32" => unsafe extern "C" fn(Fmi3Instance, *const Vr, usize, *const i32, usize) -> Fmi3Status,
+    get_int64: "fmi3GetInt64" => unsafe extern "C" fn(Fmi3Instance, *const Vr, usize, *mut i64, usize) -> Fmi3Status,
+    set_int64: "fmi3SetInt64" => unsafe extern "C" fn(Fmi3Instance, *const Vr, usize, *const i64, usize) -> Fmi3Status,
+    do_step: "fmi3DoStep" => unsafe extern "C" fn(Fmi3Instance, f64, f64, Fmi3Boolean,
+        *mut Fmi3Boolean, *mut Fmi3Boolean, *mut Fmi3Boolean, *mut f64) -> Fmi3Status,
+    get_fmu_state: "fmi3GetFMUState" => unsafe extern "C" fn(Fmi3Instance, *mut Fmi3FmuState) -> Fmi3Status,
+    set_fmu_state: "fmi3SetFMUState" => unsafe extern "C" fn(Fmi3Instance, Fmi3FmuState) -> Fmi3Status,
+    free_fmu_state: "fmi3FreeFMUState" => unsafe extern "C" fn(Fmi3Instance, *mut Fmi3FmuState) -> Fmi3Status,
+    serialized_size: "fmi3SerializedFMUStateSize" => unsafe extern "C" fn(Fmi3Instance, Fmi3FmuState, *mut usize) -> Fmi3Status,
+    serialize: "fmi3SerializeFMUState" => unsafe extern "C" fn(Fmi3Instance, Fmi3FmuState, *mut u8, usize) -> Fmi3Status,
+    deserialize: "fmi3DeserializeFMUState" => unsafe extern "C" fn(Fmi3Instance, *const u8, usize, *mut Fmi3FmuState) -> Fmi3Status,
 }
 
-unsafe fn symbol<T: Copy>(handle: *mut c_void, name: &str) -> T {
-    let c_name = CString::new(name).expect("symbol name");
-    let pointer = os::symbol(handle, &c_name);
-    assert!(!pointer.is_null(), "symbol {name} is not exported");
-    std::mem::transmute_copy(&pointer)
-}
-
-/// dlopen/dlsym.
-#[cfg(unix)]
-mod os {
-    use std::ffi::{c_void, CStr, CString};
-    use std::path::Path;
-
-    pub unsafe fn open(path: &Path) -> Result<*mut c_void, String> {
-        let c_path = CString::new(path.to_str().expect("utf-8 path")).expect("path");
-        let handle = libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL);
-        if handle.is_null() {
-            Err(format!("{:?}", CStr::from_ptr(libc::dlerror())))
-        } else {
-            Ok(handle)
-        }
+impl Library3 {
+    /// Loads FMI 3.0 cdylib `name` (`motion_system_fmi3`, …) from the build these tests use.
+    pub fn load(name: &str) -> Self {
+        let path = library_path(name);
+        assert!(
+            path.exists(),
+            "{} is missing: {}",
+            path.display(),
+            os::BUILD_FIRST
+        );
+        Self::load_path(&path)
     }
 
-    pub unsafe fn symbol(handle: *mut c_void, name: &CStr) -> *mut c_void {
-        libc::dlsym(handle, name.as_ptr())
-    }
-}
-
-/// LoadLibraryW/GetProcAddress.
-#[cfg(windows)]
-mod os {
-    use std::ffi::{c_char, c_void, CStr};
-    use std::os::windows::ffi::OsStrExt;
-    use std::path::Path;
-
-    #[link(name = "kernel32")]
-    extern "system" {
-        fn LoadLibraryW(name: *const u16) -> *mut c_void;
-        fn GetProcAddress(module: *mut c_void, name: *const c_char) -> *mut c_void;
-        fn GetLastError() -> u32;
-    }
-
-    pub unsafe fn open(path: &Path) -> Result<*mut c_void, String> {
-        let wide: Vec<u16> = path.as_os_str().encode_wide().chain([0]).collect();
-        let handle = LoadLibraryW(wide.as_ptr());
-        if handle.is_null() {
-            Err(format!("LoadLibraryW failed, error {}", GetLastError()))
-        } else {
-            Ok(handle)
-        }
-    }
-
-    pub unsafe fn symbol(handle: *mut c_void, name: &CStr) -> *mut c_void {
-        GetProcAddress(handle, name.as_ptr())
-    }
-}
-
-/// The `instantiationToken` attribute of a modelDescription.xml.
-pub fn instantiation_token(xml: &str) -> Option<&str> {
-    let start = xml.find("instantiationToken=\"")? + "instantiationToken=\"".len();
-    let end = xml[start..].find('"')?;
-    Some(&xml[start..start + end])
-}
-
-impl Fmi3Library {
-    /// Loads the FMI 3 binary at `path`, its token from the modelDescription.xml at
-    /// `description`.
-    pub fn load_path(path: &Path, description: &Path) -> Self {
-        let xml = std::fs::read_to_string(description)
-            .unwrap_or_else(|e| panic!("{}: {e}", description.display()));
-        let token = instantiation_token(&xml)
-            .unwrap_or_else(|| panic!("{} has no instantiationToken", description.display()))
-            .to_owned();
+    /// Loads the FMI 3.0 FMU library at `path`.
+    pub fn load_path(path: &Path) -> Self {
         unsafe {
             let handle = os::open(path).unwrap_or_else(|e| panic!("load {}: {e}", path.display()));
-            Self::resolve(handle, token)
+            Self::resolve(handle)
         }
+    }
+
+    pub fn plant() -> Self {
+        Self::load("pneumatic_platform_fmi3")
+    }
+
+    pub fn controller() -> Self {
+        Self::load("cascade_controller_fmi3")
+    }
+
+    pub fn motion_system() -> Self {
+        Self::load("motion_system_fmi3")
+    }
+
+    pub fn motion_cueing() -> Self {
+        Self::load("motion_cueing_fmi3")
     }
 }
 
-/// The messages one instance logged, `status category: message`.
-#[derive(Default)]
-pub struct Fmi3Log {
-    pub lines: Mutex<Vec<String>>,
-}
-
-unsafe extern "C" fn capture(
-    env: *mut c_void,
-    status: Fmi3Status,
-    category: *const c_char,
-    message: *const c_char,
-) {
-    if env.is_null() {
-        return;
-    }
-    let log = &*(env as *const Fmi3Log);
-    let text = |p: *const c_char| {
-        if p.is_null() {
-            String::new()
-        } else {
-            CStr::from_ptr(p).to_string_lossy().into_owned()
-        }
+/// The FMI 3.0 value references that read or write the FMI 2.0 variables `names`, in that
+/// order: an array's (its first element's) once for all its elements, which `names` must
+/// list completely and in order. With `names.len()` as `nValues`.
+pub fn fmi3_value_references<M: FmuModel>(names: &[&str]) -> Vec<Vr> {
+    let table: &[Variable<M>] = M::variables();
+    let variables = fmi3_variables(table).expect("FMI 3 view of the table");
+    let index = |name: &str| {
+        table
+            .iter()
+            .position(|v| v.name == name)
+            .unwrap_or_else(|| panic!("{} has no variable {name}", M::MODEL_IDENTIFIER))
     };
-    if let Ok(mut lines) = log.lines.lock() {
-        lines.push(format!("{status} {}: {}", text(category), text(message)));
-    }
-}
-
-/// How a list of FMI 2 scalar names is read or written through FMI 3: the FMI 3 variables
-/// that hold them (each once, in order of first appearance), how many values those carry,
-/// and where each name's value is among them.
-pub struct Access {
-    vrs: Vec<ValueReference>,
-    n_values: usize,
-    /// `slot[i]`: the position of name `i`'s value in the FMI 3 value array.
-    slot: Vec<usize>,
-    /// Whether every value of the FMI 3 variables is one of the names (required to set them).
-    whole: bool,
-}
-
-impl Access {
-    /// The access to `names` (FMI 2 names of model `M`'s scalar table).
-    pub fn new<M: FmuModel>(names: &[&str]) -> Access {
-        let table: &[Variable<M>] = M::variables();
-        let variables = fmi3_variables(table)
-            .unwrap_or_else(|e| panic!("{}: no FMI 3 view: {e}", M::MODEL_IDENTIFIER));
-        let mut used: Vec<Fmi3Variable> = Vec::new();
-        let mut offsets: Vec<usize> = Vec::new();
-        let mut n_values = 0;
-        let mut slot = Vec::with_capacity(names.len());
-        for name in names {
-            let index = table
-                .iter()
-                .position(|v| v.name == *name)
-                .unwrap_or_else(|| panic!("{} has no variable {name}", M::MODEL_IDENTIFIER));
-            let variable = *variables
-                .iter()
-                .find(|v| v.elements().contains(&index))
-                .unwrap_or_else(|| panic!("{name} is in no FMI 3 variable"));
-            let k = match used.iter().position(|u| *u == variable) {
-                Some(k) => k,
-                None => {
-                    used.push(variable);
-                    offsets.push(n_values);
-                    n_values += variable.len;
-                    used.len() - 1
-                }
-            };
-            slot.push(offsets[k] + index - variable.first);
+    let mut vrs = Vec::new();
+    let mut i = 0;
+    while i < names.len() {
+        let element = index(names[i]);
+        let variable = variables
+            .iter()
+            .find(|v| v.elements().contains(&element))
+            .expect("every table entry is in one FMI 3 variable");
+        for (k, expected) in variable.elements().enumerate() {
+            assert_eq!(
+                names.get(i + k).map(|n| index(n)),
+                Some(expected),
+                "{}: {} must be listed whole and in order",
+                M::MODEL_IDENTIFIER,
+                variable.name
+            );
         }
-        let mut covered = slot.clone();
-        covered.sort_unstable();
-        covered.dedup();
-        Access {
-            vrs: used.iter().map(|v| v.first as ValueReference).collect(),
-            n_values,
-            whole: covered.len() == n_values,
-            slot,
-        }
+        vrs.push(variable.first as Vr);
+        i += variable.len;
     }
+    vrs
 }
 
-impl Access {
-    /// The FMI 3 value references one call passes.
-    pub fn value_references(&self) -> &[ValueReference] {
-        &self.vrs
-    }
-
-    /// `nValues` of that call.
-    pub fn n_values(&self) -> usize {
-        self.n_values
-    }
-
-    /// Where each name's value is in the call's values.
-    pub fn slots(&self) -> &[usize] {
-        &self.slot
-    }
+/// What fmi3DoStep reported.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Step3 {
+    pub status: Fmi3Status,
+    pub event_handling_needed: bool,
+    pub terminate_simulation: bool,
+    pub early_return: bool,
+    pub last_successful_time: f64,
 }
 
-/// One FMI 3 Co-Simulation instance with its own log.
+/// One FMI 3.0 instance with its own log.
 pub struct Instance3<'a> {
-    pub library: &'a Fmi3Library,
+    pub library: &'a Library3,
     pub instance: Fmi3Instance,
-    pub log: Box<Fmi3Log>,
+    pub log: Box<Log3>,
 }
 
 impl<'a> Instance3<'a> {
-    /// fmi3InstantiateCoSimulation (no event mode, no early return), fmi3EnterInitializationMode
-    /// at t = 0 without tolerance or stop time, `set` in initialization mode,
-    /// fmi3ExitInitializationMode: the calls `fmi_host::Instance::initialized_with` makes
-    /// through FMI 2.
-    pub fn initialized(library: &'a Fmi3Library, name: &str, set: impl FnOnce(&Self)) -> Self {
-        let log = Box::<Fmi3Log>::default();
-        let c_name = CString::new(name).expect("name");
-        let token = CString::new(library.instantiation_token.as_str()).expect("token");
+    /// fmi3InstantiateCoSimulation with `M`'s instantiation token and a capturing logger.
+    pub fn new<M: FmuModel>(library: &'a Library3, name: &str) -> Self {
+        let log = Box::<Log3>::default();
+        let name = CString::new(name).expect("name");
+        let token = CString::new(
+            pneumatic_platform::fmi::fmi3::abi::instantiation_token::<M>().expect("token"),
+        )
+        .expect("token");
         let instance = unsafe {
             (library.instantiate)(
-                c_name.as_ptr(),
+                name.as_ptr(),
                 token.as_ptr(),
-                std::ptr::null(),
-                false,
-                false,
-                false,
-                false,
+                c"file:///tmp/".as_ptr(),
+                FMI3_FALSE,
+                FMI3_FALSE,
+                FMI3_FALSE,
+                FMI3_FALSE,
                 std::ptr::null(),
                 0,
-                &*log as *const Fmi3Log as *mut c_void,
-                Some(capture),
+                &*log as *const Log3 as *mut c_void,
+                Some(capture3),
                 std::ptr::null(),
             )
         };
         assert!(
             !instance.is_null(),
-            "fmi3InstantiateCoSimulation of {name} failed: {:?}",
+            "fmi3InstantiateCoSimulation of {} failed: {:?}",
+            M::MODEL_IDENTIFIER,
             log.lines.lock().map(|l| l.clone()).unwrap_or_default()
         );
-        let this = Self {
+        Self {
             library,
             instance,
             log,
-        };
+        }
+    }
+
+    /// Instantiated → initialization mode at t = 0 → `setup` → step mode.
+    pub fn initialized<M: FmuModel>(
+        library: &'a Library3,
+        name: &str,
+        setup: impl FnOnce(&Self),
+    ) -> Self {
+        let instance = Self::new::<M>(library, name);
         unsafe {
-            this.check(
-                (library.enter_initialization_mode)(instance, false, 0.0, 0.0, false, 0.0),
-                "fmi3EnterInitializationMode",
+            assert_eq!(
+                (library.enter_initialization_mode)(
+                    instance.instance,
+                    FMI3_FALSE,
+                    0.0,
+                    0.0,
+                    FMI3_FALSE,
+                    0.0
+                ),
+                Fmi3Status::Ok
             );
-            set(&this);
-            this.check(
-                (library.exit_initialization_mode)(instance),
-                "fmi3ExitInitializationMode",
+            setup(&instance);
+            assert_eq!(
+                (library.exit_initialization_mode)(instance.instance),
+                Fmi3Status::Ok,
+                "fmi3ExitInitializationMode: {:?}",
+                instance.log_lines()
             );
         }
-        this
+        instance
     }
 
-    /// Fails with the instance's log unless `status` is fmi3OK.
-    fn check(&self, status: Fmi3Status, what: &str) {
-        assert_eq!(status, OK, "{what}: {:?}", self.log_lines());
-    }
-
-    pub fn log_lines(&self) -> Vec<String> {
+    pub fn log_lines(&self) -> Vec<(Fmi3Status, String, String)> {
         self.log.lines.lock().map(|l| l.clone()).unwrap_or_default()
     }
 
-    /// The values of `access`'s names, in its order.
-    pub fn get(&self, access: &Access, values: &mut [f64]) {
-        assert_eq!(values.len(), access.slot.len());
-        let mut all = vec![0.0; access.n_values];
-        let status = unsafe {
+    pub fn get_f64(&self, vrs: &[Vr], values: &mut [f64]) -> Fmi3Status {
+        unsafe {
             (self.library.get_float64)(
                 self.instance,
-                access.vrs.as_ptr(),
-                access.vrs.len(),
-                all.as_mut_ptr(),
-                all.len(),
+                vrs.as_ptr(),
+                vrs.len(),
+                values.as_mut_ptr(),
+                values.len(),
             )
-        };
-        self.check(status, "fmi3GetFloat64");
-        for (value, &slot) in values.iter_mut().zip(&access.slot) {
-            *value = all[slot];
         }
     }
 
-    /// Sets `access`'s names to `values`; every element of the arrays it touches must be
-    /// named.
-    pub fn set(&self, access: &Access, values: &[f64]) {
-        assert_eq!(values.len(), access.slot.len());
-        assert!(access.whole, "an FMI 3 array is set whole");
-        let mut all = vec![0.0; access.n_values];
-        for (&value, &slot) in values.iter().zip(&access.slot) {
-            all[slot] = value;
-        }
-        let status = unsafe {
+    pub fn set_f64(&self, vrs: &[Vr], values: &[f64]) -> Fmi3Status {
+        unsafe {
             (self.library.set_float64)(
                 self.instance,
-                access.vrs.as_ptr(),
-                access.vrs.len(),
-                all.as_ptr(),
-                all.len(),
+                vrs.as_ptr(),
+                vrs.len(),
+                values.as_ptr(),
+                values.len(),
             )
-        };
-        self.check(status, "fmi3SetFloat64");
+        }
     }
 
-    /// Sets the Int32 scalar of FMI 2 name `name` of model `M` (its value reference is the
-    /// same in both standards).
-    pub fn set_int32<M: FmuModel>(&self, name: &str, value: i32) {
-        let table: &[Variable<M>] = M::variables();
-        let vr = table
-            .iter()
-            .position(|v| v.name == name)
-            .unwrap_or_else(|| panic!("{} has no variable {name}", M::MODEL_IDENTIFIER))
-            as ValueReference;
-        let status = unsafe { (self.library.set_int32)(self.instance, &vr, 1, &value, 1) };
-        self.check(status, "fmi3SetInt32");
+    pub fn set_i32(&self, vrs: &[Vr], values: &[i32]) -> Fmi3Status {
+        unsafe {
+            (self.library.set_int32)(
+                self.instance,
+                vrs.as_ptr(),
+                vrs.len(),
+                values.as_ptr(),
+                values.len(),
+            )
+        }
     }
 
-    /// fmi3DoStep from `t` by `h`; the step must complete (fmi3OK or fmi3Warning), with no
-    /// event, no termination and no early return, ending at `t + h`.
-    pub fn do_step(&self, t: f64, h: f64) -> Fmi3Status {
-        let (mut event, mut terminate, mut early, mut last) = (true, true, true, f64::NAN);
+    pub fn set_i64(&self, vrs: &[Vr], values: &[i64]) -> Fmi3Status {
+        unsafe {
+            (self.library.set_int64)(
+                self.instance,
+                vrs.as_ptr(),
+                vrs.len(),
+                values.as_ptr(),
+                values.len(),
+            )
+        }
+    }
+
+    pub fn do_step(&self, t: f64, h: f64) -> Step3 {
+        let (mut event, mut terminate, mut early, mut last) = (7u8, 7u8, 7u8, f64::NAN);
         let status = unsafe {
             (self.library.do_step)(
                 self.instance,
                 t,
                 h,
-                true,
+                FMI3_TRUE,
                 &mut event,
                 &mut terminate,
                 &mut early,
                 &mut last,
             )
         };
-        assert!(
-            status == OK || status == WARNING,
-            "fmi3DoStep at {t}: {status} {:?}",
-            self.log_lines().last()
+        Step3 {
+            status,
+            event_handling_needed: event == FMI3_TRUE,
+            terminate_simulation: terminate == FMI3_TRUE,
+            early_return: early == FMI3_TRUE,
+            last_successful_time: last,
+        }
+    }
+
+    /// A new FMU state of the instance's current state.
+    pub fn get_state(&self) -> Fmi3FmuState {
+        let mut state = std::ptr::null_mut();
+        let status = unsafe { (self.library.get_fmu_state)(self.instance, &mut state) };
+        assert_eq!(
+            status,
+            Fmi3Status::Ok,
+            "fmi3GetFMUState: {:?}",
+            self.log_lines()
         );
-        assert!(
-            !event && !terminate && !early,
-            "fmi3DoStep at {t}: eventHandlingNeeded {event}, terminateSimulation {terminate}, \
-             earlyReturn {early}"
-        );
-        assert_eq!(last, t + h, "fmi3DoStep at {t}: lastSuccessfulTime");
-        status
+        state
+    }
+
+    pub fn set_state(&self, state: Fmi3FmuState) -> Fmi3Status {
+        unsafe { (self.library.set_fmu_state)(self.instance, state) }
+    }
+
+    pub fn free_state(&self, state: &mut Fmi3FmuState) -> Fmi3Status {
+        unsafe { (self.library.free_fmu_state)(self.instance, state) }
+    }
+
+    /// The serialized bytes of `state`.
+    pub fn serialize(&self, state: Fmi3FmuState) -> Vec<u8> {
+        let mut size = 0;
+        let status = unsafe { (self.library.serialized_size)(self.instance, state, &mut size) };
+        assert_eq!(status, Fmi3Status::Ok, "fmi3SerializedFMUStateSize");
+        let mut bytes = vec![0u8; size];
+        let status = unsafe {
+            (self.library.serialize)(self.instance, state, bytes.as_mut_ptr(), bytes.len())
+        };
+        assert_eq!(status, Fmi3Status::Ok, "fmi3SerializeFMUState");
+        bytes
+    }
+
+    /// A new FMU state from `bytes`, or the status of the refusal.
+    pub fn deserialize(&self, bytes: &[u8]) -> Result<Fmi3FmuState, Fmi3Status> {
+        let mut state = std::ptr::null_mut();
+        let status = unsafe {
+            (self.library.deserialize)(self.instance, bytes.as_ptr(), bytes.len(), &mut state)
+        };
+        if status == Fmi3Status::Ok {
+            Ok(state)
+        } else {
+            assert!(state.is_null(), "a refused state was written");
+            Err(status)
+        }
+    }
+
+    /// fmi3FreeInstance now; the later drop then frees NULL, which is a no-op.
+    pub fn free(&mut self) {
+        let instance = std::mem::replace(&mut self.instance, std::ptr::null_mut());
+        unsafe { (self.library.free_instance)(instance) };
     }
 }
 
 impl Drop for Instance3<'_> {
     fn drop(&mut self) {
-        unsafe {
-            (self.library.terminate)(self.instance);
-            (self.library.free_instance)(self.instance);
+        self.free();
+    }
+}
+
+/// Panics unless a step completed (fmi3OK or fmi3Warning) at `t + h`, with no event, no
+/// termination and no early return.
+fn assert_completed(step: Step3, t: f64, h: f64, what: &str, log: &[(Fmi3Status, String, String)]) {
+    assert!(
+        matches!(step.status, Fmi3Status::Ok | Fmi3Status::Warning),
+        "{what} fmi3DoStep at {t}: {step:?} {:?}",
+        log.last()
+    );
+    assert!(
+        !step.event_handling_needed && !step.terminate_simulation && !step.early_return,
+        "{what} at {t}: {step:?}"
+    );
+    assert_eq!(step.last_successful_time, t + h, "{what} at {t}");
+}
+
+/// The FMI 3.0 plant and controller in a loop, as [`super::fmi_host::CoSimulation`] (same
+/// order of calls, same rows).
+pub struct CoSimulation3<'a> {
+    pub plant: Instance3<'a>,
+    pub controller: Instance3<'a>,
+    plant_outputs: Vec<Vr>,
+    plant_inputs: Vec<Vr>,
+    controller_inputs: Vec<Vr>,
+    controller_outputs: Vec<Vr>,
+    pub step_size: f64,
+    pub step_index: u64,
+}
+
+impl<'a> CoSimulation3<'a> {
+    pub fn new(plant: &'a Library3, controller: &'a Library3, mode: i32, name: &str) -> Self {
+        use pneumatic_platform::fmus::{ControllerFmu, PlantFmu};
+        let mode_vr = fmi3_value_references::<ControllerFmu>(&["mode"]);
+        Self {
+            plant: Instance3::initialized::<PlantFmu>(plant, &format!("{name}-plant"), |_| {}),
+            controller: Instance3::initialized::<ControllerFmu>(
+                controller,
+                &format!("{name}-controller"),
+                |c| assert_eq!(c.set_i32(&mode_vr, &[mode]), Fmi3Status::Ok),
+            ),
+            plant_outputs: fmi3_value_references::<PlantFmu>(&PLANT_OUTPUTS),
+            plant_inputs: fmi3_value_references::<PlantFmu>(&CONTROL_OUTPUTS),
+            controller_inputs: fmi3_value_references::<ControllerFmu>(&CONTROLLER_INPUTS),
+            controller_outputs: fmi3_value_references::<ControllerFmu>(&CONTROL_OUTPUTS),
+            step_size: 0.001,
+            step_index: 0,
         }
+    }
+
+    /// One communication step with `reference` = (roll, pitch, heave) at `t_k`.
+    pub fn step(&mut self, reference: [f64; 3]) -> Row {
+        let t = self.step_index as f64 * self.step_size;
+        let h = self.step_size;
+        let mut y = [0.0; 9];
+        assert_eq!(
+            self.plant.get_f64(&self.plant_outputs, &mut y),
+            Fmi3Status::Ok
+        );
+        let mut inputs = [0.0; 9];
+        inputs[..3].copy_from_slice(&reference);
+        inputs[3..].copy_from_slice(&y[..6]);
+        assert_eq!(
+            self.controller.set_f64(&self.controller_inputs, &inputs),
+            Fmi3Status::Ok
+        );
+        let step = self.controller.do_step(t, h);
+        assert_completed(step, t, h, "controller", &self.controller.log_lines());
+        let mut u = [0.0; 3];
+        assert_eq!(
+            self.controller.get_f64(&self.controller_outputs, &mut u),
+            Fmi3Status::Ok
+        );
+        assert_eq!(self.plant.set_f64(&self.plant_inputs, &u), Fmi3Status::Ok);
+        let step = self.plant.do_step(t, h);
+        assert_completed(step, t, h, "plant", &self.plant.log_lines());
+        self.step_index += 1;
+        let mut row = [0.0; 12];
+        row[..9].copy_from_slice(&y);
+        row[9..].copy_from_slice(&u);
+        row
+    }
+}
+
+/// The FMI 3.0 MotionSystem, as [`super::fmi_host::SystemRun`] (same rows).
+pub struct SystemRun3<'a> {
+    pub system: Instance3<'a>,
+    outputs: Vec<Vr>,
+    references: Vec<Vr>,
+    commands: Vec<Vr>,
+    pub step_size: f64,
+    pub step_index: u64,
+}
+
+impl<'a> SystemRun3<'a> {
+    pub fn new(library: &'a Library3, mode: i32, name: &str) -> Self {
+        use pneumatic_platform::fmus::MotionSystemFmu;
+        let mode_vr = fmi3_value_references::<MotionSystemFmu>(&["mode"]);
+        Self {
+            system: Instance3::initialized::<MotionSystemFmu>(library, name, |s| {
+                assert_eq!(s.set_i32(&mode_vr, &[mode]), Fmi3Status::Ok)
+            }),
+            outputs: fmi3_value_references::<MotionSystemFmu>(&PLANT_OUTPUTS),
+            references: fmi3_value_references::<MotionSystemFmu>(&REFERENCE_INPUTS),
+            commands: fmi3_value_references::<MotionSystemFmu>(&CONTROL_OUTPUTS),
+            step_size: 0.001,
+            step_index: 0,
+        }
+    }
+
+    /// One communication step with `reference` = (roll, pitch, heave) at `t_k`.
+    pub fn step(&mut self, reference: [f64; 3]) -> Row {
+        let t = self.step_index as f64 * self.step_size;
+        let h = self.step_size;
+        let mut y = [0.0; 9];
+        assert_eq!(self.system.get_f64(&self.outputs, &mut y), Fmi3Status::Ok);
+        assert_eq!(
+            self.system.set_f64(&self.references, &reference),
+            Fmi3Status::Ok
+        );
+        let step = self.system.do_step(t, h);
+        assert_completed(step, t, h, "MotionSystem", &self.system.log_lines());
+        let mut u = [0.0; 3];
+        assert_eq!(self.system.get_f64(&self.commands, &mut u), Fmi3Status::Ok);
+        self.step_index += 1;
+        let mut row = [0.0; 12];
+        row[..9].copy_from_slice(&y);
+        row[9..].copy_from_slice(&u);
+        row
+    }
+}
+
+/// The FMI 3.0 MotionCueing, as [`super::fmi_host::CueingRun`] (same rows).
+pub struct CueingRun3<'a> {
+    pub cueing: Instance3<'a>,
+    inputs: Vec<Vr>,
+    outputs: Vec<Vr>,
+    pub step_size: f64,
+    pub step_index: u64,
+    /// Where in the vehicle profile the run starts, s (0 unless set).
+    pub profile_start: f64,
+}
+
+impl<'a> CueingRun3<'a> {
+    pub fn new(library: &'a Library3, name: &str) -> Self {
+        use pneumatic_platform::fmus::CueingFmu;
+        Self {
+            cueing: Instance3::initialized::<CueingFmu>(library, name, |_| {}),
+            inputs: fmi3_value_references::<CueingFmu>(&CUEING_INPUTS),
+            outputs: fmi3_value_references::<CueingFmu>(&CUEING_OUTPUTS),
+            step_size: 0.001,
+            step_index: 0,
+            profile_start: 0.0,
+        }
+    }
+
+    /// One communication step with the vehicle cues of `profile_start + t_k`.
+    pub fn step(&mut self) -> CueingRow {
+        let t = self.step_index as f64 * self.step_size;
+        let h = self.step_size;
+        assert_eq!(
+            self.cueing
+                .set_f64(&self.inputs, &vehicle_cues(self.profile_start + t)),
+            Fmi3Status::Ok
+        );
+        let step = self.cueing.do_step(t, h);
+        assert_completed(step, t, h, "MotionCueing", &self.cueing.log_lines());
+        let mut row = [0.0; 15];
+        assert_eq!(self.cueing.get_f64(&self.outputs, &mut row), Fmi3Status::Ok);
+        self.step_index += 1;
+        row
     }
 }

@@ -1,6 +1,6 @@
 //! The closed-loop cases of `platform_runs.rs` through FMI 3.0 binaries: the same FMUs, the
 //! same inputs, the same calls in the same order (get outputs, set inputs, step, get
-//! commands), through the fmi3 functions instead of the fmi2 ones (`fmi3_host.rs`), recording
+//! commands), through the fmi3 functions instead of the fmi2 ones (`fmi3_packaged_host.rs`), recording
 //! the same columns, so a case's values can be compared bit for bit across the standards.
 //!
 //! Shared through `#[path]` by `tests/platforms_closed_loop.rs` (in process, against the
