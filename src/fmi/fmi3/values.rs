@@ -95,6 +95,11 @@ pub struct Fmi3Data {
     /// slice of it, so the usual get and set (an array and the scalars after it) hands the
     /// neutral accessors its indices without building a list (see [`Fmi3Data::float64_run`]).
     identity: Box<[u32]>,
+    /// Indexed by FMI 3.0 value reference: the number of values of a Float64 variable (its
+    /// length; the value reference of a variable is its first element's table index), 0 for
+    /// anything else (an array's inner element, another type, `time`). What
+    /// [`Fmi3Data::float64_run`] reads: four bytes a variable, one load and one compare each.
+    float64_lengths: Box<[u32]>,
 }
 
 impl Fmi3Data {
@@ -129,7 +134,19 @@ impl Fmi3Data {
             first: index(time_value_reference(table))?,
             len: 1,
         });
+        let float64_lengths = entries
+            .iter()
+            .map(|e| {
+                let plain_float64 = e.role == Role::Variable && e.ty == Fmi3Type::Float64;
+                if plain_float64 {
+                    e.len
+                } else {
+                    0
+                }
+            })
+            .collect();
         Ok(Fmi3Data {
+            float64_lengths,
             entries: entries.into_boxed_slice(),
             event_mode_used,
             elements: Vec::with_capacity(table.len()),
@@ -145,14 +162,18 @@ impl Fmi3Data {
     /// One pass, so the usual get and set cost what FMI 2.0's do.
     #[inline]
     fn float64_run(&self, vrs: &[u32], n_values: usize) -> Option<std::ops::Range<usize>> {
-        let start = self.entries.get(*vrs.first()? as usize)?.first;
+        let start = *vrs.first()?;
         let mut end = start;
         for &vr in vrs {
-            let entry = self.entries.get(vr as usize)?;
-            if entry.role != Role::Variable || entry.ty != Fmi3Type::Float64 || entry.first != end {
+            // Consecutive: each variable starts where the one before ends (a variable's value
+            // reference is its first element's table index).
+            if vr != end {
                 return None;
             }
-            end += entry.len;
+            match *self.float64_lengths.get(vr as usize)? {
+                0 => return None,
+                len => end += len,
+            }
         }
         (end as usize - start as usize == n_values).then_some(start as usize..end as usize)
     }

@@ -226,9 +226,11 @@ fn variable_element(first: &Attributes, common: xml::Variable) -> xml::ModelVari
 }
 
 /// What the FMI 3.0 ABI of this crate implements (`crate::fmi::fmi3::abi`): Co-Simulation with
-/// any communication step and FMU states, and nothing it does not (no intermediate update, no
-/// early return, no event mode: the models raise no events and have no clocks, so
-/// `eventModeUsed` brings an importer nothing).
+/// any communication step and FMU states, and Event Mode (FMI 3.0.2 §4.4: `hasEventMode` says
+/// the FMU supports it, and the ABI does: with `eventModeUsed` initialization ends in Event Mode,
+/// fmi3EnterEventMode and fmi3UpdateDiscreteStates work; the models raise no events and have no
+/// clocks, so an importer gains nothing by it, yet one that always uses it is not refused), and
+/// nothing it does not (no intermediate update, no early return).
 fn co_simulation(model_identifier: &'static str) -> xml::CoSimulation {
     xml::CoSimulation {
         model_identifier,
@@ -244,7 +246,7 @@ fn co_simulation(model_identifier: &'static str) -> xml::CoSimulation {
         provides_intermediate_update: false,
         might_return_early_from_do_step: false,
         can_return_early_after_intermediate_update: false,
-        has_event_mode: false,
+        has_event_mode: true,
         provides_evaluate_discrete_states: false,
     }
 }
