@@ -11,11 +11,14 @@
 
 #[macro_use]
 mod fmi2_toy_models;
+#[path = "support/fmpy_python.rs"]
+mod fmpy_python;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 use fmi2_toy_models::{ToyCombinations, ToyMinimal, ToyPlant};
+use fmpy_python::{python, write};
 use pneumatic_platform::fmi::fmi2::model_description::model_description_xml;
 use pneumatic_platform::fmi::FmuModel;
 use pneumatic_platform::fmus::{ControllerFmu, PlantFmu};
@@ -46,25 +49,6 @@ for path in sys.argv[1:]:
     else:
         print("OK %s" % path)
 "#;
-
-fn python() -> PathBuf {
-    if let Some(path) = std::env::var_os("FMPY_PYTHON") {
-        return PathBuf::from(path);
-    }
-    let venv = Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python");
-    assert!(
-        venv.exists(),
-        "no Python with fmpy: set FMPY_PYTHON to one, or create {} (pip install fmpy)",
-        venv.display()
-    );
-    venv
-}
-
-fn write(directory: &Path, name: &str, xml: &str) -> PathBuf {
-    let path = directory.join(format!("{name}.xml"));
-    std::fs::write(&path, xml).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    path
-}
 
 fn xml_of<M: FmuModel>() -> String {
     model_description_xml::<M>().unwrap_or_else(|e| panic!("{}: {e}", M::MODEL_IDENTIFIER))
