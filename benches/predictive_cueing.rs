@@ -1,6 +1,8 @@
 //! Real time of predictive cueing (MotionCueing `algorithm` = 2, issue 22), measured on a
-//! seeded 30-minute random drive (vehicle cues up to ±8 m/s² and ±60°/s, held 0.05–2 s,
-//! with noise on every sample), the planner alone at T_cueing = 1 ms:
+//! seeded 30-minute random drive (src/cueing/random_drive.rs: vehicle cues up to ±8 m/s² and
+//! ±60°/s, held 0.05–2 s, with noise on every sample; the drive `platform cueing
+//! --random-drive SEED` and tests/cueing_random_drive.rs run through the chain), the planner
+//! alone at T_cueing = 1 ms:
 //! - the time of each update that re-plans (every 10 ms: the forecast, the right-hand side,
 //!   Clarabel's solve, the plan's first sample): p50, p99.9 and max;
 //! - the average cost per 1 ms step (re-plans included);
@@ -8,7 +10,8 @@
 //!   re-plan;
 //! - solver fallbacks and the interior-point iterations.
 //!
-//! Run with `cargo bench --bench predictive_cueing` (`-- --minutes N` for a shorter drive).
+//! Run with `cargo bench --bench predictive_cueing` (`-- --minutes N` for a shorter drive,
+//! `-- --seed N` for another drive than seed 1).
 //! Timings on a shared machine: run it when it is idle, and read p99.9 and max as upper
 //! bounds.
 
@@ -17,7 +20,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 use pneumatic_platform::cueing::predictive::PredictiveCueing;
-use pneumatic_platform::cueing::{Algorithm, CueingParams, VehicleCues};
+use pneumatic_platform::cueing::random_drive::RandomDrive;
+use pneumatic_platform::cueing::{Algorithm, CueingParams};
 
 struct Counting;
 
@@ -39,21 +43,6 @@ unsafe impl GlobalAlloc for Counting {
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
-
-/// xorshift64: the same drive on every run.
-struct Numbers(u64);
-
-impl Numbers {
-    fn unit(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-}
 
 /// This thread's CPU time, s: what the update cost, not counting the time the shared
 /// machine gave other processes while it ran (the wall time counts that too).
@@ -82,6 +71,12 @@ fn main() {
         .and_then(|i| args.get(i + 1))
         .and_then(|m| m.parse().ok())
         .unwrap_or(if quick { 0.05 } else { 30.0 });
+    let seed: u64 = args
+        .iter()
+        .position(|a| a == "--seed")
+        .and_then(|i| args.get(i + 1))
+        .and_then(|m| m.parse().ok())
+        .unwrap_or(1);
     let params = CueingParams {
         algorithm: Algorithm::Predictive,
         gravity: 9.81,
@@ -90,9 +85,7 @@ fn main() {
     let period = params.period;
     let mut planner = PredictiveCueing::new(params, 0.0).expect("the default planner builds");
     let steps = (minutes * 60.0 / period) as u64;
-    let mut numbers = Numbers(0x22_5eed);
-    let (mut cue, mut hold) = (VehicleCues::REST, 0u64);
-    let rate = 60f64.to_radians();
+    let mut drive = RandomDrive::new(seed, 9.81);
     let mut replan_times = Vec::with_capacity((steps / 10 + 1) as usize);
     let mut replan_cpu = Vec::with_capacity((steps / 10 + 1) as usize);
     let cpu_start = thread_cpu();
@@ -101,22 +94,7 @@ fn main() {
     let started = Instant::now();
     let mut last_report = Instant::now();
     for k in 0..steps {
-        if hold == 0 {
-            hold = (numbers.range(0.05, 2.0) / period) as u64;
-            cue = VehicleCues {
-                specific_force: [
-                    numbers.range(-8.0, 8.0),
-                    numbers.range(-8.0, 8.0),
-                    9.81 + numbers.range(-4.0, 4.0),
-                ],
-                angular_velocity: [numbers.range(-rate, rate), numbers.range(-rate, rate), 0.0],
-            };
-        }
-        hold -= 1;
-        let mut noisy = cue;
-        for f in &mut noisy.specific_force {
-            *f += numbers.range(-0.3, 0.3);
-        }
+        let noisy = drive.next_cues(period);
         let solves = planner.solves();
         let allocations = ALLOCATIONS.load(Ordering::Relaxed);
         let (t0, c0) = (Instant::now(), thread_cpu());
@@ -146,7 +124,7 @@ fn main() {
     let total_cpu = thread_cpu() - cpu_start;
     replan_times.sort_by(|a, b| a.total_cmp(b));
     replan_cpu.sort_by(|a, b| a.total_cmp(b));
-    println!("predictive cueing, {minutes} min random drive, {steps} steps of {period} s, {replans} re-plans (every 10 ms, horizon 1.09 s in 12 blocks)");
+    println!("predictive cueing, {minutes} min random drive (seed {seed}), {steps} steps of {period} s, {replans} re-plans (every 10 ms, horizon 1.09 s in 12 blocks)");
     println!(
         "  update with re-plan: p50 {:.3} ms, p99.9 {:.3} ms, max {:.3} ms",
         1e3 * percentile(&replan_times, 0.5),

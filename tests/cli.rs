@@ -725,6 +725,36 @@ fn cueing_runs_on_clap_with_its_metrics_and_units() {
     std::fs::remove_dir_all(dir).unwrap();
 }
 
+/// `--random-drive SEED --duration S`: the seeded drive as one more manoeuvre, the same for
+/// the same seed, with the workspace counts through the chain.
+#[test]
+fn cueing_runs_the_seeded_random_drive() {
+    let args = [
+        "cueing",
+        "--random-drive",
+        "5",
+        "--duration",
+        "4",
+        "--set",
+        "gravity=9.81",
+        "--set",
+        "algorithm=2",
+        "--json",
+    ];
+    let value = json(&args);
+    let m = &value["manoeuvres"][0];
+    assert_eq!(m["name"], "random_drive_5");
+    assert!((m["duration"].as_f64().unwrap() - 4.0).abs() < 0.01, "{m}");
+    assert!(m["stroke_margin_violations"].as_u64().is_some(), "{m}");
+    assert!(m["leg_speed_violations"].as_u64().is_some(), "{m}");
+    assert!(m["peak_stroke_used"].as_f64().unwrap() > 0.0, "{m}");
+    assert_eq!(json(&args), value, "one seed, one drive");
+    assert_usage_error(
+        &["cueing", "--random-drive", "1", "--duration", "0"],
+        &["not a duration"],
+    );
+}
+
 /// `platform cueing --objective` with `lines` on stdin: its status, its JSON lines, stderr.
 fn objective_lines(args: &[&str], lines: &str) -> (Option<i32>, Vec<Value>, String) {
     use std::io::Write;

@@ -23,6 +23,10 @@ use crate::closed_loop::ClosedLoop;
 use crate::control::CascadeParams;
 use crate::plant::PlantParams;
 
+/// Leg speeds are judged over this many samples either side (see
+/// [`ManoeuvreMetrics::leg_speed_violations`]).
+pub const SPEED_HALF_SPAN: usize = 5;
+
 /// A recorded vehicle manoeuvre: cues at increasing times (s), each held until the next.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Manoeuvre {
@@ -66,6 +70,13 @@ pub struct ManoeuvreMetrics {
     pub guard_active_fraction: f64,
     /// Samples at which a piston touched an end stop (must be 0).
     pub end_stop_contacts: u32,
+    /// Samples (per leg) at which a true stroke was within the cueing's `stroke_margin` of an
+    /// end stop, and at which a true leg speed exceeded `rate_fraction · v_max` (must be 0:
+    /// the workspace the cueing promises, through the platform). Speeds are central
+    /// differences over ±[`SPEED_HALF_SPAN`] samples, as the bound's verification judges
+    /// them (python/platform_cosim/cueing/optimal/verify.py).
+    pub stroke_margin_violations: u64,
+    pub leg_speed_violations: u64,
     /// Predictive cueing: re-plans whose solve gave no plan (the fallback ran); 0 for the
     /// washout.
     pub solver_fallbacks: u64,
@@ -240,6 +251,15 @@ pub fn evaluate_with(
     let (mut vehicle, mut simulator) = (Vec::new(), Vec::new());
     let (mut peak, mut guard_samples, mut contacts) = (0.0f64, 0u64, 0u32);
     let mut peak_heave = 0.0f64;
+    let (margin, speed_limit) = (
+        chain.cueing.stroke_margin,
+        chain.cueing.rate_fraction * chain.cueing.v_max,
+    );
+    let (mut margin_violations, mut speed_violations) = (0u64, 0u64);
+    // The last 2·SPEED_HALF_SPAN + 1 true strokes, oldest first once full.
+    let span = 2 * SPEED_HALF_SPAN;
+    let mut recent: std::collections::VecDeque<[f64; 3]> =
+        std::collections::VecDeque::with_capacity(span + 1);
     let mut cursor = 0;
     for k in 0..steps {
         let t = k as f64 * period;
@@ -259,6 +279,20 @@ pub fn evaluate_with(
             if s <= 1e-9 || s >= stroke - 1e-9 {
                 contacts += 1;
             }
+            if s < margin || s > stroke - margin {
+                margin_violations += 1;
+            }
+        }
+        if recent.len() > span {
+            recent.pop_front();
+        }
+        recent.push_back(strokes);
+        if recent.len() > span {
+            for (now, before) in recent[span].iter().zip(&recent[0]) {
+                if (now - before).abs() / (span as f64 * period) > speed_limit {
+                    speed_violations += 1;
+                }
+            }
         }
         peak_heave = peak_heave.max((plant.true_pose.heave - start_pose.heave).abs());
         vehicle.push(cue);
@@ -277,6 +311,8 @@ pub fn evaluate_with(
         guard_active_time: guard_samples as f64 * period,
         guard_active_fraction: guard_samples as f64 / steps.max(1) as f64,
         end_stop_contacts: contacts,
+        stroke_margin_violations: margin_violations,
+        leg_speed_violations: speed_violations,
         solver_fallbacks: cueing.solver_fallbacks(),
     })
 }

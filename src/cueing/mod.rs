@@ -9,6 +9,7 @@ mod head;
 pub mod metrics;
 mod params;
 pub mod predictive;
+pub mod random_drive;
 mod tilt;
 pub mod tuning;
 pub mod tustin;

@@ -16,6 +16,7 @@ use pneumatic_platform::cueing::evaluation::{
     VEHICLE_CSV_HEADER, WARMUP,
 };
 use pneumatic_platform::cueing::metrics::AXES;
+use pneumatic_platform::cueing::random_drive::random_manoeuvre;
 use pneumatic_platform::cueing::tuning::{
     dominant_axis, dominant_ratio, manoeuvre_cost, objective, summed_ratio, KNOBS,
 };
@@ -41,6 +42,10 @@ objective for given parameters)";
 const AFTER_HELP: &str = "\
 FILE.csv (--vehicle): columns time,f_x,f_y,f_z,omega_x,omega_y,omega_z (s, m/s2, rad/s; ISO
 8855 vehicle axes at the driver's head), e.g. from `platform-cosim vehicle-cues`.
+--random-drive SEED (--duration S, default 1800): the seeded random drive of issue 22 (steps of
+f_x, f_y within 8 m/s2, f_z within g +- 4, angular velocities within 60 deg/s, held 0.05-2 s,
+noise on every 1 ms sample; src/cueing/random_drive.rs) as one more manoeuvre. A 30-minute
+drive runs both the cueing and no motion through the chain: several minutes.
 --set: any parameter of MotionCueing.fmu by its FMI name (gravity=9.81 for a vehicle model
 with g = 9.81). Manoeuvres named braking or step_steer (by file stem) are sustained cues,
 judged on their dominant axis too.
@@ -78,9 +83,24 @@ pub struct CueingArgs {
     #[arg(
         long = "vehicle",
         value_name = "FILE.csv",
-        required_unless_present_any = ["knobs", "tune"]
+        required_unless_present_any = ["knobs", "tune", "random_drive"]
     )]
     vehicles: Vec<String>,
+
+    /// A seeded random drive (steps up to ±8 m/s², ±60°/s, with noise; issue 22) as one more
+    /// manoeuvre, named random_drive_SEED
+    #[arg(long, value_name = "SEED")]
+    random_drive: Option<u64>,
+
+    /// With --random-drive: its length, s
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 1800.0,
+        requires = "random_drive",
+        value_parser = parse_duration
+    )]
+    duration: f64,
 
     /// A parameter of MotionCueing.fmu by its FMI name, e.g. gravity=9.81; repeatable
     #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_setting)]
@@ -120,6 +140,15 @@ pub struct CueingArgs {
     /// (a scripted or recorded drive); without it the planner forecasts them
     #[arg(long, conflicts_with = "objective")]
     preview: bool,
+}
+
+fn parse_duration(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(d) if d.is_finite() && d > 0.0 && d <= 86_400.0 => Ok(d),
+        _ => Err(format!(
+            "'{text}' is not a duration (s, > 0 and at most a day)"
+        )),
+    }
 }
 
 fn parse_ratio(text: &str) -> Result<f64, String> {
@@ -350,11 +379,19 @@ pub fn run(args: CueingArgs) -> Outcome {
     if args.knobs {
         return write_knobs(&cueing, &mut out);
     }
-    let manoeuvres: Vec<Manoeuvre> = args
+    let mut manoeuvres: Vec<Manoeuvre> = args
         .vehicles
         .iter()
         .map(|p| read(p))
         .collect::<Result<_, _>>()?;
+    if let Some(seed) = args.random_drive {
+        manoeuvres.push(random_manoeuvre(
+            seed,
+            args.duration,
+            cueing.period,
+            cueing.gravity,
+        ));
+    }
     let chain = Chain {
         cueing,
         plant: PlantParams::default(),
@@ -395,7 +432,7 @@ pub fn run(args: CueingArgs) -> Outcome {
         );
         let _ = writeln!(
             text,
-            "{}: summed perceived error {:.3} (no motion {:.3}, ratio {:.2}); peak stroke used {:.1} mm ({:.0} %), heave used {:.1} mm, guard active {:.2} s ({:.1} %), end-stop contacts {}, solver fallbacks {}",
+            "{}: summed perceived error {:.3} (no motion {:.3}, ratio {:.2}); peak stroke used {:.1} mm ({:.0} %), heave used {:.1} mm, guard active {:.2} s ({:.1} %), end-stop contacts {}, stroke-margin violations {}, leg-speed violations {}, solver fallbacks {}",
             r.name,
             moving,
             still,
@@ -406,6 +443,8 @@ pub fn run(args: CueingArgs) -> Outcome {
             r.guard_active_time,
             100.0 * r.guard_active_fraction,
             r.end_stop_contacts,
+            r.stroke_margin_violations,
+            r.leg_speed_violations,
             r.solver_fallbacks
         );
         for (axis, (c, n)) in AXES.iter().zip(r.cueing.iter().zip(&r.no_motion)) {

@@ -4,8 +4,10 @@
 //!
 //! - [`model`]: the prediction model (platform reference, linearised head cues, vestibular
 //!   organs) and its exact discretisation;
-//! - [`qp`]: the quadratic program, built once, of which each update rewrites only the
-//!   dynamics' right-hand side;
+//! - [`qp`]: the quadratic program as written down (the blocks, the weights, the workspace;
+//!   its sparse form the reference of the condensed one);
+//! - [`condensed`]: the same program with the states eliminated, built once, of which each
+//!   update rewrites only the linear cost and the right-hand sides;
 //! - [`solver`]: Clarabel, built once, updated in place;
 //! - [`forecast`]: the cues expected over the horizon (preview, or the cue now decaying);
 //! - [`fallback`]: the shifted previous plan, then a return home, when the solver gives none;
@@ -13,6 +15,7 @@
 //!   accelerations exactly, the model's state tracked with the cues that came, the existing
 //!   workspace guard as the last line.
 
+mod condensed;
 mod fallback;
 mod forecast;
 mod model;
@@ -23,9 +26,10 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
+use self::condensed::Condensed;
 use self::fallback::ReturnHome;
 use self::model::{Continuous, Discrete, HEAVE, NU, NW, NX, PITCH, ROLL};
-use self::qp::{blocks_of, u_index, Program, Weights, Workspace};
+use self::qp::{blocks_of, Weights, Workspace};
 use self::solver::{QpSolver, ITERATION_BUDGET};
 use super::evaluation::{Manoeuvre, THRESHOLDS};
 use super::guard::Guard;
@@ -108,14 +112,15 @@ struct State {
 /// Built from the parameters alone.
 struct Derived {
     step: Discrete,
-    program: Program,
+    program: Condensed,
     solver: QpSolver,
     guard: Guard,
     block_samples: Vec<u32>,
     rate_limit: f64,
     #[cfg(test)]
     guard_geometry: Geometry,
-    /// Scratch: the right-hand side and the forecast (allocated once).
+    /// Scratch: the linear cost, the right-hand side and the forecast (allocated once).
+    q: Vec<f64>,
     b: Vec<f64>,
     forecast: Vec<[f64; NW]>,
 }
@@ -128,8 +133,8 @@ impl Derived {
         let workspace =
             linearised_workspace(&geometry, params.stroke_margin, RATE_SHARE * rate_limit);
         let (block_samples, lengths) = blocks_of(params.period);
-        let program = Program::new(&model, &weights(params), &workspace, lengths);
-        let solver = QpSolver::new(&program, ITERATION_BUDGET)
+        let program = Condensed::new(&model, &weights(params), &workspace, lengths);
+        let solver = solver_of(&program, ITERATION_BUDGET)
             .map_err(|e| ParamError::new("algorithm", 2.0, e))?;
         let guard = Guard::new(
             geometry,
@@ -139,7 +144,8 @@ impl Derived {
         );
         Ok(Derived {
             step: model.hold(params.period),
-            b: program.b.clone(),
+            q: vec![0.0; program.variables()],
+            b: vec![0.0; program.constraints()],
             forecast: vec![[0.0; NW]; program.blocks()],
             program,
             solver,
@@ -150,6 +156,18 @@ impl Derived {
             guard_geometry: params.geometry.build()?,
         })
     }
+}
+
+/// Clarabel for `program` with `budget` iterations per solve (the vectors are the update's).
+fn solver_of(program: &Condensed, budget: u32) -> Result<QpSolver, String> {
+    QpSolver::new(
+        &program.p,
+        &vec![0.0; program.variables()],
+        &program.a,
+        &vec![0.0; program.constraints()],
+        &program.cones,
+        budget,
+    )
 }
 
 #[cfg(test)]
@@ -445,13 +463,12 @@ fn sample(
                 &mut d.forecast,
             ),
         }
-        d.program.write_dynamics(&mut d.b, &s.x, &d.forecast);
+        d.program.write(&mut d.q, &mut d.b, &s.x, &d.forecast);
         s.solves += 1;
-        let blocks = d.program.blocks();
-        match d.solver.solve(&d.b) {
+        match d.solver.solve(&d.q, &d.b) {
             Ok(z) => {
                 for (k, u) in s.plan.iter_mut().enumerate() {
-                    let at = u_index(blocks, k);
+                    let at = Condensed::u_index(k);
                     *u = [z[at], z[at + 1], z[at + 2]];
                 }
                 s.block = 0;

@@ -1,20 +1,26 @@
-//! The planner's quadratic program, built once: the horizon's blocks, the cost on the
-//! perceived errors and the workspace as linear constraints. Each update changes only the
-//! right-hand side of the dynamics (the state now and the forecast cues), written in place.
+//! The planner's quadratic program as it is written down: the horizon's blocks, the cost on
+//! the perceived errors and the workspace as linear constraints. The planner solves its
+//! condensed form ([`super::condensed`], the states eliminated: the same optimum at a third
+//! of the cost); the sparse form here is the reference the condensed one is tested against,
+//! and this module holds what both share (the blocks, the weights, the workspace).
 //!
-//! Variables `z = [x₁ … x_N, u₀ … u_{N−1}]` (the sparse, uncondensed form: the KKT system is
-//! banded, so its factorisation costs O(N), where the condensed form's dense Hessian would
-//! cost O(N³)). Rows, in Clarabel's `A z + s = b`:
+//! Variables `z = [x₁ … x_N, u₀ … u_{N−1}]` (the sparse form: a banded KKT system of 615 for
+//! 12 blocks, where the condensed one is 183 wide and dense in its 36 variables; at this
+//! horizon the dense one is the cheaper). Rows, in Clarabel's `A z + s = b`:
 //! - the dynamics `x_{k+1} − A_k x_k − B_k u_k = E_k w_k` (`+ A₀ x₀` for the first), zero cone;
 //! - the platform at rest at the end of the horizon (`θ̇ = φ̇ = ḣ = 0`), zero cone: what makes
 //!   the plan's tail a safe fallback (the shifted plan ends at rest, inside);
 //! - per block end and leg, the stroke within `[low, high]` and the stroke rate within
 //!   `±v_limit`, both through the strokes' Jacobian at home, nonnegative cone.
 
+#[cfg(test)]
 use clarabel::algebra::CscMatrix;
+#[cfg(test)]
 use clarabel::solver::SupportedConeT;
 
-use super::model::{Continuous, Discrete, HEAVE, NU, NW, NX, NY, PITCH, ROLL};
+use super::model::{Continuous, HEAVE, NU, NX, NY, PITCH, ROLL};
+#[cfg(test)]
+use super::model::{Discrete, NW};
 
 /// The plan's blocks, `(count, length in s)`: 10 ms first (the re-planning period), coarser
 /// further out (move blocking), 1.09 s in all (12 blocks: the solve time grows with
@@ -47,6 +53,39 @@ pub struct Workspace {
     pub rate_limit: f64,
 }
 
+/// The cost's weight on a block's end state per second, `Q = Cᵀ W C` plus the washout and
+/// rate weights on the diagonal (symmetric, full).
+#[allow(clippy::needless_range_loop)]
+pub fn state_weight(model: &Continuous, weights: &Weights) -> [[f64; NX]; NX] {
+    let mut q = [[0.0; NX]; NX];
+    for (axis, &w) in weights.error.iter().enumerate() {
+        for i in 0..NX {
+            for j in 0..NX {
+                q[i][j] += w * model.c[(axis, i)] * model.c[(axis, j)];
+            }
+        }
+    }
+    q[PITCH][PITCH] += weights.tilt;
+    q[ROLL][ROLL] += weights.tilt;
+    q[HEAVE][HEAVE] += weights.heave;
+    q[PITCH + 1][PITCH + 1] += weights.tilt_rate;
+    q[ROLL + 1][ROLL + 1] += weights.tilt_rate;
+    q[HEAVE + 1][HEAVE + 1] += weights.heave_rate;
+    q
+}
+
+/// The cost's weight on a block's accelerations per second (diagonal).
+pub fn input_weight(weights: &Weights) -> [f64; NU] {
+    [
+        weights.tilt_acceleration,
+        weights.tilt_acceleration,
+        weights.heave_acceleration,
+    ]
+}
+
+/// The sparse program: the reference the condensed one ([`super::condensed`]) is tested
+/// against (the same optimum), kept as it is written down.
+#[cfg(test)]
 /// The program's fixed data and where each piece lies.
 pub struct Program {
     pub p: CscMatrix<f64>,
@@ -72,19 +111,23 @@ pub fn blocks_of(period: f64) -> (Vec<u32>, Vec<f64>) {
         .unzip()
 }
 
+#[cfg(test)]
 pub const fn x_index(k: usize) -> usize {
     k * NX
 }
 
+#[cfg(test)]
 pub fn u_index(blocks: usize, k: usize) -> usize {
     blocks * NX + k * NU
 }
 
 /// The rows of the dynamics (then the terminal rest, then the inequalities).
+#[cfg(test)]
 pub const fn dynamics_rows(blocks: usize) -> usize {
     blocks * NX
 }
 
+#[cfg(test)]
 impl Program {
     /// Built once, at initialisation (matrix indices as the program is written down).
     #[allow(clippy::needless_range_loop)]
@@ -98,38 +141,14 @@ impl Program {
         let holds: Vec<Discrete> = lengths.iter().map(|&l| model.hold(l)).collect();
         let n = n_blocks * (NX + NU);
         // P: the cost's Hessian, upper triangle (½ zᵀ P z).
-        let mut output_weight = [[0.0; NX]; NX];
-        for (axis, &w) in weights.error.iter().enumerate() {
-            for i in 0..NX {
-                for j in 0..NX {
-                    output_weight[i][j] += w * model.c[(axis, i)] * model.c[(axis, j)];
-                }
-            }
-        }
-        let diagonal_state = {
-            let mut d = [0.0; NX];
-            d[PITCH] = weights.tilt;
-            d[ROLL] = weights.tilt;
-            d[HEAVE] = weights.heave;
-            d[PITCH + 1] = weights.tilt_rate;
-            d[ROLL + 1] = weights.tilt_rate;
-            d[HEAVE + 1] = weights.heave_rate;
-            d
-        };
-        let diagonal_input = [
-            weights.tilt_acceleration,
-            weights.tilt_acceleration,
-            weights.heave_acceleration,
-        ];
+        let state = state_weight(model, weights);
+        let diagonal_input = input_weight(weights);
         let (mut pi, mut pj, mut pv) = (Vec::new(), Vec::new(), Vec::new());
         for (k, &length) in lengths.iter().enumerate() {
             let base = x_index(k);
             for i in 0..NX {
                 for j in i..NX {
-                    let mut value = output_weight[i][j];
-                    if i == j {
-                        value += diagonal_state[i];
-                    }
+                    let value = state[i][j];
                     if value != 0.0 {
                         pi.push(base + i);
                         pj.push(base + j);

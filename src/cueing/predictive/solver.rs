@@ -10,17 +10,26 @@ use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus,
 };
 
-use super::qp::Program;
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::SupportedConeT;
 
 /// The interior-point iterations one update may take.
 pub const ITERATION_BUDGET: u32 = 40;
 
-/// Clarabel's defaults are 1e-8 and 10 refinements: a plan needs far less (1e-6 of a cost
-/// in threshold units, 1e-7 of a stroke's metre), and each iteration and refinement is a
-/// solve of the KKT system, most of the time of an update.
+/// Clarabel's defaults are 1e-8: a plan needs far less (1e-6 of a cost in threshold units,
+/// 1e-7 of a stroke's metre), and each iteration is a factorisation and two solves of the
+/// KKT system, most of the time of an update.
 const GAP_TOLERANCE: f64 = 1e-6;
 const FEASIBILITY_TOLERANCE: f64 = 1e-7;
-const REFINEMENTS: u32 = 3;
+/// No iterative refinement of the KKT solves. Profiled on the random drive (perf, issue 22),
+/// the refinement steps (a product with the full KKT matrix and a solve each) were 40 % of
+/// an update; without them the update's p50 fell from 2.2 to 1.4 ms with the same
+/// iterations (14 at most) and no failed solve. Termination is judged on the residuals of
+/// the unregularised program, not on the KKT solves, so a plan Clarabel calls solved meets
+/// the tolerances above either way (the test `the_condensed_program_has_the_sparse_optimum`
+/// holds the plans to the sparse optimum). Static regularisation stays on: the Hessian is
+/// only semidefinite in some directions.
+const REFINEMENT: bool = false;
 
 pub struct QpSolver {
     solver: DefaultSolver<f64>,
@@ -54,34 +63,35 @@ fn settings(budget: u32) -> DefaultSettings<f64> {
         .tol_gap_abs(GAP_TOLERANCE)
         .tol_gap_rel(GAP_TOLERANCE)
         .tol_feas(FEASIBILITY_TOLERANCE)
-        .iterative_refinement_max_iter(REFINEMENTS)
+        .iterative_refinement_enable(REFINEMENT)
         .build()
         .unwrap_or_default()
 }
 
 impl QpSolver {
-    /// The solver of `program` (its KKT buffers allocated here, once) with an iteration
-    /// budget.
-    pub fn new(program: &Program, budget: u32) -> Result<QpSolver, String> {
-        let solver = DefaultSolver::new(
-            &program.p,
-            &program.q,
-            &program.a,
-            &program.b,
-            &program.cones,
-            settings(budget),
-        )
-        .map_err(|e| format!("the QP solver refuses the program: {e}"))?;
+    /// The solver of the program `½ zᵀ P z + qᵀ z` subject to `A z + s = b`, `s` in
+    /// `cones` (its KKT buffers allocated here, once) with an iteration budget.
+    pub fn new(
+        p: &CscMatrix<f64>,
+        q: &[f64],
+        a: &CscMatrix<f64>,
+        b: &[f64],
+        cones: &[SupportedConeT<f64>],
+        budget: u32,
+    ) -> Result<QpSolver, String> {
+        let solver = DefaultSolver::new(p, q, a, b, cones, settings(budget))
+            .map_err(|e| format!("the QP solver refuses the program: {e}"))?;
         if !solver.is_data_update_allowed() {
             return Err("the QP solver would not take data updates".into());
         }
         Ok(QpSolver { solver })
     }
 
-    /// Solves with the right-hand side `b`; the primal solution.
-    pub fn solve(&mut self, b: &Vec<f64>) -> Result<&[f64], SolveFailure> {
+    /// Solves with the linear cost `q` and the right-hand side `b`; the primal solution.
+    pub fn solve(&mut self, q: &Vec<f64>, b: &Vec<f64>) -> Result<&[f64], SolveFailure> {
         self.solver
-            .update_b(b)
+            .update_q(q)
+            .and_then(|()| self.solver.update_b(b))
             .map_err(|_| SolveFailure::Status(SolverStatus::Unsolved))?;
         self.solver.solve();
         match self.solver.solution.status {

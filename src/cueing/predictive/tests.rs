@@ -143,7 +143,7 @@ fn a_forced_solver_failure_falls_back_and_stays_feasible() {
         p.outputs()
     );
     let derived = p.derived.as_mut().unwrap();
-    derived.solver = QpSolver::new(&derived.program, 1).unwrap();
+    derived.solver = solver_of(&derived.program, 1).unwrap();
     run(&mut p, 1500, 1510, &mut messages, &mut last);
     assert_eq!(p.fallbacks(), 1);
     assert_eq!(p.state.mode, Mode::Plan, "the shifted plan runs first");
@@ -230,4 +230,219 @@ fn the_linearised_workspace_is_inside() {
         1e3 * worst
     );
     assert!(worst < LINEARISATION_MARGIN, "{worst}");
+}
+
+/// `½ zᵀ P z` for `P` given by its upper triangle.
+fn half_quadratic(p: &clarabel::algebra::CscMatrix<f64>, z: &[f64]) -> f64 {
+    let mut sum = 0.0;
+    for j in 0..p.n {
+        for at in p.colptr[j]..p.colptr[j + 1] {
+            let (i, v) = (p.rowval[at], p.nzval[at]);
+            sum += if i == j {
+                0.5 * v * z[i] * z[i]
+            } else {
+                v * z[i] * z[j]
+            };
+        }
+    }
+    sum
+}
+
+/// The condensed program the planner solves has the optimum of the sparse program as it is
+/// written down (qp::Program), on the states and forecasts of a run on random cues (steps up
+/// to ±8 m/s², ±60°/s, and noise):
+/// - both solved by Clarabel at its default tolerances (1e-8): the same cost, and the same
+///   accelerations as far as the cost determines them;
+/// - the planner's own plan (condensed, at its tolerances) as close to that optimum as the
+///   sparse program at the same tolerances (the planner before condensing) comes, and the
+///   same cost.
+#[test]
+fn the_condensed_program_has_the_sparse_optimum() {
+    use clarabel::algebra::CscMatrix;
+    use clarabel::solver::{
+        DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+    };
+    let tight = |p: &CscMatrix<f64>,
+                 q: &[f64],
+                 a: &CscMatrix<f64>,
+                 b: &[f64],
+                 cones: &[SupportedConeT<f64>]| {
+        let mut solver = DefaultSolver::new(
+            p,
+            q,
+            a,
+            b,
+            cones,
+            DefaultSettings {
+                verbose: false,
+                ..DefaultSettings::default()
+            },
+        )
+        .unwrap();
+        solver.solve();
+        assert_eq!(solver.solution.status, SolverStatus::Solved);
+        solver.solution.x
+    };
+    let params = predictive();
+    let mut p = PredictiveCueing::new(params, 0.0).unwrap();
+    let model = Continuous::new(params.gravity, params.head_height);
+    let geometry = params.geometry.build().unwrap();
+    let workspace = linearised_workspace(
+        &geometry,
+        params.stroke_margin,
+        RATE_SHARE * params.rate_fraction * params.v_max,
+    );
+    let (_, lengths) = blocks_of(params.period);
+    let sparse = qp::Program::new(&model, &weights(&params), &workspace, lengths);
+    let mut sparse_solver = QpSolver::new(
+        &sparse.p,
+        &sparse.q,
+        &sparse.a,
+        &sparse.b,
+        &sparse.cones,
+        ITERATION_BUDGET,
+    )
+    .unwrap();
+    let blocks = sparse.blocks();
+    let u0 = qp::u_index(blocks, 0);
+    let mut numbers = Numbers(0x00c0_de22);
+    let mut cue = VehicleCues::REST;
+    let mut hold = 0;
+    let mut compared = 0;
+    // The largest differences: tight against tight, the planner's plan and the sparse
+    // program's at the planner's tolerances against the tight optimum (accelerations as a
+    // fraction of the largest), and the planner's cost against the optimum's.
+    let (mut tight_u, mut planner_u, mut sparse_u) = (0.0f64, 0.0f64, 0.0f64);
+    let (mut tight_cost, mut planner_cost) = (0.0f64, 0.0f64);
+    for k in 0..12_000u64 {
+        if hold == 0 {
+            hold = numbers.range(50.0, 1500.0) as u32;
+            let rate = 60f64.to_radians();
+            cue = VehicleCues {
+                specific_force: [
+                    numbers.range(-8.0, 8.0),
+                    numbers.range(-8.0, 8.0),
+                    9.81 + numbers.range(-4.0, 4.0),
+                ],
+                angular_velocity: [numbers.range(-rate, rate), numbers.range(-rate, rate), 0.0],
+            };
+        }
+        hold -= 1;
+        let mut noisy = cue;
+        noisy.specific_force[1] += numbers.range(-0.3, 0.3);
+        let replans = p.state.until_replan == 0;
+        let x0 = p.state.x;
+        p.do_step(k as f64 * 1e-3, 1e-3, &noisy);
+        // Every seventh re-plan (the tight solves are the slow ones).
+        if !replans || k % 70 != 0 {
+            continue;
+        }
+        let d = p.derived.as_mut().unwrap();
+        let forecast = d.forecast.clone();
+        let mut b = sparse.b.clone();
+        sparse.write_dynamics(&mut b, &x0, &forecast);
+        let z = tight(&sparse.p, &sparse.q, &sparse.a, &b, &sparse.cones);
+        let (mut qc, mut bc) = (d.q.clone(), d.b.clone());
+        d.program.write(&mut qc, &mut bc, &x0, &forecast);
+        let condensed = tight(&d.program.p, &qc, &d.program.a, &bc, &d.program.cones);
+        let production = sparse_solver.solve(&sparse.q, &b).unwrap().to_vec();
+        // A plan in the sparse variables (its states run through the blocks).
+        let expand = |plan: &[[f64; NU]]| {
+            let mut z = vec![0.0; sparse.p.n];
+            let mut x = x0;
+            for (k, (hold, u)) in sparse.holds.iter().zip(plan).enumerate() {
+                x = hold.step(&x, u, &forecast[k]);
+                z[qp::x_index(k)..qp::x_index(k) + NX].copy_from_slice(&x);
+                let at = qp::u_index(blocks, k);
+                z[at..at + NU].copy_from_slice(u);
+            }
+            z
+        };
+        let planned = expand(&p.state.plan);
+        let condensed_plan: Vec<[f64; NU]> =
+            condensed.chunks(NU).map(|u| [u[0], u[1], u[2]]).collect();
+        let relative = |z: &[f64], optimum: f64| {
+            (half_quadratic(&sparse.p, z) - optimum).abs() / optimum.abs().max(1e-9)
+        };
+        let scale = z[u0..].iter().fold(1.0f64, |m, u| m.max(u.abs()));
+        let apart = |u: &[f64]| {
+            u.iter()
+                .zip(&z[u0..])
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs() / scale))
+        };
+        tight_u = tight_u.max(apart(&condensed));
+        planner_u = planner_u.max(apart(&planned[u0..]));
+        sparse_u = sparse_u.max(apart(&production[u0..]));
+        let optimum = half_quadratic(&sparse.p, &z);
+        tight_cost = tight_cost.max(relative(&expand(&condensed_plan), optimum));
+        planner_cost = planner_cost.max(relative(&planned, optimum));
+        compared += 1;
+    }
+    eprintln!(
+        "{compared} plans against the sparse optimum: condensed at 1e-8 within {tight_u:.2e} \
+         of the largest acceleration, its cost within {tight_cost:.2e}; the planner's plan within {planner_u:.2e} (the sparse \
+         program at the planner's tolerances: {sparse_u:.2e}), its cost within {planner_cost:.2e}"
+    );
+    assert_eq!(p.fallbacks(), 0);
+    assert!(compared >= 150, "{compared}");
+    // The cost is flat along some plans (the accelerations' weights are small): the optimum's
+    // cost is determined far more sharply than its accelerations (to about 1e-3 of them).
+    assert!(
+        tight_cost < 1e-7 && tight_u < 1e-2,
+        "{tight_cost} {tight_u}"
+    );
+    assert!(planner_u <= 2.0 * sparse_u + 1e-4, "{planner_u} {sparse_u}");
+    assert!(planner_cost < 1e-5, "{planner_cost}");
+}
+
+/// Safe when the solver fails mid-drive: on the random drive, a solver whose budget is one
+/// iteration for 5 s (every solve fails: the shifted plan, then the return home), then the
+/// normal solver again. Every failed solve is counted, the first logged once; every
+/// reference is inside and within the rate limit throughout; the planner plans again
+/// afterwards. (Through the platform see tests/cueing_random_drive.rs.)
+#[test]
+fn a_forced_failure_mid_random_drive_falls_back_inside() {
+    use crate::cueing::random_drive::RandomDrive;
+    let params = predictive();
+    let period = params.period;
+    let mut p = PredictiveCueing::new(params, 0.0).unwrap();
+    let mut drive = RandomDrive::new(3, params.gravity);
+    let (fail_from, fail_to, end) = (20_000u64, 25_000u64, 35_000u64);
+    let (mut last, mut messages) = (Pose::HOME, 0);
+    let mut modes = Vec::new();
+    let swap = |p: &mut PredictiveCueing, budget: u32| {
+        let derived = p.derived.as_mut().unwrap();
+        derived.solver = solver_of(&derived.program, budget).unwrap();
+    };
+    for k in 0..end {
+        if k == fail_from {
+            assert_eq!(p.fallbacks(), 0);
+            swap(&mut p, 1);
+        }
+        if k == fail_to {
+            assert_eq!(
+                p.fallbacks(),
+                (fail_to - fail_from) / 10,
+                "every solve failed, counted"
+            );
+            swap(&mut p, ITERATION_BUDGET);
+        }
+        let t = k as f64 * period;
+        if p.do_step(t, period, &drive.next_cues(period))
+            .first_fallback
+            .is_some()
+        {
+            messages += 1;
+        }
+        assert_inside(&p, &last);
+        last = p.outputs().reference;
+        modes.push(p.state.mode);
+    }
+    assert_eq!(messages, 1, "the first failure is logged once");
+    assert_eq!(p.fallbacks(), (fail_to - fail_from) / 10);
+    // The shifted plan ran out and the return home took over within the failure.
+    assert!(modes[(fail_from + 1500) as usize..fail_to as usize]
+        .iter()
+        .any(|m| matches!(m, Mode::Returning(_) | Mode::Home)));
+    assert_eq!(modes[end as usize - 1], Mode::Plan, "it plans again");
 }
