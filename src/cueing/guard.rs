@@ -7,14 +7,27 @@
 //! mapped through a `tanh` that meets the identity with slope 1 at the knee and never reaches
 //! the boundary), so the motion is scaled back, never clipped into a step.
 
-use crate::kinematics::{Geometry, Pose};
+use crate::kinematics::{forward_kinematics, Geometry, Pose};
+
+/// What the platform (the cascade controller with feedforward on the as-built plant, SPEC §7)
+/// follows within the workspace the cueing promises (strokes `stroke_margin` from the end
+/// stops, leg speeds within `rate_fraction · v_max`): the references keep `TRACKING_MARGIN`
+/// further in, their stroke rates within `TRACKING_RATE_SHARE` of the rate limit and their
+/// stroke accelerations within `STROKE_ACCELERATION`, m/s². Chosen from the true strokes
+/// through the closed loop on the seeded random drive (docs/cueing.md, "Safe under
+/// anything"): the loop lags its references by up to 10 mm at these rates (RMS 4.9 mm),
+/// and overshoots in speed once the references' stroke rates change by more than about
+/// 3 m/s² (at 5 m/s², 0.8 of the rate: leg speeds to 0.57 m/s, strokes into the margin).
+pub const STROKE_ACCELERATION: f64 = 3.0;
+pub const TRACKING_MARGIN: f64 = 0.012;
+pub const TRACKING_RATE_SHARE: f64 = 0.75;
 
 /// Bisection steps that locate the boundary along a ray: to 2⁻²⁴ of the ray's length.
 const BISECTIONS: u32 = 24;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Guard {
-    geometry: Geometry,
+    pub(crate) geometry: Geometry,
     low: f64,
     high: f64,
     /// How far every stroke is from its limits at home, m, and the platform radius: a pose
@@ -22,13 +35,30 @@ pub struct Guard {
     /// stroke moves at most 1 m per m of heave and `radius` m per rad of tilt).
     clearance: f64,
     radius: f64,
-    /// The largest stroke change in one sample, m.
+    /// The largest stroke change in one sample, m, and the largest change of that change
+    /// from one sample to the next (the stroke acceleration limit times the period²), m.
     max_stroke_step: f64,
+    max_stroke_acceleration_step: f64,
     knee: f64,
 }
 
 impl Guard {
-    pub fn new(geometry: Geometry, margin: f64, max_stroke_step: f64, knee: f64) -> Self {
+    /// The guard of `geometry` for a platform that must keep strokes `margin` from the ends
+    /// and stroke rates within `rate`, m/s: the references keep `margin + TRACKING_MARGIN`,
+    /// `TRACKING_RATE_SHARE · rate` and stroke accelerations within `acceleration`, m/s², at
+    /// one reference every `period` s.
+    pub fn new(
+        geometry: Geometry,
+        margin: f64,
+        rate: f64,
+        acceleration: f64,
+        period: f64,
+        knee: f64,
+    ) -> Self {
+        // The closed loop's room: the references keep further in, and slower, than the
+        // platform must.
+        let margin = margin + TRACKING_MARGIN;
+        let rate = rate * TRACKING_RATE_SHARE;
         let (low, high) = (margin, geometry.stroke - margin);
         let home = geometry.strokes(&Pose::HOME);
         let clearance = home
@@ -47,9 +77,20 @@ impl Guard {
             // A thousandth less, for the rounding of the bound itself.
             clearance: 0.999 * clearance,
             radius,
-            max_stroke_step,
+            max_stroke_step: rate * period,
+            max_stroke_acceleration_step: acceleration * period * period,
             knee,
         }
+    }
+
+    /// The margin the references keep from the end stops, m, and their largest stroke
+    /// rate, m/s, (as the guard enforces them) for a planner that should not be reshaped.
+    pub fn margin(&self) -> f64 {
+        self.low
+    }
+
+    pub fn rate(&self, period: f64) -> f64 {
+        self.max_stroke_step / period
     }
 
     pub fn strokes(&self, pose: &Pose) -> [f64; 3] {
@@ -71,34 +112,80 @@ impl Guard {
     }
 
     /// The reference for `wanted`, given the last one, `previous` (inside, with its
-    /// strokes): `(reference, its strokes, scale)`, `scale` < 1 where the guard pulled it in.
+    /// strokes), and the strokes of the one before, `before` (their difference is the
+    /// strokes' rate now): `(reference, its strokes, scale)`, `scale` < 1 where the guard
+    /// pulled it in or held its rate or acceleration back.
+    ///
+    /// Each stroke's step is kept within the acceleration limit of the last step, within the
+    /// rate limit, and stoppable: after the step, braking at the acceleration limit stops the
+    /// stroke before the margin (`s + Δ²/(2·b) ≤ high`, `b` the largest change of a step in
+    /// one sample, and alike below). Braking by `b` from a stoppable state is stoppable
+    /// again (`s + Δ + (Δ − b)²/(2b) = s + Δ²/(2b) − b/2`), so some step always satisfies all
+    /// three: the limits can never contradict each other (feasible by construction). The
+    /// step taken is the one of braking, moved as far toward the wanted one as the limits
+    /// allow, in stroke space, then turned back into a pose (forward kinematics).
     pub fn apply(
         &self,
         wanted: Pose,
         previous: &Pose,
         previous_strokes: &[f64; 3],
+        before: &[f64; 3],
     ) -> (Pose, [f64; 3], f64) {
         let mut scale = self.workspace_scale(&wanted);
         let mut pose = scaled(&wanted, scale);
         let mut strokes = self.strokes(&pose);
-        // Stroke rates: a step too long is shortened along itself (the strokes are smooth,
-        // so a shorter step in the pose is a proportionally shorter one in the strokes).
-        // The strokes are not linear in the pose, so a few rounds may be needed.
-        for _ in 0..8 {
-            let longest = (0..3)
-                .map(|i| (strokes[i] - previous_strokes[i]).abs())
-                .fold(0.0, f64::max);
-            if longest <= self.max_stroke_step {
-                break;
+        let (b, r) = (self.max_stroke_acceleration_step, self.max_stroke_step);
+        let mut brake = [0.0; 3];
+        let mut lowest = [0.0; 3];
+        let mut highest = [0.0; 3];
+        let mut fraction: f64 = 1.0;
+        for i in 0..3 {
+            let s = previous_strokes[i];
+            let rate = (previous_strokes[i] - before[i]).clamp(-r, r);
+            brake[i] = rate - rate.signum() * rate.abs().min(b);
+            let room_up = stoppable_step(self.high - s, b);
+            let room_down = stoppable_step(s - self.low, b);
+            lowest[i] = (rate - b).max(-r).max(-room_down);
+            highest[i] = (rate + b).min(r).min(room_up);
+            if lowest[i] > brake[i] || highest[i] < brake[i] {
+                // Only a state that was not stoppable (decoded, or the first samples of a
+                // run started at the margin) gets here: brake, within the workspace.
+                lowest[i] = brake[i].min((self.high - s).max(0.0));
+                lowest[i] = lowest[i].max((self.low - s).min(0.0));
+                highest[i] = lowest[i];
+                brake[i] = lowest[i];
             }
-            let fraction = 0.999 * self.max_stroke_step / longest;
-            pose = toward(previous, &pose, fraction);
-            strokes = self.strokes(&pose);
+            let step = strokes[i] - s;
+            if step > highest[i] {
+                fraction = fraction.min((highest[i] - brake[i]) / (step - brake[i]));
+            } else if step < lowest[i] {
+                fraction = fraction.min((lowest[i] - brake[i]) / (step - brake[i]));
+            }
+        }
+        if fraction < 1.0 {
+            // Rounding must not carry the step past its limit: a hair less than allowed.
+            let fraction = (fraction * (1.0 - 1e-9)).max(0.0);
+            let target: [f64; 3] = std::array::from_fn(|i| {
+                let step = brake[i] + fraction * (strokes[i] - previous_strokes[i] - brake[i]);
+                previous_strokes[i] + step.clamp(lowest[i], highest[i])
+            });
+            match forward_kinematics(&self.geometry, &target, previous) {
+                Ok(solution) => {
+                    pose = solution.pose;
+                    strokes = self.strokes(&pose);
+                }
+                Err(_) => return (*previous, *previous_strokes, 0.0),
+            }
             scale = scale.min(fraction);
         }
-        let within_rate =
-            (0..3).all(|i| (strokes[i] - previous_strokes[i]).abs() <= self.max_stroke_step);
-        if !within_rate || !strokes.iter().all(|&s| s >= self.low && s <= self.high) {
+        let slack = 1e-12;
+        let within_rate = (0..3)
+            .all(|i| (strokes[i] - previous_strokes[i]).abs() <= self.max_stroke_step + slack);
+        if !within_rate
+            || !strokes
+                .iter()
+                .all(|&s| s >= self.low - slack && s <= self.high + slack)
+        {
             return (*previous, *previous_strokes, 0.0);
         }
         (pose, strokes, scale)
@@ -137,17 +224,21 @@ impl Guard {
     }
 }
 
+/// The longest step (m per sample) after which a stroke `room` from its margin can still
+/// stop there braking by `b` per sample: the root of `Δ + Δ²/(2b) = room` (`room` itself
+/// when there is none, which moves back in).
+fn stoppable_step(room: f64, b: f64) -> f64 {
+    if room <= 0.0 {
+        room
+    } else {
+        b * ((1.0 + 2.0 * room / b).sqrt() - 1.0)
+    }
+}
+
 fn scaled(pose: &Pose, factor: f64) -> Pose {
     Pose::new(pose.roll * factor, pose.pitch * factor, pose.heave * factor)
 }
 
-fn toward(from: &Pose, to: &Pose, fraction: f64) -> Pose {
-    Pose::new(
-        from.roll + fraction * (to.roll - from.roll),
-        from.pitch + fraction * (to.pitch - from.pitch),
-        from.heave + fraction * (to.heave - from.heave),
-    )
-}
 
 #[cfg(test)]
 mod tests {
@@ -158,7 +249,14 @@ mod tests {
     /// The bound never calls a pose inside that is not: it may only skip the exact check.
     #[test]
     fn the_lipschitz_bound_is_conservative() {
-        let guard = Guard::new(GeometryParams::nominal().build().unwrap(), 0.01, 1e-3, 0.7);
+        let guard = Guard::new(
+            GeometryParams::nominal().build().unwrap(),
+            0.01,
+            1.0,
+            STROKE_ACCELERATION,
+            1e-3,
+            0.7,
+        );
         let mut numbers = Numbers(0xb0);
         let mut surely = 0;
         for _ in 0..200_000 {

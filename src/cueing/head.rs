@@ -55,6 +55,12 @@ impl HeadKinematics {
         cues
     }
 
+    /// The last pose remembered.
+    #[inline]
+    pub fn last(&self) -> Pose {
+        self.poses[0]
+    }
+
     /// Remembers `pose` as the last.
     #[inline]
     pub fn push(&mut self, pose: Pose) {

@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::guard::Guard;
+use super::guard::{Guard, STROKE_ACCELERATION};
 use super::head::HeadKinematics;
 use super::params::{CueingParams, G};
 use super::tilt::{TiltFollower, TiltLimits};
@@ -208,7 +208,9 @@ impl MotionCueing {
         Ok(Guard::new(
             params.geometry.build()?,
             params.stroke_margin,
-            params.rate_fraction * params.v_max * params.period,
+            params.rate_fraction * params.v_max,
+            STROKE_ACCELERATION,
+            params.period,
             params.guard_knee,
         ))
     }
@@ -401,8 +403,13 @@ impl MotionCueing {
             Some(guard) => guard,
             None => return,
         };
-        let (reference, strokes, guard_scale) =
-            guard.apply(wanted, &self.last_reference, &self.history_strokes);
+        let before = guard.strokes(&self.head.last());
+        let (reference, strokes, guard_scale) = guard.apply(
+            wanted,
+            &self.last_reference,
+            &self.history_strokes,
+            &before,
+        );
         self.head.push(self.last_reference);
         self.last_reference = reference;
         self.history_strokes = strokes;

@@ -55,6 +55,18 @@ pub struct Condensed {
 /// The rows of the equalities (the rates at rest at the end of the horizon), first in `b`.
 pub const EQUALITIES: usize = 3;
 
+/// The workspace rows are soft: each may be exceeded by the one slack variable `σ ≥ 0`
+/// (the program's last), at a cost `SLACK_LINEAR · σ + SLACK_QUADRATIC · σ²` (σ in m or
+/// m/s). Why: the state the plan starts from is the reference the guard let through, and the
+/// guard brakes at its acceleration limit where a plan might stop harder, so a state near the
+/// edge can leave no plan within the hard rows (Clarabel: primal infeasible; a fallback).
+/// With the slack every program is feasible by construction; the linear term is an exact
+/// penalty (far above the rows' multipliers met on the random drive and the manoeuvres), so a
+/// program feasible without slack has the same plan, and where the plan does use it, the
+/// guard, not the plan, keeps the references inside.
+pub const SLACK_LINEAR: f64 = 1e7;
+pub const SLACK_QUADRATIC: f64 = 1e7;
+
 impl Condensed {
     /// Built once, at initialisation (matrix indices as the program is written down): the same cost and constraints as
     /// [`super::qp::Program::new`] with the same arguments, the states eliminated.
@@ -67,6 +79,8 @@ impl Condensed {
     ) -> Condensed {
         let blocks = lengths.len();
         let n = blocks * NU;
+        // The slack's index, after the accelerations.
+        let slack = n;
         let holds: Vec<Discrete> = lengths.iter().map(|&l| model.hold(l)).collect();
         let q = state_weight(model, weights);
         let r = input_weight(weights);
@@ -118,7 +132,10 @@ impl Condensed {
                 }
             }
         }
-        let p = CscMatrix::new_from_triplets(n, n, pi, pj, pv);
+        pi.push(slack);
+        pj.push(slack);
+        pv.push(2.0 * SLACK_QUADRATIC);
+        let p = CscMatrix::new_from_triplets(n + 1, n + 1, pi, pj, pv);
         // The rows: at rest at the end, then per block and leg the stroke within its room
         // and its rate within the limit (the order of the sparse program's rows).
         let mut rows = Vec::new();
@@ -165,14 +182,23 @@ impl Condensed {
                     av.push(value);
                 }
             }
+            if index >= EQUALITIES {
+                ai.push(index);
+                aj.push(slack);
+                av.push(-1.0);
+            }
         }
-        let a = CscMatrix::new_from_triplets(rows.len(), n, ai, aj, av);
+        // The last row: σ ≥ 0.
+        ai.push(rows.len());
+        aj.push(slack);
+        av.push(-1.0);
+        let a = CscMatrix::new_from_triplets(rows.len() + 1, n + 1, ai, aj, av);
         Condensed {
             p,
             a,
             cones: vec![
                 SupportedConeT::ZeroConeT(EQUALITIES),
-                SupportedConeT::NonnegativeConeT(rows.len() - EQUALITIES),
+                SupportedConeT::NonnegativeConeT(rows.len() + 1 - EQUALITIES),
             ],
             free: vec![[0.0; NX]; blocks],
             holds,
@@ -186,13 +212,14 @@ impl Condensed {
         self.lengths.len()
     }
 
-    /// The program's variables (the accelerations) and rows.
+    /// The program's variables (the accelerations, then the slack) and rows (the
+    /// workspace's, then the slack's sign).
     pub fn variables(&self) -> usize {
-        self.blocks() * NU
+        self.blocks() * NU + 1
     }
 
     pub fn constraints(&self) -> usize {
-        self.rows.len()
+        self.rows.len() + 1
     }
 
     /// Block `k`'s accelerations in a solution.
@@ -208,7 +235,10 @@ impl Condensed {
             x = hold.step(&x, &[0.0; NU], w);
             *free = x;
         }
-        for (j, qj) in q.iter_mut().enumerate() {
+        let n = self.blocks() * NU;
+        q[n] = SLACK_LINEAR;
+        b[self.rows.len()] = 0.0;
+        for (j, qj) in q[..n].iter_mut().enumerate() {
             *qj = (j / NU..self.blocks())
                 .map(|k| dot(&self.gradient[k][j], &self.free[k]))
                 .sum();

@@ -32,7 +32,7 @@ use self::model::{Continuous, Discrete, HEAVE, NU, NW, NX, PITCH, ROLL};
 use self::qp::{blocks_of, Weights, Workspace};
 use self::solver::{QpSolver, ITERATION_BUDGET};
 use super::evaluation::{Manoeuvre, THRESHOLDS};
-use super::guard::Guard;
+use super::guard::{Guard, STROKE_ACCELERATION};
 use super::head::HeadKinematics;
 use super::params::CueingParams;
 use super::washout::{CueingOutputs, VehicleCues};
@@ -130,18 +130,23 @@ impl Derived {
         let geometry = params.geometry.build()?;
         let model = Continuous::new(params.gravity, params.head_height);
         let rate_limit = params.rate_fraction * params.v_max;
+        let guard = Guard::new(
+            geometry,
+            params.stroke_margin,
+            rate_limit,
+            STROKE_ACCELERATION,
+            params.period,
+            GUARD_KNEE,
+        );
+        // The plan keeps the guard's limits (not the looser ones of the parameters), so that
+        // the guard does not reshape it.
+        let rate_limit = guard.rate(params.period);
         let workspace =
-            linearised_workspace(&geometry, params.stroke_margin, RATE_SHARE * rate_limit);
+            linearised_workspace(&guard.geometry, guard.margin(), RATE_SHARE * rate_limit);
         let (block_samples, lengths) = blocks_of(params.period);
         let program = Condensed::new(&model, &weights(params), &workspace, lengths);
         let solver = solver_of(&program, ITERATION_BUDGET)
             .map_err(|e| ParamError::new("algorithm", 2.0, e))?;
-        let guard = Guard::new(
-            geometry,
-            params.stroke_margin,
-            rate_limit * params.period,
-            GUARD_KNEE,
-        );
         Ok(Derived {
             step: model.hold(params.period),
             q: vec![0.0; program.variables()],
@@ -521,8 +526,9 @@ fn sample(
         }
     }
     let wanted = Pose::new(s.x[ROLL], s.x[PITCH], s.x[HEAVE]);
+    let before = d.guard.strokes(&s.head.last());
     let (reference, strokes, guard_scale) =
-        d.guard.apply(wanted, &s.last_reference, &s.history_strokes);
+        d.guard.apply(wanted, &s.last_reference, &s.history_strokes, &before);
     if reference != wanted {
         // The model follows what the platform is sent.
         let last = s.last_reference;

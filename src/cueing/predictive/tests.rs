@@ -28,7 +28,7 @@ fn plan_violation(p: &PredictiveCueing, x0: &[f64; NX]) -> (f64, f64, f64) {
     let d = p.derived.as_ref().unwrap();
     let ws = linearised_workspace(
         &d.geometry_for_tests(),
-        p.state.params.stroke_margin,
+        d.guard.margin(),
         RATE_SHARE * d.rate_limit,
     );
     let mut x = *x0;
@@ -188,8 +188,15 @@ fn algorithm_2_stays_inside_on_the_four_manoeuvres() {
 fn the_linearised_workspace_is_inside() {
     let params = predictive();
     let geometry = params.geometry.build().unwrap();
-    let ws = linearised_workspace(&geometry, params.stroke_margin, 1.0);
-    let guard = Guard::new(geometry, params.stroke_margin, 1.0, GUARD_KNEE);
+    let guard = Guard::new(
+        geometry,
+        params.stroke_margin,
+        1.0,
+        STROKE_ACCELERATION,
+        1e-3,
+        GUARD_KNEE,
+    );
+    let ws = linearised_workspace(&guard.geometry, guard.margin(), 1.0);
     let mut numbers = Numbers(0x11ea);
     let mut worst: f64 = 0.0;
     for _ in 0..20_000 {
@@ -216,10 +223,7 @@ fn the_linearised_workspace_is_inside() {
         );
         assert!(guard.inside(&pose), "{pose:?}");
         let strokes = guard.strokes(&pose);
-        let (low, high) = (
-            params.stroke_margin,
-            params.geometry.stroke - params.stroke_margin,
-        );
+        let (low, high) = (guard.margin(), params.geometry.stroke - guard.margin());
         for s in strokes {
             worst = worst.max(LINEARISATION_MARGIN - (s - low).min(high - s));
         }
