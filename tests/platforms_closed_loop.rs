@@ -11,10 +11,11 @@
 //!   aarch64 glibc as qemu's `-L` root) equal FMI 3 x86_64-linux.
 //!
 //! The cases (`tests/support/platform_runs.rs`) are the pulse run through the two-FMU loop
-//! and MotionSystem in every mode, with and without sensor noise, and MotionCueing. Equal
-//! means equal bits, except that any NaN equals any NaN (which NaN an operation returns is
-//! not portable; none is expected). The darwin binaries cannot run here: no Mach-O loader
-//! exists for Linux, so `tests/platform_binaries.rs` is all that checks them.
+//! and MotionSystem in every mode, with and without sensor noise, and MotionCueing with each
+//! of its algorithms. Equal means equal bits, except that any NaN equals any NaN (which NaN
+//! an operation returns is not portable; none is expected). The darwin binaries cannot run
+//! here: no Mach-O loader exists for Linux, so `tests/platform_binaries.rs` is all that
+//! checks them.
 //!
 //! Ignored by plain `cargo test`: they need the FMUs with every platform, wine, qemu-aarch64
 //! and the cross builds of the example; `scripts/test-platforms` (part of

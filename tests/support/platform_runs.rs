@@ -1,7 +1,9 @@
 //! The closed-loop runs whose results must be the same bits on every platform an FMU runs on
 //! (SPEC §10): the pulse run through the two-FMU loop at 1 ms and through the MotionSystem
 //! FMU at 10 ms, in every controller mode, with and without sensor noise; and MotionCueing
-//! driven by a braking, cornering and bump profile.
+//! driven by a braking, cornering and bump profile, with each of its algorithms (the
+//! classical washout and the predictive planner, whose interior-point solver must give the
+//! same bits everywhere too).
 //!
 //! Shared through `#[path]` by `examples/closed_loop_rows.rs` (cross-compiled for
 //! x86_64-pc-windows-gnu and run under wine against the win64 DLLs) and
@@ -32,8 +34,8 @@ pub enum Lineup {
     Cueing,
 }
 
-/// One run: FMUs, controller mode (1 joint, 2 cascade, 3 cascade_ff; 0 for MotionCueing),
-/// sensor noise on or off.
+/// One run: FMUs, controller mode (1 joint, 2 cascade, 3 cascade_ff; for MotionCueing its
+/// `algorithm`, 1 classical washout, 2 predictive), sensor noise on or off.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Case {
     pub lineup: Lineup,
@@ -56,7 +58,8 @@ pub const CUEING_INPUTS: [&str; 6] = ["f_x", "f_y", "f_z", "omega_x", "omega_y",
 pub const CUEING_DURATION: f64 = 15.0;
 
 impl Case {
-    /// Every case: both platform loops × three modes × noise off and on, and MotionCueing.
+    /// Every case: both platform loops × three modes × noise off and on, and MotionCueing with
+    /// each algorithm.
     pub fn all() -> Vec<Case> {
         let mut cases = Vec::new();
         for lineup in [Lineup::TwoFmus, Lineup::MotionSystem] {
@@ -70,11 +73,13 @@ impl Case {
                 }
             }
         }
-        cases.push(Case {
-            lineup: Lineup::Cueing,
-            mode: 0,
-            noise: false,
-        });
+        for algorithm in 1..=2 {
+            cases.push(Case {
+                lineup: Lineup::Cueing,
+                mode: algorithm,
+                noise: false,
+            });
+        }
         cases
     }
 
@@ -84,7 +89,7 @@ impl Case {
         match self.lineup {
             Lineup::TwoFmus => format!("two_fmus-mode{}-{noise}", self.mode),
             Lineup::MotionSystem => format!("motion_system-mode{}-{noise}", self.mode),
-            Lineup::Cueing => "motion_cueing".into(),
+            Lineup::Cueing => format!("motion_cueing-algorithm{}", self.mode),
         }
     }
 
@@ -212,7 +217,10 @@ pub fn run(case: Case, libraries: &Libraries) -> Vec<f64> {
         Lineup::Cueing => {
             let inputs = value_references::<CueingFmu>(&CUEING_INPUTS);
             let outputs = value_references::<CueingFmu>(&case.columns());
-            let cueing = Instance::initialized::<CueingFmu>(&libraries.cueing, "cueing", |_| {});
+            let algorithm = value_references::<CueingFmu>(&["algorithm"]);
+            let cueing = Instance::initialized::<CueingFmu>(&libraries.cueing, "cueing", |i| {
+                assert_eq!(i.set_integer(&algorithm, &[case.mode]), OK);
+            });
             let steps = (CUEING_DURATION / h).round() as usize;
             let mut values = Vec::with_capacity(steps * outputs.len());
             let mut point = vec![0.0; outputs.len()];
