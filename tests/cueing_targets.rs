@@ -13,10 +13,10 @@ use std::path::PathBuf;
 
 use pneumatic_platform::control::{CascadeParams, ControlMode};
 use pneumatic_platform::cueing::evaluation::{
-    evaluate, Chain, Manoeuvre, ManoeuvreMetrics, WARMUP,
+    evaluate, evaluate_with, Chain, Manoeuvre, ManoeuvreMetrics, NoMotion, WARMUP,
 };
 use pneumatic_platform::cueing::tuning::{dominant_axis, dominant_ratio, summed_ratio};
-use pneumatic_platform::cueing::CueingParams;
+use pneumatic_platform::cueing::{Algorithm, CueingParams};
 use pneumatic_platform::plant::PlantParams;
 
 /// The vehicle model's g (commonroad-vehicle-models), as `--set gravity=9.81`.
@@ -114,4 +114,79 @@ fn issue_11s_washout_keeps_almost_no_heave_on_the_bump() {
     assert!(bump.peak_heave_used < 5e-3, "{}", bump.peak_heave_used);
     let f_z = bump.cueing[F_Z].rms_perceived_error / bump.no_motion[F_Z].rms_perceived_error;
     assert!(f_z > 0.8, "{f_z}");
+}
+
+/// Issue 22, items 2 and 6: the predictive planner (`algorithm` = 2) with the shipped
+/// defaults (tuned by `campaigns/predictive_tuning.toml`, docs/cueing-tuning.md), on the same
+/// in-process chain, against the classical washout's figures computed here.
+fn predictive_ratios(preview: bool, manoeuvres: &[Manoeuvre]) -> Vec<f64> {
+    let chain = Chain {
+        cueing: CueingParams {
+            gravity: VEHICLE_GRAVITY,
+            algorithm: Algorithm::Predictive,
+            ..CueingParams::default()
+        },
+        plant: PlantParams::default(),
+        controller: CascadeParams::with_mode(ControlMode::CascadeFeedforward),
+        warmup: WARMUP,
+    };
+    manoeuvres
+        .iter()
+        .map(|m| {
+            let still = NoMotion::of(m, &chain).unwrap();
+            let metrics = evaluate_with(m, &chain, &still, preview).unwrap();
+            assert_eq!(
+                metrics.end_stop_contacts, 0,
+                "{}, preview {preview}",
+                m.name
+            );
+            assert_eq!(metrics.solver_fallbacks, 0, "{}, preview {preview}", m.name);
+            summed_ratio(&metrics)
+        })
+        .collect()
+}
+
+#[test]
+fn the_shipped_predictive_planner_cues_every_manoeuvre_better_than_the_washout() {
+    let manoeuvres = manoeuvres();
+    let classical: Vec<f64> = metrics(CueingParams::default(), &manoeuvres)
+        .iter()
+        .map(summed_ratio)
+        .collect();
+    let predictive = predictive_ratios(false, &manoeuvres);
+    for ((name, p), c) in MANOEUVRES.iter().zip(&predictive).zip(&classical) {
+        assert!(p < c, "{name}: predictive {p} not below classical {c}");
+    }
+    // Issue 22's bump target without preview.
+    assert!(predictive[3] <= 0.8, "bump: {}", predictive[3]);
+    // The tuning's gain on the sustained cues (docs/cueing-tuning.md: 0.83 and 0.88 of the
+    // washout's; the hand-set values gave 0.90 and 0.98). Issue 22's 0.75 is not reached.
+    for (index, most) in [(0, 0.85), (2, 0.9)] {
+        let share = predictive[index] / classical[index];
+        assert!(share <= most, "{}: {share} of classical", MANOEUVRES[index]);
+    }
+}
+
+#[test]
+fn the_shipped_predictive_planner_with_preview_meets_issue_22s_targets() {
+    let manoeuvres = manoeuvres();
+    let previewed = predictive_ratios(true, &manoeuvres);
+    // Issue 22: within 1.2 times the bound on braking, lane change and step steer.
+    for (index, target) in [(0, 0.30), (1, 0.59), (2, 0.40)] {
+        assert!(
+            previewed[index] <= target,
+            "{}: {} > {target}",
+            MANOEUVRES[index],
+            previewed[index]
+        );
+    }
+    // The bump's target (0.15) is not reached: what the shipped planner gives, no worse.
+    assert!(previewed[3] <= 0.27, "bump: {}", previewed[3]);
+    let without = predictive_ratios(false, &manoeuvres);
+    for ((name, with), without) in MANOEUVRES.iter().zip(&previewed).zip(&without) {
+        assert!(
+            with < without,
+            "{name}: the preview does not help ({with} vs {without})"
+        );
+    }
 }

@@ -59,6 +59,11 @@ pub struct CueingParams {
     /// and per m² of heave per second, beside the perceived errors' (1 per threshold² per s).
     pub washout_tilt: f64,
     pub washout_heave: f64,
+    /// Predictive: the weights on the planned accelerations, per (rad/s²)² of roll and pitch
+    /// and per (m/s²)² of heave per second, on the same scale: they decide how hard the plan
+    /// tilts for a cue it expects to pass (measured: issue 22's tuning, docs/cueing-tuning.md).
+    pub smoothing_tilt: f64,
+    pub smoothing_heave: f64,
     /// Scale of the longitudinal and lateral specific force.
     pub k_f: f64,
     /// Scale of the vertical specific force (heave channel).
@@ -134,6 +139,17 @@ impl Default for CueingParams {
             omega_heave: 1.424,
             zeta_heave: 0.5002,
             omega_heave_break: 0.5332,
+            // Predictive cueing's, tuned by `campaigns/predictive_tuning.toml` (issue 22, item
+            // 6; docs/cueing-tuning.md): the mean ratio over the four manoeuvres without
+            // preview, each held to the washout's. A longer decay than the hand-set 0.3 s and a
+            // light tilt-acceleration weight (its range's lower bound) cue braking and the
+            // step steer better and the lane change worse, up to about the washout's.
+            forecast_decay: 0.714,
+            forecast_decay_heave: 0.002,
+            washout_tilt: 13.8,
+            washout_heave: 1.95,
+            smoothing_tilt: 0.0005,
+            smoothing_heave: 0.0032,
             ..Self::issue_11()
         }
     }
@@ -146,14 +162,17 @@ impl CueingParams {
     pub fn issue_11() -> CueingParams {
         CueingParams {
             algorithm: Algorithm::Classical,
-            // Predictive cueing's, measured on the four manoeuvres without preview (issue 22;
-            // docs/motion-cueing.md): a longer decay cues the braking and the step steer
-            // better and the lane change worse (0.3 s balances them); a bump is over at once
-            // (0.02 s), and a light heave washout (3) leaves it its cue.
+            // Predictive cueing's first, hand-set values (issue 22, before its tuning; the
+            // shipped defaults override them): a longer decay cues the braking and the step
+            // steer better and the lane change worse (0.3 s balanced them); a bump is over at
+            // once (0.02 s), and a light heave washout (3) leaves it its cue; the acceleration
+            // weights were the planner's fixed 0.01.
             forecast_decay: 0.3,
             forecast_decay_heave: 0.02,
             washout_tilt: 10.0,
             washout_heave: 3.0,
+            smoothing_tilt: 0.01,
+            smoothing_heave: 0.01,
             k_f: 0.62,
             k_z: 0.005,
             k_omega: 1.0,
@@ -216,12 +235,15 @@ impl CueingParams {
     pub const FORECAST_DECAY: Range = Range::closed(1e-3, 100.0);
     /// `washout_tilt`, `washout_heave`.
     pub const WASHOUT_WEIGHT: Range = Range::closed(0.0, 1e6);
+    /// `smoothing_tilt`, `smoothing_heave`: above 0, which keeps the program strictly convex
+    /// in the accelerations.
+    pub const SMOOTHING_WEIGHT: Range = Range::closed(1e-6, 1e6);
 
     /// The range each parameter must lie in, `(name, value, min, max)`: wide enough for any
     /// washout a user means, narrow enough that no filter, limit or finite difference can
     /// overflow (a damping of 1e300 rounds a Tustin denominator to 0; a period of 1e-12 s
     /// makes a heave acceleration infinite). The FMU declares the same ranges as min/max.
-    pub fn ranges(&self) -> [(&'static str, f64, f64, f64); 25] {
+    pub fn ranges(&self) -> [(&'static str, f64, f64, f64); 27] {
         let nyquist_half = 0.5 * std::f64::consts::PI / self.period.max(RANGE_PERIOD.0);
         let fixed = |name, value, range: Range| {
             (
@@ -270,6 +292,16 @@ impl CueingParams {
             ),
             fixed("washout_tilt", self.washout_tilt, Self::WASHOUT_WEIGHT),
             fixed("washout_heave", self.washout_heave, Self::WASHOUT_WEIGHT),
+            fixed(
+                "smoothing_tilt",
+                self.smoothing_tilt,
+                Self::SMOOTHING_WEIGHT,
+            ),
+            fixed(
+                "smoothing_heave",
+                self.smoothing_heave,
+                Self::SMOOTHING_WEIGHT,
+            ),
         ]
     }
 

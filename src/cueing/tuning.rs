@@ -8,7 +8,7 @@
 //! `platform cueing --objective`: one objective, here, whatever searches it.
 
 use super::evaluation::ManoeuvreMetrics;
-use super::params::CueingParams;
+use super::params::{Algorithm, CueingParams};
 
 /// A tuned parameter: its name, how to read and write it, and its range.
 pub struct Knob {
@@ -100,6 +100,60 @@ pub const KNOBS: &[Knob] = &[
         range: (0.0, 1.0),
     },
 ];
+
+/// The predictive planner's parameters the search moves (issue 22, item 6), with their
+/// ranges: how it expects the unknown future without preview (the cue now decaying, in the
+/// plane and vertically), the weights that pull its plan home and those on its
+/// accelerations. The decays span a cue
+/// gone within a re-plan to one held past the horizon (1.09 s); the weights span no pull at
+/// all to one that dominates a perceived error of many thresholds.
+pub const PREDICTIVE_KNOBS: &[Knob] = &[
+    Knob {
+        name: "forecast_decay",
+        get: |p| p.forecast_decay,
+        set: |p, v| p.forecast_decay = v,
+        range: (0.02, 3.0),
+    },
+    Knob {
+        name: "forecast_decay_heave",
+        get: |p| p.forecast_decay_heave,
+        set: |p, v| p.forecast_decay_heave = v,
+        range: (0.002, 1.0),
+    },
+    Knob {
+        name: "washout_tilt",
+        get: |p| p.washout_tilt,
+        set: |p, v| p.washout_tilt = v,
+        range: (0.0, 100.0),
+    },
+    Knob {
+        name: "washout_heave",
+        get: |p| p.washout_heave,
+        set: |p, v| p.washout_heave = v,
+        range: (0.0, 30.0),
+    },
+    Knob {
+        name: "smoothing_tilt",
+        get: |p| p.smoothing_tilt,
+        set: |p, v| p.smoothing_tilt = v,
+        range: (0.0005, 0.05),
+    },
+    Knob {
+        name: "smoothing_heave",
+        get: |p| p.smoothing_heave,
+        set: |p, v| p.smoothing_heave = v,
+        range: (0.0005, 0.05),
+    },
+];
+
+/// The knobs of the algorithm `params` select: the washout's [`KNOBS`] or the planner's
+/// [`PREDICTIVE_KNOBS`] (the objective is the same for both).
+pub fn knobs_of(params: &CueingParams) -> &'static [Knob] {
+    match params.algorithm {
+        Algorithm::Classical => KNOBS,
+        Algorithm::Predictive => PREDICTIVE_KNOBS,
+    }
+}
 
 /// The largest share of a manoeuvre the guard may be active.
 pub const GUARD_BUDGET: f64 = 0.05;

@@ -66,8 +66,9 @@ impl FmuModel for CueingFmu {
         SIMPRO roll-pitch-heave platform: from the vehicle's specific force and angular \
         velocity at the driver's head to platform references inside the workspace (docs/specification.md §9)";
     // 2: the algorithm (issue 22): the parameters gained `algorithm` and the predictive
-    // planner's, the state holds either algorithm.
-    const STATE_VERSION: u32 = 2;
+    // planner's, the state holds either algorithm. 3: the planner's parameters gained
+    // smoothing_tilt and smoothing_heave (issue 22's tuning).
+    const STATE_VERSION: u32 = 3;
     const NO_DIRECT_FEEDTHROUGH: bool = true;
 
     fn documentation() -> Vec<super::pages::Section> {
@@ -206,6 +207,8 @@ const CUEING_OWN: &[Variable<M>] = &[
     within(CueingParams::FORECAST_DECAY, parameter("forecast_decay_heave", "Predictive cueing: the same for the vertical specific force f_z (road inputs are short)", "s", |m: &M| m.params.forecast_decay_heave, |m: &mut M, v| m.params.forecast_decay_heave = v)),
     within(CueingParams::WASHOUT_WEIGHT, parameter("washout_tilt", "Predictive cueing: the weight that pulls the planned roll and pitch home: the cost of 1 rad^2 held for 1 s, where a perceived error of one threshold (0.1 m/s2, 3 deg/s) held for 1 s costs 1", "", |m: &M| m.params.washout_tilt, |m: &mut M, v| m.params.washout_tilt = v)),
     within(CueingParams::WASHOUT_WEIGHT, parameter("washout_heave", "Predictive cueing: the weight that pulls the planned heave home: the cost of 1 m^2 held for 1 s, on the same scale", "", |m: &M| m.params.washout_heave, |m: &mut M, v| m.params.washout_heave = v)),
+    within(CueingParams::SMOOTHING_WEIGHT, parameter("smoothing_tilt", "Predictive cueing: the weight on the planned roll and pitch accelerations: the cost of 1 (rad/s2)^2 held for 1 s, on the same scale (lower: the plan tilts harder for a cue it expects to pass)", "", |m: &M| m.params.smoothing_tilt, |m: &mut M, v| m.params.smoothing_tilt = v)),
+    within(CueingParams::SMOOTHING_WEIGHT, parameter("smoothing_heave", "Predictive cueing: the weight on the planned heave acceleration: the cost of 1 (m/s2)^2 held for 1 s, on the same scale", "", |m: &M| m.params.smoothing_heave, |m: &mut M, v| m.params.smoothing_heave = v)),
     // Scaling.
     within(CueingParams::SCALE, parameter("k_f", "Scale of the longitudinal and lateral specific force", "", |m: &M| m.params.k_f, |m: &mut M, v| m.params.k_f = v)),
     within(CueingParams::SCALE, parameter("k_z", "Scale of the vertical specific force (heave channel)", "", |m: &M| m.params.k_z, |m: &mut M, v| m.params.k_z = v)),

@@ -193,6 +193,9 @@ def test_a_rerun_takes_its_answers_from_the_earlier_rows(tmp_path, cli_path):
     ({"tuning": {"cli": "/no/platform"}}, "tuning.cli: /no/platform: no such file"),
     ({"grid": {"payload": [1, 2]}}, "grid: a tuning campaign has only [campaign] and [tuning]"),
     ({"campaign": {"name": "a b"}}, "campaign.name"),
+    ({"tuning": {"hold": "washout"}}, "tuning.hold: must be true, false or \"classical\""),
+    ({"tuning": {"preview": True}}, "tuning.preview: a preview is for the predictive planner"),
+    ({"tuning": {"preview": 1}}, "tuning.preview: must be true or false"),
 ])
 def test_bad_campaign_keys_are_named(tmp_path, cli_path, change, needle):
     spec = _tiny(tmp_path, cli_path)
@@ -209,3 +212,35 @@ def test_the_shipped_campaign_files_parse(cli_path, monkeypatch, name):
     spec = parse_tuning(tomllib.loads((REPO_ROOT / "campaigns" / f"{name}.toml").read_text()))
     assert [p.stem for p in spec.manoeuvres] == ["braking", "lane_change", "step_steer", "bump"]
     assert spec.hold and spec.stop.evaluations >= 1600 and spec.name == name
+
+
+def test_the_predictive_campaign_file_parses(cli_path, monkeypatch):
+    monkeypatch.chdir(REPO_ROOT)
+    spec = parse_tuning(tomllib.loads((REPO_ROOT / "campaigns" / "predictive_tuning.toml").read_text()))
+    assert [p.stem for p in spec.manoeuvres] == ["braking", "lane_change", "step_steer", "bump"]
+    assert spec.hold and spec.hold_to == "classical" and spec.preview is False
+    # algorithm stays an Integer (the CLI refuses 2.0), and the knobs are the planner's.
+    assert ("algorithm", 2) in spec.sets and isinstance(dict(spec.sets)["algorithm"], int)
+    knobs = [k.name for k in read_knobs(cli_path, spec.sets)]
+    assert knobs[:4] == ["forecast_decay", "forecast_decay_heave", "washout_tilt", "washout_heave"]
+
+
+def test_a_predictive_campaign_is_held_to_the_classical_washouts_ratios(tmp_path, cli_path):
+    spec = {"campaign": {"name": "tiny_predictive", "kind": "tuning", "seed": 3},
+            "tuning": {"cli": str(cli_path), "manoeuvres": [str(p) for p in BUMP],
+                       "set": {"gravity": 9.81, "algorithm": 2}, "hold": "classical", "preview": True,
+                       "knobs": ["washout_heave"], "sigma": 0.1, "population": 2,
+                       "stop": {"generations": 1}}}
+    assert run_tuning_campaign(spec, None, tmp_path, progress=False) == 0
+    rows = _rows(tmp_path / "tiny_predictive.parquet")
+    washout = _plain_metrics(cli_path, BUMP, GRAVITY + (("algorithm", 1),))["bump"]
+    classical = washout["summed_perceived_error"] / washout["summed_no_motion"]
+    previewed = subprocess.run([str(cli_path), "cueing", "--json", "--set", "gravity=9.81", "--set", "algorithm=2",
+                                "--preview", "--vehicle", str(BUMP[0])], capture_output=True, text=True, check=True)
+    m = json.loads(previewed.stdout)["manoeuvres"][0]
+    start = rows.iloc[0]
+    assert start["ratio.bump"] == m["summed_perceived_error"] / m["summed_no_motion"]
+    # Better than the washout: the hold to its ratio charges nothing.
+    assert start["ratio.bump"] < classical and start["cost.bump"] == start["ratio.bump"]
+    summary = json.loads((tmp_path / "tiny_predictive.summary.json").read_text())
+    assert summary["hold_to"] == "classical" and summary["preview"] is True

@@ -93,7 +93,7 @@ def run_tuning_campaign(spec: dict, client, out_dir: Path, *, progress: bool = T
     searched = [k for k in knobs if t.knobs is None or k.name in t.knobs]
 
     # The start, in this process: its ratios are what every candidate is held to.
-    free = ObjectiveSetup(t.cli, t.manoeuvres, base_sets, None)
+    free = ObjectiveSetup(t.cli, t.manoeuvres, base_sets, None, t.preview)
     with ObjectiveProcess(free.command()) as process:
         try:
             answer = process.evaluate({})
@@ -102,7 +102,18 @@ def run_tuning_campaign(spec: dict, client, out_dir: Path, *, progress: bool = T
     if answer.get("status") != "ok":
         raise CampaignError(f"tuning.set / tuning.start: the start cannot be evaluated: {answer.get('message')}")
     baseline = tuple(m["summed_ratio"] for m in answer["manoeuvres"]) if t.hold else None
-    final = ObjectiveSetup(t.cli, t.manoeuvres, base_sets, baseline)
+    if t.hold and t.hold_to == "classical":
+        # Held to the classical washout's ratios instead: the same chain with algorithm 1.
+        classical_sets = tuple((n, v) for n, v in base_sets if n != "algorithm") + (("algorithm", 1),)
+        with ObjectiveProcess(ObjectiveSetup(t.cli, t.manoeuvres, classical_sets).command()) as process:
+            try:
+                held = process.evaluate({})
+            except ObjectiveError as e:
+                raise CampaignError(f"tuning.hold = \"classical\": {e}") from None
+        if held.get("status") != "ok":
+            raise CampaignError(f"tuning.hold = \"classical\": the washout cannot be evaluated: {held.get('message')}")
+        baseline = tuple(m["summed_ratio"] for m in held["manoeuvres"])
+    final = ObjectiveSetup(t.cli, t.manoeuvres, base_sets, baseline, t.preview)
     start_task = ObjectiveTask(final)
     try:
         start_sample = {"stage": "start", "generation": 0, "index": 0, "key": _key(final.key(), {}), "params": {}}
@@ -215,7 +226,7 @@ def _report(t: TuningSpec, rows: list[dict], generations, stop: dict, searched, 
         "name": t.name, "seed": t.seed, "sigma": t.sigma,
         "elitist": t.elitist, "explore": t.explore, "sigma_explore": t.sigma_explore,
         "population": len(generations[0].points) if generations else t.population,
-        "hold": t.hold, "evaluations": len(rows), "generations": len(generations),
+        "hold": t.hold, "hold_to": t.hold_to, "preview": t.preview, "evaluations": len(rows), "generations": len(generations),
         "failed": len(failed), "wall_time_s": wall, "workers": workers,
         "stop": ", ".join(f"{k} {v}" for k, v in stop.items()) or "?",
         "knobs": knob_names, "searched": [k.name for k in searched], "manoeuvres": manoeuvres,

@@ -62,12 +62,14 @@ class ObjectiveSetup:
     """What a ``platform cueing --objective`` process is started with: the binary, the manoeuvre
     CSVs (their stems name them, and ``braking``/``step_steer`` are sustained cues), the fixed
     ``--set`` parameters and, if the search holds every manoeuvre to its ratio at the start,
-    those ratios (``--baseline``, one per manoeuvre)."""
+    those ratios (``--baseline``, one per manoeuvre); ``preview``: the predictive planner
+    (``algorithm = 2``) is given each manoeuvre's cues ahead (``--preview``)."""
 
     cli: Path
     manoeuvres: tuple[Path, ...]
     sets: tuple[tuple[str, float], ...] = ()
     baseline: tuple[float, ...] | None = None
+    preview: bool = False
 
     def command(self, cli: Path | None = None, manoeuvres: tuple[Path, ...] | None = None) -> list[str]:
         """The command line, with ``cli`` and ``manoeuvres`` where they are on this machine."""
@@ -78,6 +80,8 @@ class ObjectiveSetup:
             cmd += ["--set", f"{name}={_number(value)}"]
         if self.baseline is not None:
             cmd += ["--baseline", ",".join(_number(r) for r in self.baseline)]
+        if self.preview:
+            cmd.append("--preview")
         return cmd
 
     def key(self) -> str:
@@ -85,13 +89,16 @@ class ObjectiveSetup:
         h = hashlib.sha256()
         for path in (self.cli, *self.manoeuvres):
             h.update(str(path).encode() + b"\0" + Path(path).read_bytes() + b"\0")
-        h.update(json.dumps([self.sets, self.baseline]).encode())
+        h.update(json.dumps([self.sets, self.baseline] + ([True] if self.preview else [])).encode())
         return h.hexdigest()[:20]
 
 
 def _number(value: float) -> str:
     """``value`` as text the crate parses back to the same double (Python's repr is the shortest
-    round-tripping form; Rust's ``str::parse::<f64>`` is correctly rounded)."""
+    round-tripping form; Rust's ``str::parse::<f64>`` is correctly rounded); an int as an
+    int (an Integer parameter such as ``algorithm`` takes no ``2.0``)."""
+    if isinstance(value, int) and not isinstance(value, bool):
+        return str(value)
     value = float(value)
     if not math.isfinite(value):
         raise ObjectiveError(f"a parameter must be finite, got {value!r}")

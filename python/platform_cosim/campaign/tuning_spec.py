@@ -19,7 +19,7 @@ from .tuning_search import StopRules
 
 #: The keys of ``[tuning]`` and of ``[tuning.stop]``.
 TUNING_KEYS = ("cli", "manoeuvres", "drives", "set", "start", "knobs", "hold", "sigma", "elitist", "explore",
-               "sigma_explore", "population", "stop")
+               "sigma_explore", "population", "preview", "stop")
 STOP_KEYS = ("generations", "evaluations", "tolerance")
 #: The vehicle model's four manoeuvres (SPEC §9), recorded by ``python -m
 #: platform_cosim.cueing.vehicle_cues`` (``platform-cosim vehicle-cues``) and kept in the repository.
@@ -52,6 +52,12 @@ class TuningSpec:
     sigma_explore: float
     population: int | None
     stop: StopRules
+    #: The predictive planner (``set.algorithm = 2``) given each manoeuvre's cues ahead.
+    preview: bool = False
+    #: What ``hold`` holds every manoeuvre to: its ratio at the ``"start"``, or the classical
+    #: washout's (``"classical"``: algorithm 1 with the same ``set`` and ``start``, no preview;
+    #: issue 22's "never worse than classical" for the predictive planner's tuning).
+    hold_to: str = "start"
 
 
 def _fail(key: str, why: str):
@@ -95,7 +101,9 @@ def _assignments(value, key: str) -> tuple[tuple[str, float], ...]:
     for name, v in value.items():
         if not re.match(r"^[A-Za-z_][A-Za-z0-9_]*$", name):
             _fail(f"{key}.{name}", "not a parameter name")
-        out.append((name, _number(v, f"{key}.{name}")))
+        number = _number(v, f"{key}.{name}")
+        # An Integer parameter (algorithm) stays an int: the CLI refuses 2.0 for it.
+        out.append((name, v if isinstance(v, int) else number))
     return tuple(out)
 
 
@@ -138,8 +146,11 @@ def parse_tuning(spec: dict) -> TuningSpec:
             _fail("tuning.knobs", f"must be a non-empty list of distinct knob names, got {knobs!r}")
         knobs = tuple(knobs)
     hold = tuning.get("hold", True)
+    hold_to = "start"
+    if hold == "classical":
+        hold, hold_to = True, "classical"
     if not isinstance(hold, bool):
-        _fail("tuning.hold", f"must be true or false, got {hold!r}")
+        _fail("tuning.hold", f"must be true, false or \"classical\", got {hold!r}")
     explore = _number(tuning.get("explore", DEFAULT_EXPLORE), "tuning.explore")
     if not 0 <= explore < 1:
         _fail("tuning.explore", f"is a share of the budget: 0 ≤ explore < 1, got {explore!r}")
@@ -151,6 +162,12 @@ def parse_tuning(spec: dict) -> TuningSpec:
     elitist = tuning.get("elitist", True)
     if not isinstance(elitist, bool):
         _fail("tuning.elitist", f"must be true or false, got {elitist!r}")
+    preview = tuning.get("preview", False)
+    if not isinstance(preview, bool):
+        _fail("tuning.preview", f"must be true or false, got {preview!r}")
+    sets = _assignments(tuning.get("set", {}), "tuning.set")
+    if preview and dict(sets).get("algorithm") != 2:
+        _fail("tuning.preview", "a preview is for the predictive planner: set algorithm = 2 in tuning.set")
     population = tuning.get("population")
     if population is not None:
         population = _integer(population, "tuning.population", 2)
@@ -166,6 +183,6 @@ def parse_tuning(spec: dict) -> TuningSpec:
     )
     if rules.tolerance < 0:
         _fail("tuning.stop.tolerance", f"must be ≥ 0, got {rules.tolerance!r}")
-    return TuningSpec(name, seed, Path(cli), library, _assignments(tuning.get("set", {}), "tuning.set"),
+    return TuningSpec(name, seed, Path(cli), library, sets,
                       _assignments(tuning.get("start", {}), "tuning.start"), knobs, hold, steps["sigma"], elitist,
-                      explore, steps["sigma_explore"], population, rules)
+                      explore, steps["sigma_explore"], population, rules, preview, hold_to)

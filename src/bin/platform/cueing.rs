@@ -12,12 +12,11 @@ use clap::Args;
 
 use pneumatic_platform::control::{CascadeParams, ControlMode};
 use pneumatic_platform::cueing::evaluation::{
-    evaluate, evaluate_against, evaluate_with, Chain, Manoeuvre, ManoeuvreMetrics, NoMotion,
-    VEHICLE_CSV_HEADER, WARMUP,
+    evaluate_with, Chain, Manoeuvre, ManoeuvreMetrics, NoMotion, VEHICLE_CSV_HEADER, WARMUP,
 };
 use pneumatic_platform::cueing::metrics::AXES;
 use pneumatic_platform::cueing::tuning::{
-    dominant_axis, dominant_ratio, manoeuvre_cost, objective, summed_ratio, KNOBS,
+    dominant_axis, dominant_ratio, knobs_of, manoeuvre_cost, objective, summed_ratio,
 };
 use pneumatic_platform::cueing::CueingParams;
 use pneumatic_platform::fmi::FmuModel;
@@ -58,6 +57,9 @@ knobs' values, in MotionCueing's units}} (every other number dimensionless), or 
 \"failed\", \"message\"} for a candidate the model refuses or the chain cannot run. With
 --baseline R1,R2,...: each manoeuvre's summed-error ratio held to R (one per --vehicle, in
 order; a ratio above it is charged), as the search holds the ratios it starts from.
+--objective with --preview: the predictive planner is given each manoeuvre's cues ahead.
+--knobs (and the \"parameters\" --objective answers with): those of the algorithm --set
+selects, the washout's or, with algorithm=2, the predictive planner's.
 --knobs: the parameters the tuning searches, their ranges and their values with the --set
 ones, as JSON, without running anything.
 
@@ -117,8 +119,9 @@ pub struct CueingArgs {
     json: bool,
 
     /// Predictive cueing (--set algorithm=2): give the planner each manoeuvre's cues ahead
-    /// (a scripted or recorded drive); without it the planner forecasts them
-    #[arg(long, conflicts_with = "objective")]
+    /// (a scripted or recorded drive); without it the planner forecasts them (with
+    /// --objective too: the planner's tuning with preview)
+    #[arg(long)]
     preview: bool,
 }
 
@@ -203,7 +206,7 @@ fn sustained(manoeuvres: &[Manoeuvre]) -> Vec<bool> {
 
 /// `--knobs`: the searched parameters, their ranges (the search's bounds) and their values.
 fn write_knobs(cueing: &CueingParams, out: &mut Output) -> Outcome {
-    let knobs: Vec<serde_json::Value> = KNOBS
+    let knobs: Vec<serde_json::Value> = knobs_of(cueing)
         .iter()
         .map(|k| {
             let unit = CueingFmu::variables()
@@ -238,6 +241,7 @@ fn objective_line(
     no_motion: &[Option<NoMotion>],
     sustained: &[bool],
     baseline: &[f64],
+    preview: bool,
 ) -> Result<serde_json::Value, String> {
     let sets: Vec<Setting<CueingFmu>> = line
         .split_whitespace()
@@ -251,8 +255,10 @@ fn objective_line(
         .iter()
         .zip(no_motion)
         .map(|(m, still)| match still {
-            Some(still) if still.fits(m, &chain) => evaluate_against(m, &chain, still),
-            _ => evaluate(m, &chain),
+            Some(still) if still.fits(m, &chain) => evaluate_with(m, &chain, still, preview),
+            _ => {
+                NoMotion::of(m, &chain).and_then(|still| evaluate_with(m, &chain, &still, preview))
+            }
         })
         .zip(manoeuvres)
         .map(|(r, m)| r.map_err(|e| format!("{}: {e}", m.name)))
@@ -273,7 +279,7 @@ fn objective_line(
             })
         })
         .collect();
-    let parameters: serde_json::Map<String, serde_json::Value> = KNOBS
+    let parameters: serde_json::Map<String, serde_json::Value> = knobs_of(&chain.cueing)
         .iter()
         .map(|k| (k.name.to_owned(), (k.get)(&chain.cueing).into()))
         .collect();
@@ -296,6 +302,7 @@ fn run_objective(
     chain: &Chain,
     manoeuvres: &[Manoeuvre],
     baseline: &[f64],
+    preview: bool,
 ) -> Outcome {
     if !baseline.is_empty() && baseline.len() != manoeuvres.len() {
         return Err(Failure::usage(format!(
@@ -322,7 +329,7 @@ fn run_objective(
     for (number, line) in std::io::stdin().lock().lines().enumerate() {
         let line = line.map_err(|e| Failure::runtime(format!("cannot read stdin: {e}")))?;
         let answer = objective_line(
-            &line, &base, chain, manoeuvres, &no_motion, &sustained, baseline,
+            &line, &base, chain, manoeuvres, &no_motion, &sustained, baseline, preview,
         )
         .unwrap_or_else(|message| {
             failed += 1;
@@ -362,7 +369,13 @@ pub fn run(args: CueingArgs) -> Outcome {
         warmup: WARMUP,
     };
     if args.objective {
-        return run_objective(&args.sets, &chain, &manoeuvres, &args.baseline);
+        return run_objective(
+            &args.sets,
+            &chain,
+            &manoeuvres,
+            &args.baseline,
+            args.preview,
+        );
     }
     let results: Vec<ManoeuvreMetrics> = manoeuvres
         .iter()

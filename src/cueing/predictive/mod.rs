@@ -52,8 +52,10 @@ pub const RATE_SHARE: f64 = 0.9;
 /// in every plan that uses the outer 30 % of the workspace).
 pub const GUARD_KNEE: f64 = 0.98;
 
-/// The program's weights: the perceived errors in threshold units, the washout from the
-/// parameters, small penalties on rates and accelerations (to keep the plan smooth).
+/// The program's weights: the perceived errors in threshold units, the washout and the
+/// accelerations' weights from the parameters (the ones the tuning moves: they matter), small
+/// fixed penalties on the rates (keeping the plan smooth; a tenfold change moved no
+/// manoeuvre's ratio by more than 0.02, docs/cueing-tuning.md).
 fn weights(params: &CueingParams) -> Weights {
     Weights {
         error: THRESHOLDS.map(|t| 1.0 / (t * t)),
@@ -61,8 +63,8 @@ fn weights(params: &CueingParams) -> Weights {
         heave: params.washout_heave,
         tilt_rate: 1.0,
         heave_rate: 10.0,
-        tilt_acceleration: 0.01,
-        heave_acceleration: 0.01,
+        tilt_acceleration: params.smoothing_tilt,
+        heave_acceleration: params.smoothing_heave,
     }
 }
 
