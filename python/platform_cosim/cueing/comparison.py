@@ -108,7 +108,9 @@ def markdown(results: dict[str, dict[str, dict | None]]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def compare(cli: Path, data: Path, dist: Path, manoeuvres=MANOEUVRES, log=print) -> dict:
+def compare(cli: Path, data: Path, dist: Path, manoeuvres=MANOEUVRES, log=print, cache_dir=None) -> dict:
+    """Every manoeuvre of ``manoeuvres`` (``data/NAME.csv``) by the three algorithms and the
+    bound of ``dist``'s MotionSystem.fmu from the cache (``cache_dir``; default the bound's)."""
     results = {}
     total = len(manoeuvres) * (len(ALGORITHMS) + 1)
     done = 0
@@ -119,7 +121,7 @@ def compare(cli: Path, data: Path, dist: Path, manoeuvres=MANOEUVRES, log=print)
             row[label] = run_chain(cli, csv, extra)
             done += 1
             log(f"[{done}/{total}] {name}, {label}: ratio {row[label]['ratio']:.3f}")
-        row["bound"] = cached_bound(csv, dist) if (dist / "MotionSystem.fmu").is_file() else None
+        row["bound"] = cached_bound(csv, dist, cache_dir) if (dist / "MotionSystem.fmu").is_file() else None
         done += 1
         log(f"[{done}/{total}] {name}, bound: " + ("not cached (run platform-cosim cueing --optimal --vehicle "
                                                    f"{csv})" if row["bound"] is None else

@@ -233,16 +233,28 @@ fn write_knobs(cueing: &CueingParams, out: &mut Output) -> Outcome {
 }
 
 /// One candidate's answer under `--objective`: the objective and its parts, or why not.
+/// What `--objective` evaluates every candidate on: the manoeuvres, their no-motion cues
+/// (computed once), which are sustained, and whether the planner is given them ahead.
+struct Library<'a> {
+    manoeuvres: &'a [Manoeuvre],
+    no_motion: &'a [Option<NoMotion>],
+    sustained: &'a [bool],
+    preview: bool,
+}
+
 fn objective_line(
     line: &str,
     base: &CueingFmu,
     chain: &Chain,
-    manoeuvres: &[Manoeuvre],
-    no_motion: &[Option<NoMotion>],
-    sustained: &[bool],
+    library: &Library,
     baseline: &[f64],
-    preview: bool,
 ) -> Result<serde_json::Value, String> {
+    let Library {
+        manoeuvres,
+        no_motion,
+        sustained,
+        preview,
+    } = *library;
     let sets: Vec<Setting<CueingFmu>> = line
         .split_whitespace()
         .map(parse_setting)
@@ -329,7 +341,16 @@ fn run_objective(
     for (number, line) in std::io::stdin().lock().lines().enumerate() {
         let line = line.map_err(|e| Failure::runtime(format!("cannot read stdin: {e}")))?;
         let answer = objective_line(
-            &line, &base, chain, manoeuvres, &no_motion, &sustained, baseline, preview,
+            &line,
+            &base,
+            chain,
+            &Library {
+                manoeuvres,
+                no_motion: &no_motion,
+                sustained: &sustained,
+                preview,
+            },
+            baseline,
         )
         .unwrap_or_else(|message| {
             failed += 1;
