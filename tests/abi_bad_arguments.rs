@@ -43,7 +43,9 @@ use fmi_host::{
 use pneumatic_platform::closed_loop::Run;
 use pneumatic_platform::fmi::fmi2::model_description::model_guid;
 use pneumatic_platform::fmi::{fnv1a64, Causality, FmuModel, Variability, VariableKind};
-use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
+use pneumatic_platform::fmus::{
+    ControllerFmu, CueingChainFmu, CueingFmu, MotionSystemFmu, PlantFmu,
+};
 
 const H: f64 = 0.001;
 const STEPS: usize = 400;
@@ -1999,6 +2001,13 @@ fn crafted_states_with_a_valid_checksum_never_panic_or_hang() {
         accepted > 0 && refused > 0,
         "MotionCueing: {accepted} accepted, {refused} refused"
     );
+    let (accepted, refused) = within(limit, || {
+        crafted_states::<CueingChainFmu>(&Library::cueing_chain())
+    });
+    assert!(
+        accepted > 0 && refused > 0,
+        "CueingChain: {accepted} accepted, {refused} refused"
+    );
 }
 
 #[test]
@@ -2214,4 +2223,10 @@ fn invalid_motion_cueing_parameters_are_refused_at_initialization_by_name() {
 #[test]
 fn extreme_finite_motion_cueing_values_never_make_a_variable_read_nan_or_infinity() {
     extreme_finite_values::<CueingFmu>(&Library::motion_cueing());
+}
+
+/// The same for the cueing chain: every settable Real at its extremes, through both parts.
+#[test]
+fn extreme_finite_cueing_chain_values_never_make_a_variable_read_nan_or_infinity() {
+    extreme_finite_values::<CueingChainFmu>(&Library::cueing_chain());
 }

@@ -58,7 +58,9 @@ use fmi_host::{
 };
 use pneumatic_platform::fmi::fmi2::model_description::model_guid;
 use pneumatic_platform::fmi::FmuModel;
-use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
+use pneumatic_platform::fmus::{
+    ControllerFmu, CueingChainFmu, CueingFmu, MotionSystemFmu, PlantFmu,
+};
 
 /// The communication step size.
 const H: f64 = 0.001;
@@ -223,6 +225,24 @@ fn motion_cueing() -> Fmu {
         output: vr::<M>("pitch_ref"),
         integer_parameter: None,
         invalid_parameter: (vr::<M>("omega_heave"), 2000.0, "omega_heave"),
+        step_failure: None,
+        valid_bytes,
+        library,
+    }
+}
+
+/// The cueing chain: StepFailed is out of reach as for MotionCueing (its references stay in
+/// the workspace the guard keeps, where every stroke has a pose).
+fn cueing_chain() -> Fmu {
+    type M = CueingChainFmu;
+    let library = Library::cueing_chain();
+    let valid_bytes = serialized_state::<M>(&library);
+    Fmu {
+        guid: CString::new(model_guid::<M>().unwrap()).unwrap(),
+        input: vr::<M>("f_x"),
+        output: vr::<M>("heave_true"),
+        integer_parameter: Some((vr::<M>("algorithm"), 2)),
+        invalid_parameter: (vr::<M>("stroke"), 0.0, "stroke"),
         step_failure: None,
         valid_bytes,
         library,
@@ -1045,6 +1065,12 @@ fn motion_cueing_follows_the_state_table_in_every_reachable_state() {
     // StepFailed is out of reach for MotionCueing (see the module documentation and
     // `motion_cueing_steps_never_fail`).
     let checked = check_every_cell::<CueingFmu>(&motion_cueing());
+    assert_eq!(checked, 34 * 5);
+}
+
+#[test]
+fn cueing_chain_follows_the_state_table_in_every_reachable_state() {
+    let checked = check_every_cell::<CueingChainFmu>(&cueing_chain());
     assert_eq!(checked, 34 * 5);
 }
 

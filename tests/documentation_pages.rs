@@ -9,7 +9,7 @@ use quick_xml::Reader;
 use pneumatic_platform::fmi::documentation_html;
 use pneumatic_platform::fmi::{Causality, FmuModel, VariableKind};
 use pneumatic_platform::fmus::{
-    ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu, LARGEST_STABLE_STEP,
+    ControllerFmu, CueingChainFmu, CueingFmu, MotionSystemFmu, PlantFmu, LARGEST_STABLE_STEP,
 };
 
 /// Ends each cell of a row's text (descriptions contain `|`).
@@ -293,6 +293,18 @@ fn the_cueing_page_has_its_channels_and_step() {
     assert!(omega.contains("Nyquist"), "{omega}");
     let tilt = parameter_row(&rows, "tilt_max");
     assert!(tilt.contains("deg (0.99 rad)"), "{tilt}");
+}
+
+/// The cueing chain's page: its own wiring and step, then its parts' equations.
+#[test]
+fn the_cueing_chain_page_has_its_parts_and_step() {
+    check_page::<CueingChainFmu>(&[
+        "<code>omega_tilt</code>",
+        "b0[i]/m",
+        "<code>T_cueing</code>",
+        "in-process chain",
+        "Any communication step",
+    ]);
 }
 
 /// The well-formedness check can fail.

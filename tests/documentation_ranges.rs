@@ -14,7 +14,9 @@
 //! still needs its own range declared.
 
 use pneumatic_platform::fmi::{Causality, FmuModel, ParameterRule, VariableKind};
-use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
+use pneumatic_platform::fmus::{
+    ControllerFmu, CueingChainFmu, CueingFmu, MotionSystemFmu, PlantFmu,
+};
 
 /// Values tried on every Real parameter, besides those around its declared bounds: the
 /// validations a model grows are sign, zero, tiny and huge checks.
@@ -169,6 +171,12 @@ fn motion_cueing_declares_every_range_it_enforces() {
     every_rule_names_a_parameter::<CueingFmu>();
 }
 
+#[test]
+fn cueing_chain_declares_every_range_it_enforces() {
+    assert!(every_enforced_range_is_declared::<CueingChainFmu>() > 100);
+    every_rule_names_a_parameter::<CueingChainFmu>();
+}
+
 /// The probe can fail: a parameter whose declared range is dropped (here `payload`, which
 /// the plant keeps in [0.5, 2]) is reported.
 #[test]
@@ -246,4 +254,5 @@ fn every_rule_refusal_is_said_by_its_model() {
     check::<ControllerFmu>();
     check::<CueingFmu>();
     check::<MotionSystemFmu>();
+    check::<CueingChainFmu>();
 }

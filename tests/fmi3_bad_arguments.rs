@@ -23,7 +23,9 @@ use pneumatic_platform::fmi::fmi3::abi;
 use pneumatic_platform::fmi::fmi3::types::*;
 use pneumatic_platform::fmi::shapes::fmi3_variables;
 use pneumatic_platform::fmi::FmuModel;
-use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
+use pneumatic_platform::fmus::{
+    ControllerFmu, CueingChainFmu, CueingFmu, MotionSystemFmu, PlantFmu,
+};
 
 type M = MotionSystemFmu;
 
@@ -396,6 +398,7 @@ fn every_fmu_refuses_a_wrong_instantiation_token() {
     wrong_token_is_refused::<ControllerFmu>();
     wrong_token_is_refused::<MotionSystemFmu>();
     wrong_token_is_refused::<CueingFmu>();
+    wrong_token_is_refused::<CueingChainFmu>();
 }
 
 /// A master may pass no log callback: the FMU then works and refuses bad calls silently.

@@ -689,11 +689,12 @@ fn starts_with_the_shipped_token<M: FmuModel>() {
 
 #[test]
 fn every_fmu_instantiates_with_the_token_of_its_shipped_description() {
-    use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, PlantFmu};
+    use pneumatic_platform::fmus::{ControllerFmu, CueingChainFmu, CueingFmu, PlantFmu};
     starts_with_the_shipped_token::<PlantFmu>();
     starts_with_the_shipped_token::<ControllerFmu>();
     starts_with_the_shipped_token::<MotionSystemFmu>();
     starts_with_the_shipped_token::<CueingFmu>();
+    starts_with_the_shipped_token::<CueingChainFmu>();
 }
 
 #[test]

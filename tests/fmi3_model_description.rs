@@ -21,7 +21,9 @@ use pneumatic_platform::fmi::fmi3::model_description::{
     DescriptionError, TIME_NAME,
 };
 use pneumatic_platform::fmi::{fmi2, FmuModel, Getter, Setter};
-use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
+use pneumatic_platform::fmus::{
+    ControllerFmu, CueingChainFmu, CueingFmu, MotionSystemFmu, PlantFmu,
+};
 use serde::Deserialize;
 
 // ---- FMI 3.0, read back. ----
@@ -460,6 +462,7 @@ fn every_fmu_agrees_with_its_fmi2_description() {
     agrees_with_fmi2::<ControllerFmu>();
     agrees_with_fmi2::<MotionSystemFmu>();
     agrees_with_fmi2::<CueingFmu>();
+    agrees_with_fmi2::<CueingChainFmu>();
 }
 
 #[test]
@@ -605,6 +608,7 @@ fn the_token_is_the_one_the_xml_states_and_follows_the_description() {
         stated::<ControllerFmu>(),
         stated::<MotionSystemFmu>(),
         stated::<CueingFmu>(),
+        stated::<CueingChainFmu>(),
     ];
     let distinct: BTreeSet<&String> = tokens.iter().collect();
     assert_eq!(distinct.len(), tokens.len(), "{tokens:?}");
@@ -640,6 +644,7 @@ fn committed_fmi3_descriptions_are_current() {
     committed_file_is_current::<ControllerFmu>();
     committed_file_is_current::<MotionSystemFmu>();
     committed_file_is_current::<CueingFmu>();
+    committed_file_is_current::<CueingChainFmu>();
 }
 
 /// The table of arrays among the connectors in docs/fmi3.md is exactly what the descriptions
@@ -693,6 +698,7 @@ fn the_guide_lists_the_connector_arrays_as_generated() {
         rows::<ControllerFmu>(),
         rows::<MotionSystemFmu>(),
         rows::<CueingFmu>(),
+        rows::<CueingChainFmu>(),
     ]
     .concat();
     assert_eq!(documented, generated, "docs/fmi3.md's table is stale");
@@ -738,4 +744,5 @@ fn the_documentation_page_names_the_fmi3_arrays() {
     check::<ControllerFmu>();
     check::<MotionSystemFmu>();
     check::<CueingFmu>();
+    check::<CueingChainFmu>();
 }

@@ -21,7 +21,9 @@ use fmi2_toy_models::{ToyMinimal, ToyPlant};
 use fmpy_python::{python, write};
 use pneumatic_platform::fmi::fmi3::model_description::model_description_xml;
 use pneumatic_platform::fmi::FmuModel;
-use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
+use pneumatic_platform::fmus::{
+    ControllerFmu, CueingChainFmu, CueingFmu, MotionSystemFmu, PlantFmu,
+};
 
 /// Validates each `path=modelIdentifier` given on the command line and prints one verdict line
 /// per file: `OK <path>` or `INVALID <path>: <problems>`.
@@ -97,6 +99,10 @@ fn generated_descriptions_pass_the_xsd_and_fmpy_and_broken_ones_do_not() {
         (
             write(&directory, "MotionCueing", &xml_of::<CueingFmu>()),
             CueingFmu::MODEL_IDENTIFIER,
+        ),
+        (
+            write(&directory, "CueingChain", &xml_of::<CueingChainFmu>()),
+            CueingChainFmu::MODEL_IDENTIFIER,
         ),
     ];
     // Schema-invalid: an element the schema does not know.

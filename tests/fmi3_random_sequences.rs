@@ -33,7 +33,9 @@ use pneumatic_platform::fmi::fmi3::abi;
 use pneumatic_platform::fmi::fmi3::types::*;
 use pneumatic_platform::fmi::shapes::fmi3_variables;
 use pneumatic_platform::fmi::{FmuModel, VariableKind};
-use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
+use pneumatic_platform::fmus::{
+    ControllerFmu, CueingChainFmu, CueingFmu, MotionSystemFmu, PlantFmu,
+};
 use rng::Rng;
 
 /// The FMI 3 variables of `M` by type: (value reference, number of elements).
@@ -452,4 +454,5 @@ fn random_fmi3_sequences_keep_the_motion_system_consistent() {
 #[test]
 fn random_fmi3_sequences_keep_motion_cueing_consistent() {
     (0..count()).for_each(run_sequence::<CueingFmu>);
+    (0..count()).for_each(run_sequence::<CueingChainFmu>);
 }

@@ -15,7 +15,9 @@ use pneumatic_platform::fmi::fmi2::types::Fmi2Status;
 use pneumatic_platform::fmi::fmi3::types::Fmi3Status;
 use pneumatic_platform::fmi::shapes::fmi3_variables;
 use pneumatic_platform::fmi::{Causality, FmuModel, VariableKind};
-use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
+use pneumatic_platform::fmus::{
+    ControllerFmu, CueingChainFmu, CueingFmu, MotionSystemFmu, PlantFmu,
+};
 
 /// Table indices of the Real inputs without declared bounds (driven with small sines around
 /// their start values, which no bound could refuse), and of every Real.
@@ -118,4 +120,9 @@ fn motion_system_gives_the_same_bits_in_both_standards() {
 #[test]
 fn motion_cueing_gives_the_same_bits_in_both_standards() {
     same_numbers::<CueingFmu>(0.01, 200);
+}
+
+#[test]
+fn cueing_chain_gives_the_same_bits_in_both_standards() {
+    same_numbers::<CueingChainFmu>(0.01, 200);
 }

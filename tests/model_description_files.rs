@@ -6,7 +6,9 @@ use std::path::PathBuf;
 
 use pneumatic_platform::fmi::fmi2::model_description::{generate, model_guid};
 use pneumatic_platform::fmi::FmuModel;
-use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
+use pneumatic_platform::fmus::{
+    ControllerFmu, CueingChainFmu, CueingFmu, MotionSystemFmu, PlantFmu,
+};
 
 fn check<M: FmuModel>() {
     let generated = generate::<M>()
@@ -45,6 +47,11 @@ fn motion_system_model_description_is_current() {
 #[test]
 fn motion_cueing_model_description_is_current() {
     check::<CueingFmu>();
+}
+
+#[test]
+fn cueing_chain_model_description_is_current() {
+    check::<CueingChainFmu>();
 }
 
 #[test]

@@ -30,7 +30,9 @@ use std::ptr;
 
 use fmi_host::{Component, FmuState, Instance, Library, FATAL, OK, WARNING};
 use pneumatic_platform::fmi::{fnv1a64, FmuModel, VariableKind};
-use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
+use pneumatic_platform::fmus::{
+    ControllerFmu, CueingChainFmu, CueingFmu, MotionSystemFmu, PlantFmu,
+};
 use rng::Rng;
 
 /// Sequences found by this test that once failed, run first on every run.
@@ -568,5 +570,21 @@ fn random_call_sequences_never_crash_panic_or_hang_motion_cueing() {
     };
     for number in CUEING_REGRESSIONS.iter().copied().chain(0..total) {
         run_sequence::<CueingFmu>(&cueing, &fixtures, number);
+    }
+}
+
+/// The cueing chain's random sequences (fewer: each of its steps runs the cueing and the
+/// closed loop).
+#[test]
+fn random_call_sequences_never_crash_panic_or_hang_the_cueing_chain() {
+    let total = sequence_count("RANDOM_CHAIN_SEQUENCES", 10_000);
+    let chain = Library::cueing_chain();
+    // The other model's bytes are the MotionSystem's, one of its parts.
+    let fixtures = Fixtures {
+        own: stepped_state_bytes::<CueingChainFmu>(&chain),
+        other: stepped_state_bytes::<MotionSystemFmu>(&Library::motion_system()),
+    };
+    for number in 0..total {
+        run_sequence::<CueingChainFmu>(&chain, &fixtures, number);
     }
 }

@@ -5,7 +5,9 @@
 //! slots must be that same storage when the FMI layer accesses the slot directly.
 
 use pneumatic_platform::fmi::{FmuModel, VariableKind};
-use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
+use pneumatic_platform::fmus::{
+    ControllerFmu, CueingChainFmu, CueingFmu, MotionSystemFmu, PlantFmu,
+};
 
 fn each_variable_has_its_own_storage<M: FmuModel>() {
     let mut model = M::new_default();
@@ -106,6 +108,7 @@ fn slot_variables_read_and_write_their_slot() {
     slots_are_the_variables_storage::<ControllerFmu>();
     slots_are_the_variables_storage::<MotionSystemFmu>();
     slots_are_the_variables_storage::<CueingFmu>();
+    slots_are_the_variables_storage::<CueingChainFmu>();
 }
 
 #[test]
@@ -128,4 +131,5 @@ fn motion_system_variables_have_their_own_storage() {
 #[test]
 fn motion_cueing_variables_have_their_own_storage() {
     each_variable_has_its_own_storage::<CueingFmu>();
+    each_variable_has_its_own_storage::<CueingChainFmu>();
 }

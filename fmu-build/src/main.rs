@@ -1,5 +1,5 @@
-//! Builds the four FMUs (`PneumaticPlatform`, `CascadeController`, `MotionSystem`,
-//! `MotionCueing`) in both standards (SPEC §10): FMI 2.0 in `dist/<Model>.fmu` with binaries
+//! Builds the five FMUs (`PneumaticPlatform`, `CascadeController`, `MotionSystem`,
+//! `MotionCueing`, `CueingChain`) in both standards (SPEC §10): FMI 2.0 in `dist/<Model>.fmu` with binaries
 //! for linux64, win64 and darwin64 (universal), FMI 3.0 in `dist/fmi3/<Model>.fmu` with
 //! binaries for x86_64-linux, aarch64-linux, x86_64-windows, x86_64-darwin and
 //! aarch64-darwin.
@@ -26,7 +26,9 @@ use std::time::Instant;
 use platforms::{Crate, Platform, Standard, Target, Toolchain, ALL_TARGETS};
 use pneumatic_platform::fmi::documentation_html;
 use pneumatic_platform::fmi::FmuModel;
-use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
+use pneumatic_platform::fmus::{
+    ControllerFmu, CueingChainFmu, CueingFmu, MotionSystemFmu, PlantFmu,
+};
 use zip::write::SimpleFileOptions;
 
 /// `--help`: the options, and every platform under both standards' names, made from the
@@ -126,12 +128,14 @@ fn fmu_targets(standard: Standard) -> Vec<FmuTarget> {
             fmi2_target::<ControllerFmu>("cascade-controller-fmu", "cascade_controller_fmu"),
             fmi2_target::<MotionSystemFmu>("motion-system-fmu", "motion_system_fmu"),
             fmi2_target::<CueingFmu>("motion-cueing-fmu", "motion_cueing_fmu"),
+            fmi2_target::<CueingChainFmu>("cueing-chain-fmu", "cueing_chain_fmu"),
         ],
         Standard::Fmi3 => vec![
             fmi3_target::<PlantFmu>("pneumatic-platform-fmi3-fmu", "pneumatic_platform_fmi3"),
             fmi3_target::<ControllerFmu>("cascade-controller-fmi3-fmu", "cascade_controller_fmi3"),
             fmi3_target::<MotionSystemFmu>("motion-system-fmi3-fmu", "motion_system_fmi3"),
             fmi3_target::<CueingFmu>("motion-cueing-fmi3-fmu", "motion_cueing_fmi3"),
+            fmi3_target::<CueingChainFmu>("cueing-chain-fmi3-fmu", "cueing_chain_fmi3"),
         ],
     }
 }

@@ -20,7 +20,7 @@ use super::algorithm::Cueing;
 use super::params::CueingParams;
 use super::washout::VehicleCues;
 use crate::closed_loop::ClosedLoop;
-use crate::control::CascadeParams;
+use crate::control::{CascadeParams, FineInterpolator};
 use crate::plant::PlantParams;
 
 /// A recorded vehicle manoeuvre: cues at increasing times (s), each held until the next.
@@ -201,11 +201,77 @@ pub fn evaluate_with(
     no_motion: &NoMotion,
     preview: bool,
 ) -> Result<ManoeuvreMetrics, String> {
+    evaluate_master_chained(manoeuvre, chain, no_motion, preview, 1)
+}
+
+/// [`evaluate_with`] with the references reaching the platform once every `master_samples`
+/// samples, as when `MotionCueing.fmu` and `MotionSystem.fmu` are chained by a master whose
+/// step is that many cueing periods (see [`run`]); 1 is the chain at the cueing's period,
+/// what `CueingChain.fmu` computes at any master step. Scored at every sample, as the chain
+/// at 1 ms.
+pub fn evaluate_master_chained(
+    manoeuvre: &Manoeuvre,
+    chain: &Chain,
+    no_motion: &NoMotion,
+    preview: bool,
+    master_samples: u64,
+) -> Result<ManoeuvreMetrics, String> {
     if !no_motion.fits(manoeuvre, chain) {
         return Err(format!(
             "{}: the no-motion cues given are of another chain or manoeuvre",
             manoeuvre.name
         ));
+    }
+    let period = chain.cueing.period;
+    let run = run(manoeuvre, chain, preview, master_samples)?;
+    let steps = run.vehicle.len() as u64;
+    let at_home = &no_motion.cues;
+    let duration = steps as f64 * period;
+    Ok(ManoeuvreMetrics {
+        name: manoeuvre.name.clone(),
+        duration,
+        cueing: perceived(&run.vehicle, &run.simulator, period, chain.cueing.gravity),
+        no_motion: perceived(&run.vehicle, at_home, period, chain.cueing.gravity),
+        peak_stroke_used: run.peak_stroke,
+        peak_stroke_fraction: run.peak_stroke / run.reach,
+        peak_heave_used: run.peak_heave,
+        guard_active_time: run.guard_samples as f64 * period,
+        guard_active_fraction: run.guard_samples as f64 / steps.max(1) as f64,
+        end_stop_contacts: run.contacts,
+        solver_fallbacks: run.solver_fallbacks,
+    })
+}
+
+/// A manoeuvre through the chain, sample by sample (after the warm-up).
+pub(crate) struct ChainRun {
+    pub vehicle: Vec<VehicleCues>,
+    pub simulator: Vec<VehicleCues>,
+    /// The platform's true pose after every sample, warm-up included (what the composed
+    /// FMU's tests compare with the FMUs, `src/fmus/cueing_chain_fmu.rs`).
+    #[cfg_attr(not(test), allow(dead_code))]
+    pub poses: Vec<crate::kinematics::Pose>,
+    peak_stroke: f64,
+    reach: f64,
+    peak_heave: f64,
+    guard_samples: u64,
+    contacts: u32,
+    solver_fallbacks: u64,
+}
+
+/// Runs `manoeuvre` through the chain at the cueing's period, the references reaching the
+/// platform every `master_samples` samples: a master's Gauss-Seidel step of that many
+/// periods, the cueing first (it runs the step's samples with the cue at the step's start and
+/// gives the references at the step's end), then MotionSystem over the same step with those
+/// references held (in `cascade_ff` moved towards across the step, as MotionSystem does, see
+/// [`FineInterpolator`]). With 1, the chain at the cueing's period, one sample at a time.
+pub(crate) fn run(
+    manoeuvre: &Manoeuvre,
+    chain: &Chain,
+    preview: bool,
+    master_samples: u64,
+) -> Result<ChainRun, String> {
+    if master_samples == 0 {
+        return Err("a master step of 0 samples".into());
     }
     let period = chain.cueing.period;
     let mut cueing = Cueing::new(chain.cueing, 0.0).map_err(|e| e.to_string())?;
@@ -219,64 +285,86 @@ pub fn evaluate_with(
             warmup as f64 * period,
         );
     }
+    let interpolates = chain.controller.mode.interpolates_held_reference();
+    let mut hold = FineInterpolator::default();
+    let mut held = crate::kinematics::Pose::HOME;
     let first = manoeuvre.samples.first().map_or(VehicleCues::REST, |s| s.1);
-    for k in 0..warmup {
-        let t = k as f64 * period;
-        cueing.do_step(t, period, &first);
-        platform
-            .step(cueing.outputs().reference)
-            .map_err(|e| format!("warm-up, t = {t} s: {e}"))?;
-    }
-    let start_pose = platform.plant().outputs().true_pose;
-    let mut head = HeadKinematics::at_rest(
-        start_pose,
-        period,
-        chain.cueing.head_height,
-        chain.cueing.gravity,
-    );
-    let stroke = chain.plant.geometry.stroke;
-    let home = chain.plant.geometry.home_stroke;
-    let reach = home.min(stroke - home);
+    let mut poses = Vec::with_capacity((warmup + steps) as usize);
     let (mut vehicle, mut simulator) = (Vec::new(), Vec::new());
     let (mut peak, mut guard_samples, mut contacts) = (0.0f64, 0u64, 0u32);
     let mut peak_heave = 0.0f64;
     let mut cursor = 0;
-    for k in 0..steps {
-        let t = k as f64 * period;
-        let cue = manoeuvre.at(t, &mut cursor);
-        cueing.do_step((warmup + k) as f64 * period, period, &cue);
-        let out = *cueing.outputs();
-        if out.guard_scale < 1.0 {
-            guard_samples += 1;
+    let mut head = None;
+    let mut start_pose = crate::kinematics::Pose::HOME;
+    let stroke = chain.plant.geometry.stroke;
+    let home = chain.plant.geometry.home_stroke;
+    let reach = home.min(stroke - home);
+    for k in 0..warmup + steps {
+        if k == warmup {
+            start_pose = platform.plant().outputs().true_pose;
+            head = Some(HeadKinematics::at_rest(
+                start_pose,
+                period,
+                chain.cueing.head_height,
+                chain.cueing.gravity,
+            ));
         }
-        platform
-            .step(out.reference)
-            .map_err(|e| format!("t = {t} s: {e}"))?;
-        let plant = platform.plant().outputs();
-        let strokes = plant.true_strokes;
-        for s in strokes {
-            peak = peak.max((s - home).abs());
-            if s <= 1e-9 || s >= stroke - 1e-9 {
-                contacts += 1;
+        let recorded = k >= warmup;
+        if k % master_samples == 0 || k == warmup {
+            // A master step begins: the cueing runs its samples with the cue at its start.
+            let end = if k < warmup { warmup } else { warmup + steps };
+            let samples = master_samples.min(end - k);
+            let cue = if recorded {
+                manoeuvre.at((k - warmup) as f64 * period, &mut cursor)
+            } else {
+                first
+            };
+            for j in 0..samples {
+                cueing.do_step((k + j) as f64 * period, period, &cue);
+                if recorded && cueing.outputs().guard_scale < 1.0 {
+                    guard_samples += 1;
+                }
+                if recorded {
+                    vehicle.push(cue);
+                }
             }
+            held = cueing.outputs().reference;
+            hold.begin(samples);
         }
-        peak_heave = peak_heave.max((plant.true_pose.heave - start_pose.heave).abs());
-        vehicle.push(cue);
-        simulator.push(head.next(&plant.true_pose));
+        let taken = if interpolates && master_samples > 1 {
+            hold.next(&held)
+        } else {
+            held
+        };
+        platform.step(taken).map_err(|e| {
+            if recorded {
+                format!("t = {} s: {e}", (k - warmup) as f64 * period)
+            } else {
+                format!("warm-up, t = {} s: {e}", k as f64 * period)
+            }
+        })?;
+        let plant = platform.plant().outputs();
+        poses.push(plant.true_pose);
+        if let Some(head) = head.as_mut() {
+            for s in plant.true_strokes {
+                peak = peak.max((s - home).abs());
+                if s <= 1e-9 || s >= stroke - 1e-9 {
+                    contacts += 1;
+                }
+            }
+            peak_heave = peak_heave.max((plant.true_pose.heave - start_pose.heave).abs());
+            simulator.push(head.next(&plant.true_pose));
+        }
     }
-    let at_home = &no_motion.cues;
-    let duration = steps as f64 * period;
-    Ok(ManoeuvreMetrics {
-        name: manoeuvre.name.clone(),
-        duration,
-        cueing: perceived(&vehicle, &simulator, period, chain.cueing.gravity),
-        no_motion: perceived(&vehicle, at_home, period, chain.cueing.gravity),
-        peak_stroke_used: peak,
-        peak_stroke_fraction: peak / reach,
-        peak_heave_used: peak_heave,
-        guard_active_time: guard_samples as f64 * period,
-        guard_active_fraction: guard_samples as f64 / steps.max(1) as f64,
-        end_stop_contacts: contacts,
+    Ok(ChainRun {
+        vehicle,
+        simulator,
+        poses,
+        peak_stroke: peak,
+        reach,
+        peak_heave,
+        guard_samples,
+        contacts,
         solver_fallbacks: cueing.solver_fallbacks(),
     })
 }

@@ -1,7 +1,9 @@
 //! The FMUs: thin adapters that declare each variable once over the model core, and the
-//! closed loop composed of two of them.
+//! closed loop composed of two of them, and the cueing chain composed of the cueing and
+//! that loop.
 
 mod controller_fmu;
+mod cueing_chain_fmu;
 mod cueing_fmu;
 mod declare;
 mod motion_system_fmu;
@@ -10,6 +12,7 @@ mod plant_fmu;
 mod workspace_log;
 
 pub use controller_fmu::{ControllerFmu, LARGEST_STABLE_STEP};
+pub use cueing_chain_fmu::CueingChainFmu;
 pub use cueing_fmu::CueingFmu;
 pub use motion_system_fmu::MotionSystemFmu;
 pub use plant_fmu::PlantFmu;

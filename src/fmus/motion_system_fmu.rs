@@ -78,12 +78,12 @@ impl Composed for MotionSystemFmu {
 
 impl MotionSystemFmu {
     #[cfg(test)]
-    fn plant_params(&self) -> &crate::plant::PlantParams {
+    pub(super) fn plant_params(&self) -> &crate::plant::PlantParams {
         self.plant.params()
     }
 
     #[cfg(test)]
-    fn controller_params(&self) -> &crate::control::CascadeParams {
+    pub(super) fn controller_params(&self) -> &crate::control::CascadeParams {
         self.controller.params()
     }
 

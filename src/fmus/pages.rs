@@ -19,7 +19,7 @@ use std::sync::LazyLock;
 
 use super::controller_fmu::LARGEST_STABLE_STEP;
 use super::cueing_fmu::MAX_SAMPLES_PER_STEP;
-use super::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
+use super::{ControllerFmu, CueingChainFmu, CueingFmu, MotionSystemFmu, PlantFmu};
 use crate::control::CascadeParams;
 use crate::cueing::CueingParams;
 use crate::fmi::{FmuModel, ParameterRule, VariableKind};
@@ -187,6 +187,21 @@ fragment!(
 fragment!(cueing_model, CueingFmu, "pages/cueing_model.html");
 fragment!(cueing_wiring, CueingFmu, "pages/cueing_wiring.html");
 fragment!(cueing_step, CueingFmu, "pages/cueing_step.html");
+fragment!(
+    cueing_chain_model,
+    CueingChainFmu,
+    "pages/cueing_chain_model.html"
+);
+fragment!(
+    cueing_chain_wiring,
+    CueingChainFmu,
+    "pages/cueing_chain_wiring.html"
+);
+fragment!(
+    cueing_chain_step,
+    CueingChainFmu,
+    "pages/cueing_chain_step.html"
+);
 
 /// The titles every FMU's page has, in order.
 pub const MODEL: &str = "Model and equations";
@@ -371,7 +386,19 @@ mod tests {
     #[test]
     fn every_placeholder_resolves() {
         type Render = fn(&str) -> (String, Vec<String>);
-        let fragments: [(&str, Render); 10] = [
+        let fragments: [(&str, Render); 13] = [
+            (
+                include_str!("pages/cueing_chain_model.html"),
+                render::<CueingChainFmu>,
+            ),
+            (
+                include_str!("pages/cueing_chain_wiring.html"),
+                render::<CueingChainFmu>,
+            ),
+            (
+                include_str!("pages/cueing_chain_step.html"),
+                render::<CueingChainFmu>,
+            ),
             (include_str!("pages/plant_model.html"), render::<PlantFmu>),
             (
                 include_str!("pages/controller_model.html"),

@@ -789,6 +789,10 @@ impl Library {
     pub fn motion_cueing() -> Self {
         Self::load("motion_cueing_fmu")
     }
+
+    pub fn cueing_chain() -> Self {
+        Self::load("cueing_chain_fmu")
+    }
 }
 
 /// The inputs of the MotionCueing FMU: the vehicle's specific force and angular velocity

@@ -6,15 +6,18 @@ use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use pneumatic_platform::fmi::FmuModel;
-use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
+use pneumatic_platform::fmus::{
+    ControllerFmu, CueingChainFmu, CueingFmu, MotionSystemFmu, PlantFmu,
+};
 
 /// The model identifiers of every FMU the project ships (fmu-build's list), the same in both
 /// standards.
-pub const MODEL_IDENTIFIERS: [&str; 4] = [
+pub const MODEL_IDENTIFIERS: [&str; 5] = [
     PlantFmu::MODEL_IDENTIFIER,
     ControllerFmu::MODEL_IDENTIFIER,
     MotionSystemFmu::MODEL_IDENTIFIER,
     CueingFmu::MODEL_IDENTIFIER,
+    CueingChainFmu::MODEL_IDENTIFIER,
 ];
 
 /// The FMI 2.0 platform folders every FMU carries (SPEC §10), with their library suffix.

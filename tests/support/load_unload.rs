@@ -16,7 +16,9 @@ use pneumatic_platform::fmi::fmi2::model_description::model_guid;
 use pneumatic_platform::fmi::fmi3::abi::instantiation_token;
 use pneumatic_platform::fmi::fmi3::types::{Fmi3LogMessageCallback, Fmi3Status};
 use pneumatic_platform::fmi::FmuModel;
-use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
+use pneumatic_platform::fmus::{
+    ControllerFmu, CueingChainFmu, CueingFmu, MotionSystemFmu, PlantFmu,
+};
 
 use super::fmi_host::{capturing_callbacks, library_path, status_name, LogSink, OK};
 
@@ -63,17 +65,19 @@ impl Subject {
     }
 }
 
-/// The eight FMU libraries of the host's release build: four FMI 2.0, four FMI 3.0.
+/// The ten FMU libraries of the host's release build: five FMI 2.0, five FMI 3.0.
 pub fn subjects() -> Vec<Subject> {
     vec![
         Subject::of::<PlantFmu>("pneumatic_platform_fmu"),
         Subject::of::<ControllerFmu>("cascade_controller_fmu"),
         Subject::of::<MotionSystemFmu>("motion_system_fmu"),
         Subject::of::<CueingFmu>("motion_cueing_fmu"),
+        Subject::of::<CueingChainFmu>("cueing_chain_fmu"),
         Subject::of_fmi3::<PlantFmu>("pneumatic_platform_fmi3"),
         Subject::of_fmi3::<ControllerFmu>("cascade_controller_fmi3"),
         Subject::of_fmi3::<MotionSystemFmu>("motion_system_fmi3"),
         Subject::of_fmi3::<CueingFmu>("motion_cueing_fmi3"),
+        Subject::of_fmi3::<CueingChainFmu>("cueing_chain_fmi3"),
     ]
 }
 

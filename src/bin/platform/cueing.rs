@@ -12,8 +12,8 @@ use clap::Args;
 
 use pneumatic_platform::control::{CascadeParams, ControlMode};
 use pneumatic_platform::cueing::evaluation::{
-    evaluate, evaluate_against, evaluate_with, Chain, Manoeuvre, ManoeuvreMetrics, NoMotion,
-    VEHICLE_CSV_HEADER, WARMUP,
+    evaluate, evaluate_against, evaluate_master_chained, Chain, Manoeuvre, ManoeuvreMetrics,
+    NoMotion, VEHICLE_CSV_HEADER, WARMUP,
 };
 use pneumatic_platform::cueing::metrics::AXES;
 use pneumatic_platform::cueing::tuning::{
@@ -44,6 +44,10 @@ FILE.csv (--vehicle): columns time,f_x,f_y,f_z,omega_x,omega_y,omega_z (s, m/s2,
 --set: any parameter of MotionCueing.fmu by its FMI name (gravity=9.81 for a vehicle model
 with g = 9.81). Manoeuvres named braking or step_steer (by file stem) are sustained cues,
 judged on their dominant axis too.
+--master-step 0.01: the references reach the platform once per 10 ms, as MotionCueing.fmu and
+MotionSystem.fmu chained by a master at 10 ms (each step's references held, in cascade_ff moved
+towards across the step as MotionSystem does); scored at every 1 ms sample. Without it, the chain
+at 1 ms: what CueingChain.fmu computes at any master step (issue 22).
 
 With --json: one object with \"axes\", \"manoeuvres\" and \"units\" (the unit of each
 metric by its name).
@@ -120,6 +124,33 @@ pub struct CueingArgs {
     /// (a scripted or recorded drive); without it the planner forecasts them
     #[arg(long, conflicts_with = "objective")]
     preview: bool,
+
+    /// The references reach the platform once per master step of SECONDS (a whole multiple
+    /// of T_cueing), as MotionCueing.fmu and MotionSystem.fmu chained by a master at that
+    /// step; without it every T_cueing, as CueingChain.fmu at any master step
+    #[arg(long, value_name = "SECONDS", conflicts_with = "objective", value_parser = parse_step)]
+    master_step: Option<f64>,
+}
+
+fn parse_step(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(h) if h.is_finite() && h > 0.0 => Ok(h),
+        _ => Err(format!(
+            "'{text}' is not a step (a finite number of seconds > 0)"
+        )),
+    }
+}
+
+/// The samples of T_cueing in one master step of `h` seconds, if a whole number of them.
+fn master_samples(h: Option<f64>, period: f64) -> Result<u64, Failure> {
+    let Some(h) = h else { return Ok(1) };
+    let samples = (h / period).round();
+    if samples < 1.0 || (samples * period - h).abs() > 1e-9 * h || samples > 1e7 {
+        return Err(Failure::usage(format!(
+            "--master-step {h}: not a whole multiple of T_cueing = {period} s (at most 1e7 of them)"
+        )));
+    }
+    Ok(samples as u64)
 }
 
 fn parse_ratio(text: &str) -> Result<f64, String> {
@@ -364,9 +395,12 @@ pub fn run(args: CueingArgs) -> Outcome {
     if args.objective {
         return run_objective(&args.sets, &chain, &manoeuvres, &args.baseline);
     }
+    let samples = master_samples(args.master_step, chain.cueing.period)?;
     let results: Vec<ManoeuvreMetrics> = manoeuvres
         .iter()
-        .map(|m| evaluate_with(m, &chain, &NoMotion::of(m, &chain)?, args.preview))
+        .map(|m| {
+            evaluate_master_chained(m, &chain, &NoMotion::of(m, &chain)?, args.preview, samples)
+        })
         .collect::<Result<_, _>>()
         .map_err(|e| Failure::runtime(format!("the evaluation failed: {e}")))?;
     if args.json {

@@ -1,0 +1,659 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="CueingChain" guid="{f448001c-8ba4-6e57-7e2d-e8c188175f2f}" description="Motion cueing (MotionCueing) and the SIMPRO platform with its controller (MotionSystem) closed inside one FMU: the cueing's references reach the controller every T_cueing whatever the master's communication step (docs/motion-cueing.md, issue 22)" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="CueingChain" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="V">
+      <BaseUnit kg="1" m="2" s="-3" A="-1"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="m/s3">
+      <BaseUnit m="1" s="-3"/>
+    </Unit>
+    <Unit name="rad/s3">
+      <BaseUnit s="-3" rad="1"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+      <DisplayUnit name="deg/s" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+      <DisplayUnit name="deg/s2" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="1/s2">
+      <BaseUnit s="-2"/>
+    </Unit>
+    <Unit name="V/m">
+      <BaseUnit kg="1" m="1" s="-3" A="-1"/>
+    </Unit>
+    <Unit name="V.s/m">
+      <BaseUnit kg="1" m="1" s="-2" A="-1"/>
+    </Unit>
+    <Unit name="V.s2/m">
+      <BaseUnit kg="1" m="1" s="-1" A="-1"/>
+    </Unit>
+    <Unit name="V.s3/m">
+      <BaseUnit kg="1" m="1" A="-1"/>
+    </Unit>
+    <Unit name="m/(V.s3)">
+      <BaseUnit kg="-1" m="-1" A="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Events inside the model worth a line, such as a command clamped to the workspace"/>
+    <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard"/>
+    <Category name="logStatusError" description="Messages of calls that return fmi2Error"/>
+    <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal"/>
+    <Category name="logCalls" description="One line per FMI function call, with its arguments"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="10" stepSize="0.01"/>
+  <ModelVariables>
+    <ScalarVariable name="f_x" valueReference="0" description="Specific force at the driver's head along x (forward), vehicle axes ISO 8855" causality="input" variability="continuous">
+      <Real unit="m/s2" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_y" valueReference="1" description="Specific force at the driver's head along y (left)" causality="input" variability="continuous">
+      <Real unit="m/s2" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_z" valueReference="2" description="Specific force at the driver's head along z (up); +9.81 at rest" causality="input" variability="continuous">
+      <Real unit="m/s2" start="9.80665"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_x" valueReference="3" description="Angular velocity of the vehicle about x (roll rate)" causality="input" variability="continuous">
+      <Real unit="rad/s" displayUnit="deg/s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_y" valueReference="4" description="Angular velocity of the vehicle about y (pitch rate)" causality="input" variability="continuous">
+      <Real unit="rad/s" displayUnit="deg/s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_z" valueReference="5" description="Angular velocity of the vehicle about z (yaw rate; the platform has no yaw)" causality="input" variability="continuous">
+      <Real unit="rad/s" displayUnit="deg/s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="roll_ref" valueReference="6" description="Roll reference of the platform (about x backwards)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="pitch_ref" valueReference="7" description="Pitch reference of the platform (about y right); negative lowers the front" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="heave_ref" valueReference="8" description="Heave reference of the platform, from home" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="roll_tilt" valueReference="9" description="Tilt-coordination part of the roll reference, before the guard" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="pitch_tilt" valueReference="10" description="Tilt-coordination part of the pitch reference, before the guard" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="roll_rot" valueReference="11" description="Rotational (high-passed roll rate) part of the roll reference, before the guard" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="pitch_rot" valueReference="12" description="Rotational (high-passed pitch rate) part of the pitch reference, before the guard" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="heave_washout" valueReference="13" description="Heave the washout asks for, before the guard" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="solver_fallbacks" valueReference="14" description="Predictive cueing (algorithm 2): re-plans whose QP solve gave no plan within its iteration budget, each replaced by the shifted previous plan (then a return home); the first is logged. 0 for the classical washout" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="guard_scale" valueReference="15" description="1 where the workspace guard passed the reference unchanged; below 1 where it scaled it back" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="f_sim_x" valueReference="16" description="Specific force the references give at the driver's head, x (forward)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_sim_y" valueReference="17" description="Specific force the references give at the driver's head, y (left)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_sim_z" valueReference="18" description="Specific force the references give at the driver's head, z (up)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_sim_x" valueReference="19" description="Angular velocity the references give, about x (forward)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_sim_y" valueReference="20" description="Angular velocity the references give, about y (left)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_sim_z" valueReference="21" description="Angular velocity the references give, about z (up)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="algorithm" valueReference="22" description="The cueing algorithm: 1 the classical washout (Reid &amp; Nahon; the parameters k_* to omega_heave_break), 2 predictive (issue 22: every 10 ms a model-predictive planner chooses the references over the next 1.09 s against the driver's perceived error through the vestibular models, with strokes and stroke rates as hard constraints; without preview it expects the cue now to decay with forecast_decay (f_z: forecast_decay_heave); washout_tilt and washout_heave pull its plan home). Both keep the workspace guard as the last line" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="forecast_decay" valueReference="23" description="Predictive cueing: the time constant with which the planner expects the vehicle's cue now to decay to rest over its horizon (it has no preview of the drive)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.001" max="100" start="0.3"/>
+    </ScalarVariable>
+    <ScalarVariable name="forecast_decay_heave" valueReference="24" description="Predictive cueing: the same for the vertical specific force f_z (road inputs are short)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.001" max="100" start="0.02"/>
+    </ScalarVariable>
+    <ScalarVariable name="washout_tilt" valueReference="25" description="Predictive cueing: the weight that pulls the planned roll and pitch home: the cost of 1 rad^2 held for 1 s, where a perceived error of one threshold (0.1 m/s2, 3 deg/s) held for 1 s costs 1" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" max="1000000" start="10"/>
+    </ScalarVariable>
+    <ScalarVariable name="washout_heave" valueReference="26" description="Predictive cueing: the weight that pulls the planned heave home: the cost of 1 m^2 held for 1 s, on the same scale" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" max="1000000" start="3"/>
+    </ScalarVariable>
+    <ScalarVariable name="k_f" valueReference="27" description="Scale of the longitudinal and lateral specific force" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" max="10" start="0.6175"/>
+    </ScalarVariable>
+    <ScalarVariable name="k_z" valueReference="28" description="Scale of the vertical specific force (heave channel)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" max="10" start="0.7792"/>
+    </ScalarVariable>
+    <ScalarVariable name="k_omega" valueReference="29" description="Scale of the roll and pitch rates" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" max="10" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_tilt" valueReference="30" description="Natural frequency of the tilt-coordination low-pass w^2/(s^2 + 2 zeta w s + w^2)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0.001" max="100000" start="7.96"/>
+    </ScalarVariable>
+    <ScalarVariable name="zeta_tilt" valueReference="31" description="Damping of the tilt-coordination low-pass" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.001" max="10" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="tilt_rate_max" valueReference="32" description="Tilt rate limit (below the perception threshold of rotation)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" displayUnit="deg/s" min="1e-6" max="10" start="0.09356"/>
+    </ScalarVariable>
+    <ScalarVariable name="tilt_acceleration_max" valueReference="33" description="Tilt acceleration limit, so that the rate limit does not jerk" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s2" displayUnit="deg/s2" min="1e-6" max="1000" start="0.6977"/>
+    </ScalarVariable>
+    <ScalarVariable name="tilt_max" valueReference="34" description="Tilt angle limit" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="1e-6" max="0.99" start="0.3442"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_roll" valueReference="35" description="Natural frequency of the roll-rate high-pass s^2/(s^2 + 2 zeta w s + w^2)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0.001" max="100000" start="0.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_pitch" valueReference="36" description="Natural frequency of the pitch-rate high-pass" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0.001" max="100000" start="0.9133"/>
+    </ScalarVariable>
+    <ScalarVariable name="zeta_rotation" valueReference="37" description="Damping of the rotation high-passes" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.001" max="10" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_heave" valueReference="38" description="Natural frequency of the heave high-pass s^2/(s^2 + 2 zeta w s + w^2) * s/(s + w_b)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0.001" max="100000" start="1.424"/>
+    </ScalarVariable>
+    <ScalarVariable name="zeta_heave" valueReference="39" description="Damping of the heave high-pass" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.001" max="10" start="0.5002"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_heave_break" valueReference="40" description="Break frequency w_b of the heave high-pass's first-order part (returns the heave home)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0.001" max="100000" start="0.5332"/>
+    </ScalarVariable>
+    <ScalarVariable name="T_cueing" valueReference="41" description="Sample period of the washout's own clock (Tustin with pre-warping)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.00001" max="0.1" start="0.001"/>
+    </ScalarVariable>
+    <ScalarVariable name="stroke_margin" valueReference="42" description="The references keep every nominal stroke within [stroke_margin, stroke - stroke_margin]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" max="1" start="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="v_max" valueReference="43" description="Piston speed limit of the platform" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0.001" max="100" start="0.6"/>
+    </ScalarVariable>
+    <ScalarVariable name="rate_fraction" valueReference="44" description="The references keep every stroke rate within rate_fraction * v_max" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.001" max="1" start="0.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="guard_knee" valueReference="45" description="Fraction of the way to the workspace boundary that passes unchanged; beyond it the reference is scaled back smoothly" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.01" max="0.99" start="0.7"/>
+    </ScalarVariable>
+    <ScalarVariable name="gravity" valueReference="46" description="Gravity in the vehicle model's specific force: a vehicle at rest reads f_z = gravity (set it to the vehicle model's value)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="9" max="10.5" start="9.80665"/>
+    </ScalarVariable>
+    <ScalarVariable name="head_height" valueReference="47" description="Height of the driver's head above the platform centre, where the simulator cues are computed" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-5" max="5" start="0.6"/>
+    </ScalarVariable>
+    <ScalarVariable name="base_radius" valueReference="48" description="Nominal radius of the circle of base joints" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" start="0.55"/>
+    </ScalarVariable>
+    <ScalarVariable name="platform_radius" valueReference="49" description="Nominal radius of the circle of platform joints" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="azimuth[1]" valueReference="50" description="Azimuth of leg 1 about z" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="3.141592653589793"/>
+    </ScalarVariable>
+    <ScalarVariable name="azimuth[2]" valueReference="51" description="Azimuth of leg 2 about z" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="1.0471975511965976"/>
+    </ScalarVariable>
+    <ScalarVariable name="azimuth[3]" valueReference="52" description="Azimuth of leg 3 about z" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="-1.0471975511965976"/>
+    </ScalarVariable>
+    <ScalarVariable name="l_min" valueReference="53" description="Nominal pin-to-pin length at zero stroke" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" start="0.65"/>
+    </ScalarVariable>
+    <ScalarVariable name="stroke" valueReference="54" description="Piston stroke" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="home_stroke" valueReference="55" description="Stroke of every leg at the home pose (heave = 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" start="0.25"/>
+    </ScalarVariable>
+    <ScalarVariable name="u[1]" valueReference="56" description="Valve command of actuator 1, relative to the valve's neutral point" causality="output" variability="continuous" initial="calculated">
+      <Real unit="V"/>
+    </ScalarVariable>
+    <ScalarVariable name="u[2]" valueReference="57" description="Valve command of actuator 2, relative to the valve's neutral point" causality="output" variability="continuous" initial="calculated">
+      <Real unit="V"/>
+    </ScalarVariable>
+    <ScalarVariable name="u[3]" valueReference="58" description="Valve command of actuator 3, relative to the valve's neutral point" causality="output" variability="continuous" initial="calculated">
+      <Real unit="V"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_ref[1]" valueReference="59" description="Stroke set-point of actuator 1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_ref[2]" valueReference="60" description="Stroke set-point of actuator 2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_ref[3]" valueReference="61" description="Stroke set-point of actuator 3" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="roll_c" valueReference="62" description="Task-space command x_c: roll (the reference in joint mode)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="pitch_c" valueReference="63" description="Task-space command x_c: pitch" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="heave_c" valueReference="64" description="Task-space command x_c: heave" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="mode" valueReference="65" description="Which loops the controller closes: 1 joint (joint control only, q_ref = IK(y_ref) every inner sample; paper Fig. 5), 2 cascade (the paper's task integrator, eq. 16, q_ref = IK(x_c)), 3 cascade_ff (ours: the reference plus the integrated mismatch, shaped per axis, and every leg following one reference model with the actuator's inverse fed forward, so one axis's reference moves no other axis)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="3" start="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="K_I[1]" valueReference="66" description="Task integral gain of roll, eq. (14)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s" min="0" start="3"/>
+    </ScalarVariable>
+    <ScalarVariable name="K_I[2]" valueReference="67" description="Task integral gain of pitch, eq. (14)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s" min="0" start="3"/>
+    </ScalarVariable>
+    <ScalarVariable name="K_I[3]" valueReference="68" description="Task integral gain of heave, eq. (14)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s" min="0" start="3"/>
+    </ScalarVariable>
+    <ScalarVariable name="T_inner" valueReference="69" description="Sample period of the joint controllers" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="0.001"/>
+    </ScalarVariable>
+    <ScalarVariable name="T_outer" valueReference="70" description="Sample period of the task loop; a whole multiple of T_inner" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="0.06"/>
+    </ScalarVariable>
+    <ScalarVariable name="u_max" valueReference="71" description="Valve command limit |u| &lt;= u_max; the joint integrators stop winding up there" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V" min="0" start="5"/>
+    </ScalarVariable>
+    <ScalarVariable name="jc_gain[1]" valueReference="72" description="Gain of joint controller 1, eq. (7)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V/m" min="0" start="265"/>
+    </ScalarVariable>
+    <ScalarVariable name="jc_gain[2]" valueReference="73" description="Gain of joint controller 2, eq. (8)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V/m" min="0" start="32"/>
+    </ScalarVariable>
+    <ScalarVariable name="jc_gain[3]" valueReference="74" description="Gain of joint controller 3, eq. (8)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V/m" min="0" start="32"/>
+    </ScalarVariable>
+    <ScalarVariable name="jc_num_b1[1]" valueReference="75" description="Numerator s coefficient of joint controller 1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" start="7.726"/>
+    </ScalarVariable>
+    <ScalarVariable name="jc_num_b1[2]" valueReference="76" description="Numerator s coefficient of joint controller 2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" start="7.726"/>
+    </ScalarVariable>
+    <ScalarVariable name="jc_num_b1[3]" valueReference="77" description="Numerator s coefficient of joint controller 3" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" start="7.726"/>
+    </ScalarVariable>
+    <ScalarVariable name="jc_num_b0[1]" valueReference="78" description="Numerator constant of joint controller 1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" start="253"/>
+    </ScalarVariable>
+    <ScalarVariable name="jc_num_b0[2]" valueReference="79" description="Numerator constant of joint controller 2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" start="1349"/>
+    </ScalarVariable>
+    <ScalarVariable name="jc_num_b0[3]" valueReference="80" description="Numerator constant of joint controller 3" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" start="1349"/>
+    </ScalarVariable>
+    <ScalarVariable name="jc_zero[1]" valueReference="81" description="Real zero of joint controller 1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" start="3.03"/>
+    </ScalarVariable>
+    <ScalarVariable name="jc_zero[2]" valueReference="82" description="Real zero of joint controller 2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" start="3.03"/>
+    </ScalarVariable>
+    <ScalarVariable name="jc_zero[3]" valueReference="83" description="Real zero of joint controller 3" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" start="3.03"/>
+    </ScalarVariable>
+    <ScalarVariable name="jc_den_a1[1]" valueReference="84" description="Denominator s coefficient of joint controller 1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0" start="146.7"/>
+    </ScalarVariable>
+    <ScalarVariable name="jc_den_a1[2]" valueReference="85" description="Denominator s coefficient of joint controller 2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0" start="146.7"/>
+    </ScalarVariable>
+    <ScalarVariable name="jc_den_a1[3]" valueReference="86" description="Denominator s coefficient of joint controller 3" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0" start="146.7"/>
+    </ScalarVariable>
+    <ScalarVariable name="jc_den_a0[1]" valueReference="87" description="Denominator constant of joint controller 1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" min="0" start="6267"/>
+    </ScalarVariable>
+    <ScalarVariable name="jc_den_a0[2]" valueReference="88" description="Denominator constant of joint controller 2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" min="0" start="6267"/>
+    </ScalarVariable>
+    <ScalarVariable name="jc_den_a0[3]" valueReference="89" description="Denominator constant of joint controller 3" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" min="0" start="6267"/>
+    </ScalarVariable>
+    <ScalarVariable name="design" valueReference="90" description="Joint-controller design: 1 paper (eq. 7, 8: cancels the identified actuator poles; loses its margins at payload 1.5, unstable at 2), 2 robust (ours: rjc_* controllers with phase margin &gt;= 45 deg and gain margin &gt;= 6 dB at every payload 0.5-2; in joint and cascade mode on a speed- and acceleration-limited set-point with its speed fed forward, in cascade_ff on the reference model)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="rjc_gain[1]" valueReference="91" description="Gain of robust joint controller 1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V/m" min="0" start="850"/>
+    </ScalarVariable>
+    <ScalarVariable name="rjc_gain[2]" valueReference="92" description="Gain of robust joint controller 2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V/m" min="0" start="850"/>
+    </ScalarVariable>
+    <ScalarVariable name="rjc_gain[3]" valueReference="93" description="Gain of robust joint controller 3" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V/m" min="0" start="850"/>
+    </ScalarVariable>
+    <ScalarVariable name="rjc_num_b1[1]" valueReference="94" description="Numerator s coefficient of robust joint controller 1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" start="8.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="rjc_num_b1[2]" valueReference="95" description="Numerator s coefficient of robust joint controller 2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" start="13"/>
+    </ScalarVariable>
+    <ScalarVariable name="rjc_num_b1[3]" valueReference="96" description="Numerator s coefficient of robust joint controller 3" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" start="13"/>
+    </ScalarVariable>
+    <ScalarVariable name="rjc_num_b0[1]" valueReference="97" description="Numerator constant of robust joint controller 1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" start="121"/>
+    </ScalarVariable>
+    <ScalarVariable name="rjc_num_b0[2]" valueReference="98" description="Numerator constant of robust joint controller 2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" start="676"/>
+    </ScalarVariable>
+    <ScalarVariable name="rjc_num_b0[3]" valueReference="99" description="Numerator constant of robust joint controller 3" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" start="676"/>
+    </ScalarVariable>
+    <ScalarVariable name="rjc_zero[1]" valueReference="100" description="Real zero of robust joint controller 1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" start="0.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="rjc_zero[2]" valueReference="101" description="Real zero of robust joint controller 2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" start="0.6"/>
+    </ScalarVariable>
+    <ScalarVariable name="rjc_zero[3]" valueReference="102" description="Real zero of robust joint controller 3" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" start="0.6"/>
+    </ScalarVariable>
+    <ScalarVariable name="rjc_den_a1[1]" valueReference="103" description="Denominator s coefficient of robust joint controller 1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0" start="220"/>
+    </ScalarVariable>
+    <ScalarVariable name="rjc_den_a1[2]" valueReference="104" description="Denominator s coefficient of robust joint controller 2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0" start="260"/>
+    </ScalarVariable>
+    <ScalarVariable name="rjc_den_a1[3]" valueReference="105" description="Denominator s coefficient of robust joint controller 3" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0" start="260"/>
+    </ScalarVariable>
+    <ScalarVariable name="rjc_den_a0[1]" valueReference="106" description="Denominator constant of robust joint controller 1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" min="0" start="12100"/>
+    </ScalarVariable>
+    <ScalarVariable name="rjc_den_a0[2]" valueReference="107" description="Denominator constant of robust joint controller 2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" min="0" start="67600"/>
+    </ScalarVariable>
+    <ScalarVariable name="rjc_den_a0[3]" valueReference="108" description="Denominator constant of robust joint controller 3" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" min="0" start="67600"/>
+    </ScalarVariable>
+    <ScalarVariable name="ff_velocity_gain[1]" valueReference="109" description="Set-point speed fed forward to valve 1 (cascade_ff, and the robust design in joint and cascade mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V.s/m" min="0" max="1000" start="1.0284552845528456"/>
+    </ScalarVariable>
+    <ScalarVariable name="ff_velocity_gain[2]" valueReference="110" description="Set-point speed fed forward to valve 2 (cascade_ff, and the robust design in joint and cascade mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V.s/m" min="0" max="1000" start="0.671812749003984"/>
+    </ScalarVariable>
+    <ScalarVariable name="ff_velocity_gain[3]" valueReference="111" description="Set-point speed fed forward to valve 3 (cascade_ff, and the robust design in joint and cascade mode): c0/b0 of the actuator model, which the payload does not change; 0 switches it off" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V.s/m" min="0" max="1000" start="0.671812749003984"/>
+    </ScalarVariable>
+    <ScalarVariable name="ff_acceleration_gain[1]" valueReference="112" description="Set-point acceleration fed forward to valve 1 (cascade_ff): c1/b0 of the actuator model, which the payload does not change" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V.s2/m" min="0" max="1000" start="0.03142276422764228"/>
+    </ScalarVariable>
+    <ScalarVariable name="ff_acceleration_gain[2]" valueReference="113" description="Set-point acceleration fed forward to valve 2 (cascade_ff): c1/b0 of the actuator model, which the payload does not change" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V.s2/m" min="0" max="1000" start="0.0036254980079681275"/>
+    </ScalarVariable>
+    <ScalarVariable name="ff_acceleration_gain[3]" valueReference="114" description="Set-point acceleration fed forward to valve 3 (cascade_ff): c1/b0 of the actuator model, which the payload does not change" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V.s2/m" min="0" max="1000" start="0.0036254980079681275"/>
+    </ScalarVariable>
+    <ScalarVariable name="ff_jerk_gain[1]" valueReference="115" description="Set-point jerk fed forward to valve 1 (cascade_ff): 1/b0 of the actuator model at payload 1, multiplied by payload" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V.s3/m" min="0" max="1000" start="0.0040650406504065045"/>
+    </ScalarVariable>
+    <ScalarVariable name="ff_jerk_gain[2]" valueReference="116" description="Set-point jerk fed forward to valve 2 (cascade_ff): 1/b0 of the actuator model at payload 1, multiplied by payload" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V.s3/m" min="0" max="1000" start="0.00049800796812749"/>
+    </ScalarVariable>
+    <ScalarVariable name="ff_jerk_gain[3]" valueReference="117" description="Set-point jerk fed forward to valve 3 (cascade_ff): 1/b0 of the actuator model at payload 1, multiplied by payload" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V.s3/m" min="0" max="1000" start="0.00049800796812749"/>
+    </ScalarVariable>
+    <ScalarVariable name="payload" valueReference="118" description="Moving-mass ratio m, within min and max (1 = the rig the models (4), (5) were identified on; max = a driver and a cabin mock-up): the plant's actuators run with b0/m, c1/m, c0/m; the controller's cascade_ff feeds the jerk forward with m/b0 (docs/specification.md §11)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.5" max="2" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="reference_bandwidth" valueReference="119" description="Bandwidth w of the reference model w^3/(s + w)^3 every leg follows in cascade_ff (delay 3/w)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" displayUnit="deg/s" min="1" max="10000" start="400"/>
+    </ScalarVariable>
+    <ScalarVariable name="reference_speed_limit[1]" valueReference="120" description="Fastest roll rate of the reference cascade_ff follows (a step becomes a move no faster)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" displayUnit="deg/s" min="0" max="1000000" start="0.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="reference_speed_limit[2]" valueReference="121" description="Fastest pitch rate of the reference cascade_ff follows (a step becomes a move no faster)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" displayUnit="deg/s" min="0" max="1000000" start="0.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="reference_speed_limit[3]" valueReference="122" description="Fastest heave speed of the reference cascade_ff follows (a step becomes a move no faster)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="1000000" start="0.4"/>
+    </ScalarVariable>
+    <ScalarVariable name="reference_acceleration_limit[1]" valueReference="123" description="Largest roll acceleration of the reference cascade_ff follows" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s2" displayUnit="deg/s2" min="0" max="1000000" start="10"/>
+    </ScalarVariable>
+    <ScalarVariable name="reference_acceleration_limit[2]" valueReference="124" description="Largest pitch acceleration of the reference cascade_ff follows" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s2" displayUnit="deg/s2" min="0" max="1000000" start="10"/>
+    </ScalarVariable>
+    <ScalarVariable name="reference_acceleration_limit[3]" valueReference="125" description="Largest heave acceleration of the reference cascade_ff follows" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0" max="1000000" start="5"/>
+    </ScalarVariable>
+    <ScalarVariable name="reference_jerk_limit[1]" valueReference="126" description="Largest roll jerk of the reference cascade_ff follows: bounds what its feedforward asks of the valves" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s3" min="0" max="1000000" start="600"/>
+    </ScalarVariable>
+    <ScalarVariable name="reference_jerk_limit[2]" valueReference="127" description="Largest pitch jerk of the reference cascade_ff follows: bounds what its feedforward asks of the valves" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s3" min="0" max="1000000" start="600"/>
+    </ScalarVariable>
+    <ScalarVariable name="reference_jerk_limit[3]" valueReference="128" description="Largest heave jerk of the reference cascade_ff follows: bounds what its feedforward asks of the valves" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s3" min="0" max="1000000" start="300"/>
+    </ScalarVariable>
+    <ScalarVariable name="set_point_speed_limit" valueReference="129" description="Fastest set-point speed of the robust design in joint and cascade mode: its shaped set-point moves no faster (the piston's v_max is 0.6 m/s)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" start="0.6"/>
+    </ScalarVariable>
+    <ScalarVariable name="set_point_acceleration_limit" valueReference="130" description="Largest acceleration of the robust design's shaped set-point in joint and cascade mode" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0" start="1.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="q[1]" valueReference="131" description="Stroke of actuator 1 as its linear potentiometer reads it" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="q[2]" valueReference="132" description="Stroke of actuator 2 as its linear potentiometer reads it" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="q[3]" valueReference="133" description="Stroke of actuator 3 as its linear potentiometer reads it" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="roll" valueReference="134" description="Roll as the IMU measures it (K_M_roll * true + noise)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="pitch" valueReference="135" description="Pitch as the IMU measures it (K_M_pitch * true + noise)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="heave" valueReference="136" description="Heave from home as the encoder measures it (K_M_heave * true + noise)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="roll_true" valueReference="137" description="True roll of the platform" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="pitch_true" valueReference="138" description="True pitch of the platform" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="heave_true" valueReference="139" description="True heave of the platform centre from home" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="z0" valueReference="140" description="Height of the platform centre at the home pose" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="leg_length_offset[1]" valueReference="141" description="As-built leg-length offset of leg 1: true length = l_min + stroke + offset" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.006"/>
+    </ScalarVariable>
+    <ScalarVariable name="leg_length_offset[2]" valueReference="142" description="As-built leg-length offset of leg 2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.003"/>
+    </ScalarVariable>
+    <ScalarVariable name="leg_length_offset[3]" valueReference="143" description="As-built leg-length offset of leg 3" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.004"/>
+    </ScalarVariable>
+    <ScalarVariable name="platform_joint_offset_x[1]" valueReference="144" description="As-built displacement of platform joint b_1 along x'" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.008"/>
+    </ScalarVariable>
+    <ScalarVariable name="platform_joint_offset_x[2]" valueReference="145" description="As-built displacement of platform joint b_2 along x'" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="platform_joint_offset_x[3]" valueReference="146" description="As-built displacement of platform joint b_3 along x'" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="platform_joint_offset_y[1]" valueReference="147" description="As-built displacement of platform joint b_1 along y'" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="platform_joint_offset_y[2]" valueReference="148" description="As-built displacement of platform joint b_2 along y'" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="platform_joint_offset_y[3]" valueReference="149" description="As-built displacement of platform joint b_3 along y'" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="initial_stroke[1]" valueReference="150" description="Stroke of actuator 1 at the start, at rest (set it together with home_stroke to start away from the home pose)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" start="0.25"/>
+    </ScalarVariable>
+    <ScalarVariable name="initial_stroke[2]" valueReference="151" description="Stroke of actuator 2 at the start, at rest (set it together with home_stroke to start away from the home pose)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" start="0.25"/>
+    </ScalarVariable>
+    <ScalarVariable name="initial_stroke[3]" valueReference="152" description="Stroke of actuator 3 at the start, at rest (set it together with home_stroke to start away from the home pose)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" start="0.25"/>
+    </ScalarVariable>
+    <ScalarVariable name="b0[1]" valueReference="153" description="Gain b0 of actuator 1, eq. (4)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/(V.s3)" min="0" start="246"/>
+    </ScalarVariable>
+    <ScalarVariable name="b0[2]" valueReference="154" description="Gain b0 of actuator 2, eq. (5)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/(V.s3)" min="0" start="2008"/>
+    </ScalarVariable>
+    <ScalarVariable name="b0[3]" valueReference="155" description="Gain b0 of actuator 3, eq. (5)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/(V.s3)" min="0" start="2008"/>
+    </ScalarVariable>
+    <ScalarVariable name="c1[1]" valueReference="156" description="Damping coefficient c1 = 2 xi wn of actuator 1, eq. (4)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0" start="7.73"/>
+    </ScalarVariable>
+    <ScalarVariable name="c1[2]" valueReference="157" description="Damping coefficient c1 of actuator 2, eq. (5)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0" start="7.28"/>
+    </ScalarVariable>
+    <ScalarVariable name="c1[3]" valueReference="158" description="Damping coefficient c1 of actuator 3, eq. (5)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0" start="7.28"/>
+    </ScalarVariable>
+    <ScalarVariable name="c0[1]" valueReference="159" description="Stiffness coefficient c0 = wn^2 of actuator 1, eq. (4)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" min="0" start="253"/>
+    </ScalarVariable>
+    <ScalarVariable name="c0[2]" valueReference="160" description="Stiffness coefficient c0 of actuator 2, eq. (5)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" min="0" start="1349"/>
+    </ScalarVariable>
+    <ScalarVariable name="c0[3]" valueReference="161" description="Stiffness coefficient c0 of actuator 3, eq. (5)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" min="0" start="1349"/>
+    </ScalarVariable>
+    <ScalarVariable name="K_M_roll" valueReference="162" description="Measuring gain of the IMU roll" causality="parameter" variability="tunable" initial="exact">
+      <Real start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="K_M_pitch" valueReference="163" description="Measuring gain of the IMU pitch" causality="parameter" variability="tunable" initial="exact">
+      <Real start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="K_M_heave" valueReference="164" description="Measuring gain of the heave encoder" causality="parameter" variability="tunable" initial="exact">
+      <Real start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="sigma_roll" valueReference="165" description="Standard deviation of the roll noise" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="sigma_pitch" valueReference="166" description="Standard deviation of the pitch noise" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="sigma_heave" valueReference="167" description="Standard deviation of the heave noise" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="m" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="sigma_q" valueReference="168" description="Standard deviation of the stroke-sensor noise" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="m" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="sensor_period" valueReference="169" description="Period at which the sensor noise is redrawn and held; the true values are read at every communication point" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="0.001"/>
+    </ScalarVariable>
+    <ScalarVariable name="noise_seed" valueReference="170" description="Seed of the sensor noise: the same seed, the same run" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="1"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="7" dependencies=""/>
+      <Unknown index="8" dependencies=""/>
+      <Unknown index="9" dependencies=""/>
+      <Unknown index="10" dependencies=""/>
+      <Unknown index="11" dependencies=""/>
+      <Unknown index="12" dependencies=""/>
+      <Unknown index="13" dependencies=""/>
+      <Unknown index="14" dependencies=""/>
+      <Unknown index="15" dependencies=""/>
+      <Unknown index="16" dependencies=""/>
+      <Unknown index="17" dependencies=""/>
+      <Unknown index="18" dependencies=""/>
+      <Unknown index="19" dependencies=""/>
+      <Unknown index="20" dependencies=""/>
+      <Unknown index="21" dependencies=""/>
+      <Unknown index="22" dependencies=""/>
+      <Unknown index="57" dependencies=""/>
+      <Unknown index="58" dependencies=""/>
+      <Unknown index="59" dependencies=""/>
+      <Unknown index="60" dependencies=""/>
+      <Unknown index="61" dependencies=""/>
+      <Unknown index="62" dependencies=""/>
+      <Unknown index="63" dependencies=""/>
+      <Unknown index="64" dependencies=""/>
+      <Unknown index="65" dependencies=""/>
+      <Unknown index="132" dependencies=""/>
+      <Unknown index="133" dependencies=""/>
+      <Unknown index="134" dependencies=""/>
+      <Unknown index="135" dependencies=""/>
+      <Unknown index="136" dependencies=""/>
+      <Unknown index="137" dependencies=""/>
+      <Unknown index="138" dependencies=""/>
+      <Unknown index="139" dependencies=""/>
+      <Unknown index="140" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="7"/>
+      <Unknown index="8"/>
+      <Unknown index="9"/>
+      <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
+      <Unknown index="17"/>
+      <Unknown index="18"/>
+      <Unknown index="19"/>
+      <Unknown index="20"/>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
+      <Unknown index="57"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="132"/>
+      <Unknown index="133"/>
+      <Unknown index="134"/>
+      <Unknown index="135"/>
+      <Unknown index="136"/>
+      <Unknown index="137"/>
+      <Unknown index="138"/>
+      <Unknown index="139"/>
+      <Unknown index="140"/>
+      <Unknown index="141"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
