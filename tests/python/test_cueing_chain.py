@@ -7,8 +7,9 @@
   issue 18's retuned washout against issue 11's on the four manoeuvres.
 * The Python metric layer (:mod:`platform_cosim.cueing.metrics`): the vestibular models against
   their analytic step responses, the head kinematics against MotionCueing's own ``f_sim_*``.
-* ``dist/CueingChain.ssp`` in fmpy.ssp, libcosim and ECOS (child processes), each equal to the
-  project's Jacobi master stepped as that master steps.
+* ``dist/CueingChain.ssp`` (the vehicle and the composed CueingChain.fmu, issue 22) in
+  fmpy.ssp, libcosim and ECOS (child processes), each equal to the project's Jacobi master
+  stepped as that master steps.
 """
 
 from __future__ import annotations
@@ -39,6 +40,7 @@ BUILD = {
     cc.VEHICLE_FILE: ".venv/bin/python -m vehicle_fmu.build --dist dist",
     cc.CUEING_FILE: "cargo run --release -p fmu-build",
     cc.MOTION_FILE: "cargo run --release -p fmu-build",
+    "CueingChain.fmu": "cargo run --release -p fmu-build",
 }
 
 
@@ -298,9 +300,10 @@ def test_cueing_chain_ssp_embeds_the_current_fmus_and_is_wired_as_documented(cha
             assert z.read(r) == (DIST / Path(r).name).read_bytes(), f"{r} is stale: rewrite {CHAIN_SSP}"
     ssd = read_ssd(str(CHAIN_SSP), validate=True)
     conns = {(c.startElement, c.startConnector, c.endElement, c.endConnector) for c in ssd.system.connections}
-    assert conns == {("vehicle", n, "cueing", n) for n in cc.CUES} | {("cueing", n, "motion", n) for n in cc.REFERENCES}
+    assert conns == {("vehicle", n, "chain", n) for n in cc.CUES}
+    assert {c.name for c in ssd.system.elements} == {"vehicle", "chain"}
     pset = ssp.read_parameter_set(CHAIN_SSP)
-    assert pset == {"vehicle.manoeuvre": 1, "motion.mode": 3}
+    assert pset == {"vehicle.manoeuvre": 1, "chain.mode": 3}
     assert ssp.read_experiment(CHAIN_SSP) == (0.0, 12.0, 0.01)
 
 
@@ -309,7 +312,8 @@ def master_runs(chain_fmus, tmp_path_factory):
     """Each master on the chain (2 s: the vehicle starts braking at 1 s) and our Jacobi master
     with its scheme, every run in a child python that leaves by os._exit."""
     path = ssp.write_cueing_chain(tmp_path_factory.mktemp("chain") / "CueingChain.ssp", DIST / cc.VEHICLE_FILE,
-                                  DIST / cc.CUEING_FILE, DIST / cc.MOTION_FILE, stop_time=2.0)
+                                  DIST / cc.CUEING_FILE, DIST / cc.MOTION_FILE, stop_time=2.0,
+                                  chain_fmu=DIST / "CueingChain.fmu")
     jobs = {(m, kind): (m if kind == "master" else f"jacobi:{'fmpy.ssp' if m == 'fmpy' else m}")
             for m in ("fmpy", "libcosim", "ecos") for kind in ("master", "ours")}
     with ThreadPoolExecutor(max_workers=2) as pool:
@@ -329,14 +333,14 @@ def test_cueing_chain_runs_in_each_master_as_our_jacobi_master(master_runs, mast
     assert diff[worst] <= 1e-12, {c: d for c, d in diff.items() if d > 1e-12}
     # the parameter set reached the FMUs: the vehicle brakes (manoeuvre 1), the washout tilts
     assert rec["vehicle.f_x"][-1] < -2.0
-    assert rec["cueing.pitch_tilt"][-1] < -1 * DEG
+    assert rec["chain.pitch_tilt"][-1] < -1 * DEG
     if master == "fmpy":
-        # fmpy.ssp feeds 0.0 to every input on the first step: MotionCueing settles on f_z = 0,
+        # fmpy.ssp feeds 0.0 to every input on the first step: the cueing settles on f_z = 0,
         # then sees a +9.81 m/s² vertical step, whose heave the guard holds at the workspace's
         # edge (strokes within the margins), scaling the tilt back with it along the ray from home
-        assert rec["cueing.guard_scale"][-1] < 1.0
-        assert rec["cueing.pitch_ref"][-1] < 0.0 and rec["motion.pitch_true"][-1] < 0.0
-        strokes = np.column_stack([rec[f"motion.q[{i}]"] for i in (1, 2, 3)])
+        assert rec["chain.guard_scale"][-1] < 1.0
+        assert rec["chain.pitch_ref"][-1] < 0.0 and rec["chain.pitch_true"][-1] < 0.0
+        strokes = np.column_stack([rec[f"chain.q[{i}]"] for i in (1, 2, 3)])
         assert strokes.min() > 0.01 and strokes.max() < 0.49
     else:
-        assert rec["cueing.pitch_ref"][-1] < -1 * DEG and rec["motion.pitch_true"][-1] < -1 * DEG
+        assert rec["chain.pitch_ref"][-1] < -1 * DEG and rec["chain.pitch_true"][-1] < -1 * DEG

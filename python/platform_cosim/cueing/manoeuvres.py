@@ -210,6 +210,10 @@ def main(argv=None) -> int:
         from .optimal.cli import main as optimal_main
 
         return optimal_main(argv)
+    if "--chains" in argv:
+        from .chains import main as chains_main
+
+        return chains_main(argv)
     ap = argparse.ArgumentParser(prog="platform-cosim cueing", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--dist", default=None, help=FMU_DIR_HELP)
     ap.add_argument("--out", default="out", help="directory of cueing_metrics.md/.json and the figures (default: out)")
@@ -220,6 +224,9 @@ def main(argv=None) -> int:
     ap.add_argument("--no-bound", action="store_true", help="leave the bound out (docs/cueing-bound.md; minutes a "
                     "manoeuvre the first time, cached by content after)")
     ap.add_argument("--bound-cache", default=None, help="the bound's cache directory (default: $XDG_CACHE_HOME/platform-cosim/cueing-bound)")
+    ap.add_argument("--chains", action="store_true", help="only the chain at 1 ms: the recorded drives with the master "
+                    "at 10 ms, MotionCueing + MotionSystem chained by the master against CueingChain.fmu "
+                    "(`platform-cosim cueing --chains --help`)")
     ap.add_argument("--optimal", action="store_true", help="only the bound, for the manoeuvres or --vehicle CSV files "
                     "(`platform-cosim cueing --optimal --help`)")
     args = ap.parse_args(argv)

@@ -24,11 +24,15 @@ and the OSP annotation ``osp:FixedStepAlgorithm baseStepSize`` in the DefaultExp
     platform-cosim ssp --dist dist --cueing-chain   # writes dist/CueingChain.ssp
 
 ``CueingChain.ssp`` (:func:`write_cueing_chain`): ``vehicle`` (VehicleDynamics, the pythonfmu
-FMU), ``cueing`` (MotionCueing), ``motion`` (MotionSystem); the six vehicle cues connected to
-the cueing inputs of the same name, the three references to MotionSystem's; parameter sets
-with the vehicle's ``manoeuvre`` (Integer, default 1 braking) and MotionSystem's ``mode``
-(Integer 3, cascade_ff); 10 ms, 12 s. It is written separately (``--cueing-chain``) because
-VehicleDynamics.fmu is built by another step (``python -m vehicle_fmu.build``).
+FMU) and ``chain`` (CueingChain: MotionCueing and MotionSystem composed in one FMU, the
+references fed every 1 ms inside, the variant that scores best with the master at 10 ms,
+``platform-cosim cueing --chains``, issue 22); the six vehicle cues connected to the chain's
+inputs of the same name; parameter sets with the vehicle's ``manoeuvre`` (Integer, default 1
+braking) and the chain's ``mode`` (Integer 3, cascade_ff); 10 ms, 12 s. With
+``composed=False`` the older three-component layout (``cueing`` MotionCueing, ``motion``
+MotionSystem, the references connected by the master). It is written separately
+(``--cueing-chain``) because VehicleDynamics.fmu is built by another step
+(``python -m vehicle_fmu.build``).
 """
 
 from __future__ import annotations
@@ -242,6 +246,23 @@ def cueing_chain_parts(vehicle_fmu: str | Path, cueing_fmu: str | Path, motion_f
     return [vehicle, cueing, motion], connections
 
 
+def composed_chain_parts(vehicle_fmu: str | Path, chain_fmu: str | Path,
+                         manoeuvre: int = CUEING_CHAIN_MANOEUVRE, mode: int = CUEING_CHAIN_MODE,
+                         vehicle_parameters: Mapping[str, int | float] | None = None):
+    """The parts and connections of the composed CueingChain.ssp: ``vehicle`` (VehicleDynamics)
+    and ``chain`` (CueingChain.fmu); vehicle cues -> chain inputs of the same name; every
+    output a connector."""
+    vehicle_fmu, chain_fmu = Path(vehicle_fmu), Path(chain_fmu)
+    chain_inputs = [v.name for v in _variables(chain_fmu).values() if v.causality == "input"]
+    if sorted(chain_inputs) != sorted(VEHICLE_CUES):
+        raise ValueError(f"CueingChain inputs {chain_inputs} are not {VEHICLE_CUES}")
+    vehicle = Part("vehicle", vehicle_fmu, [(n, "output") for n in _outputs(vehicle_fmu)],
+                   {"manoeuvre": int(manoeuvre), **dict(vehicle_parameters or {})})
+    chain = Part("chain", chain_fmu, [(n, "input") for n in chain_inputs] + [(n, "output") for n in _outputs(chain_fmu)],
+                 {"mode": int(mode)})
+    return [vehicle, chain], [("vehicle", n, "chain", n) for n in VEHICLE_CUES]
+
+
 def write_cueing_chain(
     path: str | Path,
     vehicle_fmu: str | Path,
@@ -252,11 +273,18 @@ def write_cueing_chain(
     step: float = CUEING_CHAIN_STEP,
     stop_time: float = CUEING_CHAIN_STOP_TIME,
     vehicle_parameters: Mapping[str, int | float] | None = None,
+    chain_fmu: str | Path | None = None,
 ) -> Path:
-    """Writes the cueing chain vehicle -> MotionCueing -> MotionSystem; returns its path.
+    """Writes the cueing chain; returns its path. With ``chain_fmu`` (CueingChain.fmu) the
+    composed layout vehicle -> CueingChain (the one shipped); without it vehicle ->
+    MotionCueing -> MotionSystem chained by the master (``cueing_fmu``, ``motion_fmu``).
 
-    The vehicle's ``manoeuvre`` and MotionSystem's ``mode`` are in the parameter set
+    The vehicle's ``manoeuvre`` and the platform's ``mode`` are in the parameter set
     "initial" (fmpy.ssp needs them passed explicitly, ECOS by name, libcosim applies them)."""
+    if chain_fmu is not None:
+        parts, connections = composed_chain_parts(vehicle_fmu, chain_fmu, manoeuvre, mode, vehicle_parameters)
+        ssd = _ssd("CueingChain", parts, connections, step, stop_time)
+        return _write_package(Path(path), ssd, parts)
     parts, connections = cueing_chain_parts(vehicle_fmu, cueing_fmu, motion_fmu, manoeuvre, mode, vehicle_parameters)
     ssd = _ssd("CueingChain", parts, connections, step, stop_time)
     return _write_package(Path(path), ssd, parts)
@@ -304,12 +332,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--dist", default="dist", help="directory with the FMUs; the .ssp files go there too")
     ap.add_argument("--mode", type=int, default=DEFAULT_MODE, choices=(1, 2, 3), help=f"the controller mode of the parameter set (default {DEFAULT_MODE})")
     ap.add_argument("--cueing-chain", action="store_true",
-                    help="write only dist/CueingChain.ssp (needs VehicleDynamics.fmu, MotionCueing.fmu, MotionSystem.fmu)")
+                    help="write only dist/CueingChain.ssp (needs VehicleDynamics.fmu and CueingChain.fmu)")
     args = ap.parse_args(argv)
     dist = Path(args.dist)
     if args.cueing_chain:
         path = write_cueing_chain(dist / "CueingChain.ssp", dist / "VehicleDynamics.fmu", dist / "MotionCueing.fmu",
-                                  dist / "MotionSystem.fmu")
+                                  dist / "MotionSystem.fmu", chain_fmu=dist / "CueingChain.fmu")
         print(f"wrote {path}")
         return 0
     for path in write_all(args.dist, mode=args.mode):
