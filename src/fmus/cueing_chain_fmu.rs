@@ -197,7 +197,8 @@ impl FmuModel for CueingChainFmu {
         self.motion.check_step_size(h)
     }
 
-    /// The step cut at the cueing's sample instants (see the module's documentation). A
+    /// The step cut at the cueing's sample instants (see the module's documentation), a
+    /// loop bounded by their count (a crafted start time must not make it endless). A
     /// part that discards ends the step there: the state is that of the last instant both
     /// parts completed, the cueing's sample of the failed interval included (FMI 2.0
     /// §4.2.3: after fmi2Discard a master only reads, resets or terminates).
@@ -209,26 +210,30 @@ impl FmuModel for CueingChainFmu {
         let inverse = 1.0 / period;
         let drift = MASTER_DRIFT * period;
         let end = t + h;
+        // The instants strictly inside the step (beyond the drift at either end), by index:
+        // the loop is bounded by their count, whatever a crafted state's start time is.
+        let first = first_index_at_or_after_with_inverse(start, period, inverse, t + drift);
+        let last = first_index_at_or_after_with_inverse(start, period, inverse, end - drift);
+        if last.saturating_sub(first) as f64 > super::cueing_fmu::MAX_SAMPLES_PER_STEP {
+            return StepOutcome::Discarded(format!(
+                "a step of {h} s from t = {t} s crosses more than {:e} cueing samples",
+                super::cueing_fmu::MAX_SAMPLES_PER_STEP
+            ));
+        }
         let mut a = t;
-        let mut next = first_index_at_or_after_with_inverse(start, period, inverse, t);
         let mut outcome = StepOutcome::Completed;
-        loop {
-            let mut b = start + next as f64 * period;
-            if b <= a + drift {
-                // The instant is the interval's start (within the drift): the next one ends it.
-                next += 1;
+        for n in first..last {
+            let b = start + n as f64 * period;
+            if !(b > a && b < end) {
                 continue;
             }
-            if b >= end - drift {
-                b = end;
-            }
             outcome = worse(outcome, self.interval(a, b - a, log));
-            if b == end || matches!(outcome, StepOutcome::Discarded(_)) {
+            if matches!(outcome, StepOutcome::Discarded(_)) {
                 return outcome;
             }
             a = b;
-            next += 1;
         }
+        worse(outcome, self.interval(a, end - a, log))
     }
 }
 
