@@ -162,9 +162,9 @@ impl FmuModel for CueingChainFmu {
     }
 
     fn initialize(&mut self, start_time: f64) -> Result<(), String> {
-        self.cueing
-            .initialize(start_time)
-            .map_err(|e| format!("cueing: {e}"))?;
+        // The parts' own messages ("invalid parameter NAME = VALUE: ..."), unprefixed: the
+        // parameters are the chain's under the same names.
+        self.cueing.initialize(start_time)?;
         self.motion.initialize(start_time)?;
         // MotionSystem's hidden inputs show the cueing's first outputs at once.
         feed(
