@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MotionCueing" guid="{d4f0f9d2-7710-bece-6fb0-6ad469307c96}" description="Classical washout motion cueing (Reid &amp; Nahon) for the SIMPRO roll-pitch-heave platform: from the vehicle's specific force and angular velocity at the driver's head to platform references inside the workspace (docs/specification.md §9)" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MotionCueing" guid="{1ea68c0f-cbc5-146e-24e6-0931afb7875c}" description="Classical washout motion cueing (Reid &amp; Nahon) for the SIMPRO roll-pitch-heave platform: from the vehicle's specific force and angular velocity at the driver's head to platform references inside the workspace (docs/specification.md §9)" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MotionCueing" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -109,103 +109,109 @@
     <ScalarVariable name="algorithm" valueReference="22" description="The cueing algorithm: 1 the classical washout (Reid &amp; Nahon; the parameters k_* to omega_heave_break), 2 predictive (issue 22: every 10 ms a model-predictive planner chooses the references over the next 1.09 s against the driver's perceived error through the vestibular models, with strokes and stroke rates as hard constraints; without preview it expects the cue now to decay with forecast_decay (f_z: forecast_decay_heave); washout_tilt and washout_heave pull its plan home). Both keep the workspace guard as the last line" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="forecast_decay" valueReference="23" description="Predictive cueing: the time constant with which the planner expects the vehicle's cue now to decay to rest over its horizon (it has no preview of the drive)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="preview" valueReference="23" description="Predictive cueing: plan against the drive packed into the FMU as resources/preview.csv (a scripted or recorded drive, the vehicle-cue CSV time,f_x,f_y,f_z,omega_x,omega_y,omega_z of `platform cueing --vehicle`; `platform-cosim cueing preview-fmu` packs one), the future cues known over the horizon, instead of the decaying forecast. The file is read at initialization; a missing or bad file is an error there. The washout ignores the drive" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="preview_start" valueReference="24" description="Predictive cueing with preview: the simulation time of the drive's time 0 (before it the planner forecasts as without preview; past the drive's end its last cue is held)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="forecast_decay" valueReference="25" description="Predictive cueing: the time constant with which the planner expects the vehicle's cue now to decay to rest over its horizon (it has no preview of the drive)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.001" max="100" start="0.3"/>
     </ScalarVariable>
-    <ScalarVariable name="forecast_decay_heave" valueReference="24" description="Predictive cueing: the same for the vertical specific force f_z (road inputs are short)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="forecast_decay_heave" valueReference="26" description="Predictive cueing: the same for the vertical specific force f_z (road inputs are short)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.001" max="100" start="0.02"/>
     </ScalarVariable>
-    <ScalarVariable name="washout_tilt" valueReference="25" description="Predictive cueing: the weight that pulls the planned roll and pitch home: the cost of 1 rad^2 held for 1 s, where a perceived error of one threshold (0.1 m/s2, 3 deg/s) held for 1 s costs 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="washout_tilt" valueReference="27" description="Predictive cueing: the weight that pulls the planned roll and pitch home: the cost of 1 rad^2 held for 1 s, where a perceived error of one threshold (0.1 m/s2, 3 deg/s) held for 1 s costs 1" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="1000000" start="10"/>
     </ScalarVariable>
-    <ScalarVariable name="washout_heave" valueReference="26" description="Predictive cueing: the weight that pulls the planned heave home: the cost of 1 m^2 held for 1 s, on the same scale" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="washout_heave" valueReference="28" description="Predictive cueing: the weight that pulls the planned heave home: the cost of 1 m^2 held for 1 s, on the same scale" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="1000000" start="3"/>
     </ScalarVariable>
-    <ScalarVariable name="k_f" valueReference="27" description="Scale of the longitudinal and lateral specific force" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="k_f" valueReference="29" description="Scale of the longitudinal and lateral specific force" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="10" start="0.6175"/>
     </ScalarVariable>
-    <ScalarVariable name="k_z" valueReference="28" description="Scale of the vertical specific force (heave channel)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="k_z" valueReference="30" description="Scale of the vertical specific force (heave channel)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="10" start="0.7792"/>
     </ScalarVariable>
-    <ScalarVariable name="k_omega" valueReference="29" description="Scale of the roll and pitch rates" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="k_omega" valueReference="31" description="Scale of the roll and pitch rates" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="10" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="omega_tilt" valueReference="30" description="Natural frequency of the tilt-coordination low-pass w^2/(s^2 + 2 zeta w s + w^2)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="omega_tilt" valueReference="32" description="Natural frequency of the tilt-coordination low-pass w^2/(s^2 + 2 zeta w s + w^2)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" min="0.001" max="100000" start="7.96"/>
     </ScalarVariable>
-    <ScalarVariable name="zeta_tilt" valueReference="31" description="Damping of the tilt-coordination low-pass" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="zeta_tilt" valueReference="33" description="Damping of the tilt-coordination low-pass" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.001" max="10" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="tilt_rate_max" valueReference="32" description="Tilt rate limit (below the perception threshold of rotation)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tilt_rate_max" valueReference="34" description="Tilt rate limit (below the perception threshold of rotation)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" displayUnit="deg/s" min="1e-6" max="10" start="0.09356"/>
     </ScalarVariable>
-    <ScalarVariable name="tilt_acceleration_max" valueReference="33" description="Tilt acceleration limit, so that the rate limit does not jerk" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tilt_acceleration_max" valueReference="35" description="Tilt acceleration limit, so that the rate limit does not jerk" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s2" displayUnit="deg/s2" min="1e-6" max="1000" start="0.6977"/>
     </ScalarVariable>
-    <ScalarVariable name="tilt_max" valueReference="34" description="Tilt angle limit" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tilt_max" valueReference="36" description="Tilt angle limit" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" min="1e-6" max="0.99" start="0.3442"/>
     </ScalarVariable>
-    <ScalarVariable name="omega_roll" valueReference="35" description="Natural frequency of the roll-rate high-pass s^2/(s^2 + 2 zeta w s + w^2)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="omega_roll" valueReference="37" description="Natural frequency of the roll-rate high-pass s^2/(s^2 + 2 zeta w s + w^2)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" min="0.001" max="100000" start="0.2"/>
     </ScalarVariable>
-    <ScalarVariable name="omega_pitch" valueReference="36" description="Natural frequency of the pitch-rate high-pass" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="omega_pitch" valueReference="38" description="Natural frequency of the pitch-rate high-pass" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" min="0.001" max="100000" start="0.9133"/>
     </ScalarVariable>
-    <ScalarVariable name="zeta_rotation" valueReference="37" description="Damping of the rotation high-passes" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="zeta_rotation" valueReference="39" description="Damping of the rotation high-passes" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.001" max="10" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="omega_heave" valueReference="38" description="Natural frequency of the heave high-pass s^2/(s^2 + 2 zeta w s + w^2) * s/(s + w_b)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="omega_heave" valueReference="40" description="Natural frequency of the heave high-pass s^2/(s^2 + 2 zeta w s + w^2) * s/(s + w_b)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" min="0.001" max="100000" start="1.424"/>
     </ScalarVariable>
-    <ScalarVariable name="zeta_heave" valueReference="39" description="Damping of the heave high-pass" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="zeta_heave" valueReference="41" description="Damping of the heave high-pass" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.001" max="10" start="0.5002"/>
     </ScalarVariable>
-    <ScalarVariable name="omega_heave_break" valueReference="40" description="Break frequency w_b of the heave high-pass's first-order part (returns the heave home)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="omega_heave_break" valueReference="42" description="Break frequency w_b of the heave high-pass's first-order part (returns the heave home)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" min="0.001" max="100000" start="0.5332"/>
     </ScalarVariable>
-    <ScalarVariable name="T_cueing" valueReference="41" description="Sample period of the washout's own clock (Tustin with pre-warping)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="T_cueing" valueReference="43" description="Sample period of the washout's own clock (Tustin with pre-warping)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.00001" max="0.1" start="0.001"/>
     </ScalarVariable>
-    <ScalarVariable name="stroke_margin" valueReference="42" description="The references keep every nominal stroke within [stroke_margin, stroke - stroke_margin]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="stroke_margin" valueReference="44" description="The references keep every nominal stroke within [stroke_margin, stroke - stroke_margin]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" max="1" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="v_max" valueReference="43" description="Piston speed limit of the platform" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="v_max" valueReference="45" description="Piston speed limit of the platform" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" min="0.001" max="100" start="0.6"/>
     </ScalarVariable>
-    <ScalarVariable name="rate_fraction" valueReference="44" description="The references keep every stroke rate within rate_fraction * v_max" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="rate_fraction" valueReference="46" description="The references keep every stroke rate within rate_fraction * v_max" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.001" max="1" start="0.8"/>
     </ScalarVariable>
-    <ScalarVariable name="guard_knee" valueReference="45" description="Fraction of the way to the workspace boundary that passes unchanged; beyond it the reference is scaled back smoothly" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="guard_knee" valueReference="47" description="Fraction of the way to the workspace boundary that passes unchanged; beyond it the reference is scaled back smoothly" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.01" max="0.99" start="0.7"/>
     </ScalarVariable>
-    <ScalarVariable name="gravity" valueReference="46" description="Gravity in the vehicle model's specific force: a vehicle at rest reads f_z = gravity (set it to the vehicle model's value)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="gravity" valueReference="48" description="Gravity in the vehicle model's specific force: a vehicle at rest reads f_z = gravity (set it to the vehicle model's value)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" min="9" max="10.5" start="9.80665"/>
     </ScalarVariable>
-    <ScalarVariable name="head_height" valueReference="47" description="Height of the driver's head above the platform centre, where the simulator cues are computed" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="head_height" valueReference="49" description="Height of the driver's head above the platform centre, where the simulator cues are computed" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-5" max="5" start="0.6"/>
     </ScalarVariable>
-    <ScalarVariable name="base_radius" valueReference="48" description="Nominal radius of the circle of base joints" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="base_radius" valueReference="50" description="Nominal radius of the circle of base joints" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.55"/>
     </ScalarVariable>
-    <ScalarVariable name="platform_radius" valueReference="49" description="Nominal radius of the circle of platform joints" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="platform_radius" valueReference="51" description="Nominal radius of the circle of platform joints" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="azimuth[1]" valueReference="50" description="Azimuth of leg 1 about z" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="azimuth[1]" valueReference="52" description="Azimuth of leg 1 about z" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="3.141592653589793"/>
     </ScalarVariable>
-    <ScalarVariable name="azimuth[2]" valueReference="51" description="Azimuth of leg 2 about z" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="azimuth[2]" valueReference="53" description="Azimuth of leg 2 about z" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="1.0471975511965976"/>
     </ScalarVariable>
-    <ScalarVariable name="azimuth[3]" valueReference="52" description="Azimuth of leg 3 about z" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="azimuth[3]" valueReference="54" description="Azimuth of leg 3 about z" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="-1.0471975511965976"/>
     </ScalarVariable>
-    <ScalarVariable name="l_min" valueReference="53" description="Nominal pin-to-pin length at zero stroke" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="l_min" valueReference="55" description="Nominal pin-to-pin length at zero stroke" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.65"/>
     </ScalarVariable>
-    <ScalarVariable name="stroke" valueReference="54" description="Piston stroke" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="stroke" valueReference="56" description="Piston stroke" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="home_stroke" valueReference="55" description="Stroke of every leg at the home pose (heave = 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="home_stroke" valueReference="57" description="Stroke of every leg at the home pose (heave = 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.25"/>
     </ScalarVariable>
   </ModelVariables>

@@ -79,6 +79,19 @@ impl Cueing {
         }
     }
 
+    /// The preview of a planner restored from an FMU state (see
+    /// [`PredictiveCueing::restore_preview`]; the washout ignores it).
+    pub fn restore_preview(
+        &mut self,
+        preview: Option<Arc<Manoeuvre>>,
+        start: f64,
+    ) -> Result<(), String> {
+        match self {
+            Cueing::Classical(_) => Ok(()),
+            Cueing::Predictive(p) => p.restore_preview(preview, start),
+        }
+    }
+
     pub fn check_consistent(&self) -> Result<(), String> {
         if self.params().algorithm
             != match self {

@@ -106,6 +106,9 @@ pub enum CallError {
     UnrestorableState(&'static str),
     /// The model refused the decoded state (`FmuModel::check_deserialized`).
     InconsistentModel(String),
+    /// The model cannot run the FMU state with this instance's constants (its resources,
+    /// [`crate::fmi::FmuModel::keep_instance_constants`]).
+    InstanceConstants(String),
     InitializationFailed(String),
     TunableParametersRejected(String),
     /// The model cannot take a step this long; nothing was computed.
@@ -243,6 +246,11 @@ impl fmt::Display for CallError {
                 f,
                 "the serialized state cannot be restored: the model in it is inconsistent: \
                  {message}"
+            ),
+            CallError::InstanceConstants(message) => write!(
+                f,
+                "the FMU state cannot run with this instance's resources, the instance is kept \
+                 as it was: {message}"
             ),
             CallError::InitializationFailed(message) => {
                 write!(f, "the model could not be initialized: {message}")

@@ -69,11 +69,15 @@ impl<M: FmuModel, B: Standard> Instance<M, B> {
         resource_directory: Option<String>,
         data: B::InstanceData,
     ) -> Instance<M, B> {
+        let mut run = RunState::<M>::fresh();
+        if let Some(directory) = &resource_directory {
+            run.model.set_resource_directory(directory);
+        }
         Instance {
             magic: Self::MAGIC,
             logger,
             resource_directory,
-            run: RunState::fresh(),
+            run,
             stored_states: Vec::new(),
             accessors: Accessors::new(),
             plans: SetPlans::default(),
@@ -258,8 +262,21 @@ impl<M: FmuModel, B: Standard> Instance<M, B> {
     /// As after instantiation; the logging settings and stored FMU states stay.
     pub fn reset(&mut self) -> CallResult {
         self.log_call(format_args!("{}()", B::NAMES.reset));
-        self.run = RunState::fresh();
+        self.replace_run(RunState::fresh())
+            .map_err(CallError::InstanceConstants)?;
         Ok(Status::Ok)
+    }
+
+    /// Puts `run` in place of the instance's run, the model keeping the instance's constants
+    /// ([`FmuModel::keep_instance_constants`]); on the model's refusal the instance stays as
+    /// it was.
+    fn replace_run(&mut self, run: RunState<M>) -> Result<(), String> {
+        let replaced = std::mem::replace(&mut self.run, run);
+        if let Err(message) = self.run.model.keep_instance_constants(&replaced.model) {
+            self.run = replaced;
+            return Err(message);
+        }
+        Ok(())
     }
 
     // ----- variables ---------------------------------------------------------------------
@@ -608,7 +625,8 @@ impl<M: FmuModel, B: Standard> Instance<M, B> {
         let stored = self.stored_state(handle)?;
         // SAFETY: a live box owned by this instance.
         let run = unsafe { &stored.as_ref().run };
-        self.run.clone_from(run);
+        self.replace_run(run.clone())
+            .map_err(CallError::InstanceConstants)?;
         Ok(Status::Ok)
     }
 

@@ -140,6 +140,25 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// were set since. So it must derive the whole starting state from the parameters alone.
     fn initialize(&mut self, start_time: f64) -> Result<(), String>;
 
+    /// Hands the model the FMU's `resources` directory (ending in a path separator), once,
+    /// at instantiation (fmi2Instantiate's `fmuResourceLocation`, fmi3InstantiateCoSimulation's
+    /// `resourcePath`), when the master gave a usable one. What a model takes from its
+    /// resources is a constant of the instance, never part of the FMU state: it keeps the
+    /// directory and reads its files when it initializes (never on the hot path), and the
+    /// layer carries both over whenever it replaces the model
+    /// ([`FmuModel::keep_instance_constants`]). Default: the model needs no resources.
+    fn set_resource_directory(&mut self, _directory: &str) {}
+
+    /// Called on the model the FMI layer puts in place of `replaced` (fmi2Reset, fmi3Reset,
+    /// setting an FMU state): takes over the instance's constants `replaced` holds (what
+    /// [`FmuModel::set_resource_directory`] gave and what was read from the resources), so
+    /// a state restored, even one serialized by another instance, runs with this instance's
+    /// resources. An error (a state that needs a resource this instance cannot read) refuses
+    /// the call and leaves the instance as it was. Default: nothing to keep.
+    fn keep_instance_constants(&mut self, _replaced: &Self) -> Result<(), String> {
+        Ok(())
+    }
+
     /// Called after tunable parameters were set between steps. On error the FMI layer
     /// restores the previous values. The error names the offending variable.
     fn tunable_parameters_changed(&mut self) -> Result<(), String>;

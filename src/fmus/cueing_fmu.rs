@@ -4,24 +4,36 @@
 use serde::{Deserialize, Serialize};
 
 use super::declare::{
-    bounded_integer_parameter, concat, nominal_geometry, output, parameter, slot_input, within,
-    NominalGeometry, NOMINAL_GEOMETRY_LEN,
+    boolean_parameter, bounded_integer_parameter, concat, nominal_geometry, output, parameter,
+    slot_input, within, NominalGeometry, NOMINAL_GEOMETRY_LEN,
 };
 use crate::cueing::{Algorithm, Cueing, CueingOutputs, CueingParams, VehicleCues, G};
 use crate::fmi::{DefaultExperiment, FmuModel, StepLog, StepOutcome, Variable};
 
+use super::cueing_preview::PreviewSource;
+
 /// The FMU state: parameters as set, the six inputs (the FMI layer's slots, in the order of
-/// [`VehicleCues`]' fields), and the algorithm once initialized.
+/// [`VehicleCues`]' fields), and the algorithm once initialized. The preview's drive is not
+/// part of it: a constant of the instance (see [`super::cueing_preview`]).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct CueingFmu {
     params: CueingParams,
     inputs: [f64; 6],
+    /// Predictive cueing plans against the drive in `resources/preview.csv`, whose time 0 is
+    /// the simulation time `preview_start`.
+    preview: bool,
+    preview_start: f64,
     cueing: Option<Cueing>,
+    #[serde(skip)]
+    resources: PreviewSource,
 }
 
 /// The most washout samples one communication step may run (a mistyped 1e9 s step is
 /// refused at once instead of computing for hours).
 pub(super) const MAX_SAMPLES_PER_STEP: f64 = 1e7;
+/// The same for predictive cueing, whose samples re-plan every 10 ms (a solve of a few ms):
+/// 1e5 samples (100 s at 1 ms) are about 1e4 solves, tens of seconds; 1e7 would be hours.
+pub(super) const MAX_PLANNER_SAMPLES_PER_STEP: f64 = 1e5;
 
 impl CueingFmu {
     /// The parameters as set.
@@ -66,8 +78,8 @@ impl FmuModel for CueingFmu {
         SIMPRO roll-pitch-heave platform: from the vehicle's specific force and angular \
         velocity at the driver's head to platform references inside the workspace (docs/specification.md §9)";
     // 2: the algorithm (issue 22): the parameters gained `algorithm` and the predictive
-    // planner's, the state holds either algorithm.
-    const STATE_VERSION: u32 = 2;
+    // planner's, the state holds either algorithm. 3: `preview` and `preview_start`.
+    const STATE_VERSION: u32 = 3;
     const NO_DIRECT_FEEDTHROUGH: bool = true;
 
     fn documentation() -> Vec<super::pages::Section> {
@@ -76,6 +88,7 @@ impl FmuModel for CueingFmu {
             (pages::MODEL, pages::cueing_model()),
             (pages::WIRING, pages::cueing_wiring()),
             (pages::STEP, pages::cueing_step()),
+            (pages::PREVIEW, pages::cueing_preview()),
         ]
     }
 
@@ -87,7 +100,10 @@ impl FmuModel for CueingFmu {
         Self {
             params: CueingParams::default(),
             inputs: [0.0, 0.0, G, 0.0, 0.0, 0.0],
+            preview: false,
+            preview_start: 0.0,
             cueing: None,
+            resources: PreviewSource::default(),
         }
     }
 
@@ -109,9 +125,41 @@ impl FmuModel for CueingFmu {
         }
     }
 
+    /// The drive is read here, the first time (the FMI layer initializes a copy and keeps
+    /// it, drive and all, on success); the washout ignores it, but a preview asked for and
+    /// not readable is an error with either algorithm.
     fn initialize(&mut self, start_time: f64) -> Result<(), String> {
-        self.cueing = Some(Cueing::new(self.params, start_time).map_err(|e| e.to_string())?);
+        let mut cueing = Cueing::new(self.params, start_time).map_err(|e| e.to_string())?;
+        if self.preview {
+            if !self.preview_start.is_finite() {
+                return Err(format!(
+                    "preview_start = {} is not finite",
+                    self.preview_start
+                ));
+            }
+            cueing.set_preview(Some(self.resources.drive()?), self.preview_start);
+        }
+        self.cueing = Some(cueing);
         Ok(())
+    }
+
+    fn set_resource_directory(&mut self, directory: &str) {
+        self.resources.set_directory(directory);
+    }
+
+    /// A running planner gets this instance's drive back (read now if this instance has
+    /// not read it yet), where it looked in it kept from the state.
+    fn keep_instance_constants(&mut self, replaced: &Self) -> Result<(), String> {
+        self.resources = replaced.resources.clone();
+        let Some(cueing) = self.cueing.as_mut() else {
+            return Ok(());
+        };
+        let drive = if self.preview {
+            Some(self.resources.drive()?)
+        } else {
+            None
+        };
+        cueing.restore_preview(drive, self.preview_start)
     }
 
     fn tunable_parameters_changed(&mut self) -> Result<(), String> {
@@ -125,6 +173,7 @@ impl FmuModel for CueingFmu {
             Some(cueing) if *cueing.params() != self.params => {
                 Err("the washout does not run with the parameters the FMU reports".into())
             }
+            Some(_) if !self.preview_start.is_finite() => Err("preview_start is not finite".into()),
             Some(cueing) => cueing.check_consistent(),
             None => Ok(()),
         }
@@ -132,10 +181,14 @@ impl FmuModel for CueingFmu {
 
     fn check_step_size(&self, h: f64) -> Result<(), String> {
         let samples = h / self.params.period;
-        if samples > MAX_SAMPLES_PER_STEP {
+        let (limit, what) = match self.params.algorithm {
+            Algorithm::Classical => (MAX_SAMPLES_PER_STEP, "washout"),
+            Algorithm::Predictive => (MAX_PLANNER_SAMPLES_PER_STEP, "predictive cueing"),
+        };
+        if samples > limit {
             return Err(format!(
-                "a step of {h} s needs {samples:.3e} washout samples of T_cueing = {} s; one \
-                 step may run at most {MAX_SAMPLES_PER_STEP:e}",
+                "a step of {h} s needs {samples:.3e} {what} samples of T_cueing = {} s; one \
+                 step may run at most {limit:e}",
                 self.params.period
             ));
         }
@@ -202,6 +255,11 @@ const CUEING_OWN: &[Variable<M>] = &[
         Algorithm::FMI_RANGE,
         |m: &M| m.params.algorithm.to_fmi(),
         |m: &mut M, v| m.params.algorithm = Algorithm::from_fmi(v).unwrap_or(m.params.algorithm)),
+    boolean_parameter("preview",
+        "Predictive cueing: plan against the drive packed into the FMU as resources/preview.csv (a scripted or recorded drive, the vehicle-cue CSV time,f_x,f_y,f_z,omega_x,omega_y,omega_z of `platform cueing --vehicle`; `platform-cosim cueing preview-fmu` packs one), the future cues known over the horizon, instead of the decaying forecast. The file is read at initialization; a missing or bad file is an error there. The washout ignores the drive",
+        |m: &M| m.preview,
+        |m: &mut M, v| m.preview = v),
+    parameter("preview_start", "Predictive cueing with preview: the simulation time of the drive's time 0 (before it the planner forecasts as without preview; past the drive's end its last cue is held)", "s", |m: &M| m.preview_start, |m: &mut M, v| m.preview_start = v),
     within(CueingParams::FORECAST_DECAY, parameter("forecast_decay", "Predictive cueing: the time constant with which the planner expects the vehicle's cue now to decay to rest over its horizon (it has no preview of the drive)", "s", |m: &M| m.params.forecast_decay, |m: &mut M, v| m.params.forecast_decay = v)),
     within(CueingParams::FORECAST_DECAY, parameter("forecast_decay_heave", "Predictive cueing: the same for the vertical specific force f_z (road inputs are short)", "s", |m: &M| m.params.forecast_decay_heave, |m: &mut M, v| m.params.forecast_decay_heave = v)),
     within(CueingParams::WASHOUT_WEIGHT, parameter("washout_tilt", "Predictive cueing: the weight that pulls the planned roll and pitch home: the cost of 1 rad^2 held for 1 s, where a perceived error of one threshold (0.1 m/s2, 3 deg/s) held for 1 s costs 1", "", |m: &M| m.params.washout_tilt, |m: &mut M, v| m.params.washout_tilt = v)),

@@ -200,6 +200,26 @@ pub const fn integer_parameter<M>(
     }
 }
 
+/// A Boolean parameter fixed after initialization.
+pub const fn boolean_parameter<M>(
+    name: &'static str,
+    description: &'static str,
+    get: fn(&M) -> bool,
+    set: fn(&mut M, bool),
+) -> Variable<M> {
+    Variable {
+        name,
+        description,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: Some(Initial::Exact),
+        kind: VariableKind::Boolean {
+            get: Getter::Fn(get),
+            set: Some(Setter::Fn(set)),
+        },
+    }
+}
+
 /// An Integer parameter fixed after initialization whose values lie in `range` (declared as
 /// `min`/`max`, so the FMI layer refuses others before the setter runs).
 pub const fn bounded_integer_parameter<M>(

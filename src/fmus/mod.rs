@@ -3,6 +3,7 @@
 
 mod controller_fmu;
 mod cueing_fmu;
+mod cueing_preview;
 mod declare;
 mod motion_system_fmu;
 mod pages;
@@ -11,5 +12,6 @@ mod workspace_log;
 
 pub use controller_fmu::{ControllerFmu, LARGEST_STABLE_STEP};
 pub use cueing_fmu::CueingFmu;
+pub use cueing_preview::{PREVIEW_FILE, PREVIEW_RESOURCE};
 pub use motion_system_fmu::MotionSystemFmu;
 pub use plant_fmu::PlantFmu;

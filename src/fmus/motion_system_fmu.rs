@@ -234,6 +234,22 @@ impl FmuModel for MotionSystemFmu {
         Ok(())
     }
 
+    /// Each part gets the directory (neither needs resources today; a part that did would
+    /// find them as in its own FMU).
+    fn set_resource_directory(&mut self, directory: &str) {
+        self.plant.set_resource_directory(directory);
+        self.controller.set_resource_directory(directory);
+    }
+
+    fn keep_instance_constants(&mut self, replaced: &Self) -> Result<(), String> {
+        self.plant
+            .keep_instance_constants(&replaced.plant)
+            .map_err(|e| format!("plant: {e}"))?;
+        self.controller
+            .keep_instance_constants(&replaced.controller)
+            .map_err(|e| format!("controller: {e}"))
+    }
+
     fn tunable_parameters_changed(&mut self) -> Result<(), String> {
         self.plant.tunable_parameters_changed()?;
         self.controller.tunable_parameters_changed()

@@ -18,7 +18,7 @@
 use std::sync::LazyLock;
 
 use super::controller_fmu::LARGEST_STABLE_STEP;
-use super::cueing_fmu::MAX_SAMPLES_PER_STEP;
+use super::cueing_fmu::{MAX_PLANNER_SAMPLES_PER_STEP, MAX_SAMPLES_PER_STEP};
 use super::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
 use crate::control::CascadeParams;
 use crate::cueing::CueingParams;
@@ -33,12 +33,15 @@ pub type Section = (&'static str, &'static str);
 pub type Constant = (&'static str, fn() -> String);
 
 /// The code constants a fragment may cite, `{const:NAME}`, as the page prints them.
-pub const CONSTANTS: [Constant; 5] = [
+pub const CONSTANTS: [Constant; 6] = [
     ("LARGEST_STABLE_STEP_MS", || {
         milliseconds(LARGEST_STABLE_STEP)
     }),
     ("MAX_SAMPLES_PER_STEP", || {
         format!("{MAX_SAMPLES_PER_STEP:e}")
+    }),
+    ("MAX_PLANNER_SAMPLES_PER_STEP", || {
+        format!("{MAX_PLANNER_SAMPLES_PER_STEP:e}")
     }),
     ("MAX_RATIO", || format!("{:e}", CascadeParams::MAX_RATIO)),
     ("PAYLOAD_MIN", || bound(PAYLOAD.min)),
@@ -187,11 +190,14 @@ fragment!(
 fragment!(cueing_model, CueingFmu, "pages/cueing_model.html");
 fragment!(cueing_wiring, CueingFmu, "pages/cueing_wiring.html");
 fragment!(cueing_step, CueingFmu, "pages/cueing_step.html");
+fragment!(cueing_preview, CueingFmu, "pages/cueing_preview.html");
 
 /// The titles every FMU's page has, in order.
 pub const MODEL: &str = "Model and equations";
 pub const WIRING: &str = "Wiring";
 pub const STEP: &str = "Communication step";
+/// MotionCueing's drive known ahead.
+pub const PREVIEW: &str = "Preview (predictive cueing)";
 
 /// The geometry's rules, as `GeometryParams::validate` checks them (plant, controller and
 /// washout share the nominal geometry).
@@ -371,7 +377,7 @@ mod tests {
     #[test]
     fn every_placeholder_resolves() {
         type Render = fn(&str) -> (String, Vec<String>);
-        let fragments: [(&str, Render); 10] = [
+        let fragments: [(&str, Render); 11] = [
             (include_str!("pages/plant_model.html"), render::<PlantFmu>),
             (
                 include_str!("pages/controller_model.html"),
@@ -403,6 +409,10 @@ mod tests {
                 render::<CueingFmu>,
             ),
             (include_str!("pages/cueing_step.html"), render::<CueingFmu>),
+            (
+                include_str!("pages/cueing_preview.html"),
+                render::<CueingFmu>,
+            ),
         ];
         let mut placeholders = 0;
         for (fragment, render) in fragments {

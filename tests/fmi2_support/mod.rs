@@ -167,6 +167,11 @@ impl<M: FmuModel> Session<M> {
     }
 
     pub fn with_logging(logging_on: bool) -> Session<M> {
+        Session::with_resources(logging_on, RESOURCES)
+    }
+
+    /// With `resources` as fmi2Instantiate's `fmuResourceLocation`.
+    pub fn with_resources(logging_on: bool, resources: &CStr) -> Session<M> {
         let log = Box::<Capture>::default();
         let callbacks = Box::new(capturing_callbacks(&log));
         let guid = CString::new(model_guid::<M>().expect("description")).expect("GUID without NUL");
@@ -176,7 +181,7 @@ impl<M: FmuModel> Session<M> {
                 c"toy".as_ptr(),
                 FMI2_CO_SIMULATION,
                 guid.as_ptr(),
-                RESOURCES.as_ptr(),
+                resources.as_ptr(),
                 &*callbacks,
                 FMI2_FALSE,
                 if logging_on { FMI2_TRUE } else { FMI2_FALSE },

@@ -155,12 +155,21 @@ impl<M: FmuModel> Session<M> {
     }
 
     pub fn with(logging_on: bool, event_mode_used: bool) -> Session<M> {
+        Session::with_resources(logging_on, event_mode_used, None)
+    }
+
+    /// With `resource_path` (None: NULL) as fmi3InstantiateCoSimulation's `resourcePath`.
+    pub fn with_resources(
+        logging_on: bool,
+        event_mode_used: bool,
+        resource_path: Option<&CStr>,
+    ) -> Session<M> {
         let log = Box::<Capture>::default();
         let token = token::<M>();
         let instance = instantiate::<M>(
             c"test".as_ptr(),
             token.as_ptr(),
-            ptr::null(),
+            resource_path.map_or(ptr::null(), CStr::as_ptr),
             &log,
             logging_on,
             event_mode_used,

@@ -206,6 +206,10 @@ def compute_bounds(runs: dict, names, dist: Path, head_height: float, cache=None
 
 def main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["preview-fmu"]:
+        from .preview_fmu import main as preview_fmu_main
+
+        return preview_fmu_main(argv[1:])
     if "--optimal" in argv:
         from .optimal.cli import main as optimal_main
 
@@ -222,6 +226,8 @@ def main(argv=None) -> int:
     ap.add_argument("--bound-cache", default=None, help="the bound's cache directory (default: $XDG_CACHE_HOME/platform-cosim/cueing-bound)")
     ap.add_argument("--optimal", action="store_true", help="only the bound, for the manoeuvres or --vehicle CSV files "
                     "(`platform-cosim cueing --optimal --help`)")
+    ap.epilog = ("`platform-cosim cueing preview-fmu --drive DRIVE.csv --out FMU` packs a drive into a copy of "
+                 "MotionCueing.fmu as predictive cueing's preview (`platform-cosim cueing preview-fmu --help`).")
     args = ap.parse_args(argv)
     args.dist = runner_fmu_dir(args.dist, (VEHICLE_FILE, CUEING_FILE, MOTION_FILE))
     dist, out = Path(args.dist), Path(args.out)

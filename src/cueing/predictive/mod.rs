@@ -298,6 +298,25 @@ impl PredictiveCueing {
         self.state.preview_cursor = 0;
     }
 
+    /// [`PredictiveCueing::set_preview`] for a planner restored from an FMU state, which
+    /// holds where in the preview it looked but not the preview (a constant of the FMU
+    /// instance): the cursor is kept, and must point into `preview`.
+    pub fn restore_preview(
+        &mut self,
+        preview: Option<Arc<Manoeuvre>>,
+        start: f64,
+    ) -> Result<(), String> {
+        let cursor = self.state.preview_cursor;
+        let samples = preview.as_ref().map_or(0, |p| p.samples.len());
+        if cursor != 0 && cursor >= samples {
+            return Err(format!(
+                "the state looked at sample {cursor} of a preview, which has {samples}"
+            ));
+        }
+        self.preview = preview.map(|p| (p, start));
+        Ok(())
+    }
+
     pub fn params(&self) -> &CueingParams {
         &self.state.params
     }

@@ -121,7 +121,8 @@ pub extern "C" fn fmi2_get_version() -> *const c_char {
 /// fmi2Instantiate. Returns NULL (after logging why, if there is a logger) for a missing
 /// instance name, Model Exchange, a missing or wrong GUID. `callbacks` or its logger may be
 /// NULL: the instance then never logs. A resource location that is not a usable `file`
-/// URI is only worth a warning: the models need no resources.
+/// URI is only worth a warning: only MotionCueing's preview needs resources, and it says so
+/// when it initializes.
 ///
 /// # Safety
 /// See the module documentation.
@@ -216,7 +217,8 @@ unsafe fn instantiate<M: FmuModel>(
         Ok(directory) => Some(directory),
         Err(problem) => {
             logger.warning(format_args!(
-                "fmi2Instantiate: {problem}; continuing without resources (this FMU needs none)"
+                "fmi2Instantiate: {problem}; continuing without resources (only MotionCueing's \
+                 preview reads them)"
             ));
             None
         }

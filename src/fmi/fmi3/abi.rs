@@ -196,14 +196,14 @@ unsafe fn instantiate<M: FmuModel>(
             Ok(path) => {
                 logger.warning(format_args!(
                     "{NAME}: resourcePath {path:?} is not an existing directory; continuing \
-                     without resources (this FMU needs none)"
+                     without resources (only MotionCueing's preview reads them)"
                 ));
                 None
             }
             Err(_) => {
                 logger.warning(format_args!(
-                    "{NAME}: resourcePath is not UTF-8; continuing without resources (this \
-                     FMU needs none)"
+                    "{NAME}: resourcePath is not UTF-8; continuing without resources (only \
+                     MotionCueing's preview reads them)"
                 ));
                 None
             }
