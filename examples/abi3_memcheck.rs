@@ -100,20 +100,31 @@ fn main() {
     assert!(run.system.deserialize(&bytes[..bytes.len() / 2]).is_err());
     drop(run);
 
-    // 3. MotionCueing at 10 ms.
+    // 3. MotionCueing at 10 ms, with either algorithm (1 the washout, 2 predictive cueing).
     let cueing = Library3::motion_cueing();
-    let mut run = CueingRun3::new(&cueing, "memcheck3-cueing");
-    run.step_size = 0.01;
-    for _ in 0..steps / 10 {
-        run.step();
+    for algorithm in [1, 2] {
+        let mut run = CueingRun3::with_algorithm(&cueing, "memcheck3-cueing", algorithm);
+        run.step_size = 0.01;
+        for _ in 0..steps / 10 {
+            run.step();
+        }
+        let mut state = run.cueing.get_state();
+        let bytes = run.cueing.serialize(state);
+        let mut copy = run.cueing.deserialize(&bytes).expect("cueing bytes");
+        assert_eq!(run.cueing.set_state(copy), Fmi3Status::Ok);
+        let k = run.step_index;
+        let after: Vec<_> = (0..5).map(|_| run.step()).collect();
+        assert_eq!(run.cueing.set_state(state), Fmi3Status::Ok);
+        run.step_index = k;
+        let again: Vec<_> = (0..5).map(|_| run.step()).collect();
+        assert!(
+            after == again,
+            "algorithm {algorithm}: restored run differs"
+        );
+        assert_eq!(run.cueing.free_state(&mut state), Fmi3Status::Ok);
+        assert_eq!(run.cueing.free_state(&mut copy), Fmi3Status::Ok);
+        drop(run);
     }
-    let mut state = run.cueing.get_state();
-    let bytes = run.cueing.serialize(state);
-    let mut copy = run.cueing.deserialize(&bytes).expect("cueing bytes");
-    assert_eq!(run.cueing.set_state(copy), Fmi3Status::Ok);
-    assert_eq!(run.cueing.free_state(&mut state), Fmi3Status::Ok);
-    assert_eq!(run.cueing.free_state(&mut copy), Fmi3Status::Ok);
-    drop(run);
 
     // 4. A wrong instantiation token, no log callback: NULL, nothing kept.
     let wrong = CString::new("{00000000-0000-0000-0000-000000000000}").unwrap();

@@ -22,8 +22,9 @@ mod fmi_host;
 use std::ptr;
 
 use fmi_host::{
-    capturing_callbacks, value_references, CoSimulation, CueingRow, CueingRun, FmuState, Instance,
-    Library, LogSink, Row, SystemRun, DISCARD, ERROR, OK, WARNING,
+    assert_cueing_worked, capturing_callbacks, value_references, CoSimulation, CueingRow,
+    CueingRun, FmuState, Instance, Library, LogSink, Row, SystemRun, ALGORITHMS, DISCARD, ERROR,
+    OK, WARNING,
 };
 use pneumatic_platform::closed_loop::Run;
 use pneumatic_platform::fmi::fnv1a64;
@@ -125,31 +126,31 @@ fn main() {
     );
 
     let cueing_library = Library::motion_cueing();
-    motion_cueing(&cueing_library, &system_library, system_steps);
-    println!(
-        "memcheck workload, MotionCueing: {system_steps} steps of 10 ms, restore and \
-         deserialize repeat bit for bit, error paths refused"
-    );
+    for algorithm in ALGORITHMS {
+        motion_cueing(&cueing_library, &system_library, system_steps, algorithm);
+        println!(
+            "memcheck workload, MotionCueing algorithm {algorithm}: {system_steps} steps of 10 \
+             ms, restore and deserialize repeat bit for bit, error paths refused"
+        );
+    }
 }
 
 fn run_cueing(run: &mut CueingRun, steps: usize) -> Vec<CueingRow> {
     (0..steps).map(|_| run.step()).collect()
 }
 
-/// The MotionCueing workload: the vehicle profile with state capture, restore,
-/// serialization, frees in several orders, then its error paths and its Error state.
-fn motion_cueing(cueing: &Library, system: &Library, steps: usize) {
+/// The MotionCueing workload with `algorithm` (1 the washout, 2 predictive cueing): the
+/// vehicle profile with state capture, restore, serialization, frees in several orders, then
+/// its error paths and its Error state.
+fn motion_cueing(cueing: &Library, system: &Library, steps: usize, algorithm: i32) {
     type M = CueingFmu;
     // 1. The whole run at 10 ms, with a state captured at one third.
-    let mut run = CueingRun::new(cueing, "memcheck-cueing");
+    let mut run = CueingRun::with_algorithm(cueing, "memcheck-cueing", algorithm);
     run.step_size = 0.01;
     run_cueing(&mut run, steps / 3);
     let state = run.cueing.get_state();
     let original = run_cueing(&mut run, steps - steps / 3);
-    assert!(
-        original.iter().any(|r| r[8] < 1.0),
-        "MotionCueing: the guard never worked"
-    );
+    assert_cueing_worked(algorithm, 2, &original);
 
     // 2. Restore and repeat: bit for bit.
     assert_eq!(run.cueing.set_state(state), OK);
@@ -161,7 +162,7 @@ fn motion_cueing(cueing: &Library, system: &Library, steps: usize) {
 
     // 3. Serialize, deserialize into a fresh instance, continue: bit for bit.
     let bytes = run.cueing.serialize(state);
-    let mut fresh = CueingRun::new(cueing, "memcheck-cueing-fresh");
+    let mut fresh = CueingRun::with_algorithm(cueing, "memcheck-cueing-fresh", algorithm);
     fresh.step_size = 0.01;
     let copy = fresh
         .cueing
@@ -175,7 +176,7 @@ fn motion_cueing(cueing: &Library, system: &Library, steps: usize) {
     );
 
     // 4. Communication points between the samples (2.5 ms), restored and repeated.
-    let mut between = CueingRun::new(cueing, "memcheck-cueing-between");
+    let mut between = CueingRun::with_algorithm(cueing, "memcheck-cueing-between", algorithm);
     between.step_size = 0.0025;
     between.profile_start = 12.0;
     run_cueing(&mut between, 40);
@@ -199,7 +200,7 @@ fn motion_cueing(cueing: &Library, system: &Library, steps: usize) {
     drop(broken);
 
     // 6. The error paths.
-    let mut run = CueingRun::new(cueing, "cueing-errors");
+    let mut run = CueingRun::with_algorithm(cueing, "cueing-errors", algorithm);
     run_cueing(&mut run, 100);
     let s = &run.cueing;
     let t = run.step_index as f64 * run.step_size;

@@ -75,10 +75,31 @@ struct Harness {
     undisturbed: Vec<Row>,
     undisturbed_system: Vec<Row>,
     undisturbed_cueing: Vec<CueingRow>,
+    /// MotionCueing's `algorithm` in every cueing run (1 the washout, the default; 2
+    /// predictive cueing).
+    cueing_algorithm: c_int,
+}
+
+/// The harness of the defaults, then one whose MotionCueing runs predictive cueing
+/// (`algorithm` = 2): the guarantees hold with either algorithm.
+fn harnesses() -> [Harness; 2] {
+    [Harness::new(), Harness::with_cueing_algorithm(2)]
+}
+
+/// Every side of the first harness, and the sides the later ones change (MotionCueing's).
+fn each_side(harnesses: &[Harness]) -> Vec<(&Harness, Side)> {
+    harnesses
+        .iter()
+        .flat_map(|h| h.sides().into_iter().map(move |side| (h, side)))
+        .collect()
 }
 
 impl Harness {
     fn new() -> Harness {
+        Harness::with_cueing_algorithm(1)
+    }
+
+    fn with_cueing_algorithm(cueing_algorithm: c_int) -> Harness {
         let mut harness = Harness {
             plant: Library::plant(),
             controller: Library::controller(),
@@ -87,11 +108,20 @@ impl Harness {
             undisturbed: Vec::new(),
             undisturbed_system: Vec::new(),
             undisturbed_cueing: Vec::new(),
+            cueing_algorithm,
         };
         harness.undisturbed = harness.run("undisturbed", |_, _, _| {}, |_, _| {});
         harness.undisturbed_system = harness.run_system("undisturbed", |_, _| {}, |_| {});
         harness.undisturbed_cueing = harness.run_cueing("undisturbed", |_, _| {}, |_| {});
         harness
+    }
+
+    /// The sides this harness is for: all with the defaults, MotionCueing alone else.
+    fn sides(&self) -> Vec<Side> {
+        match self.cueing_algorithm {
+            1 => all_sides().to_vec(),
+            _ => vec![Side::Cueing],
+        }
     }
 
     fn library(&self, side: Side) -> &Library {
@@ -154,10 +184,20 @@ impl Harness {
     fn run_cueing(
         &self,
         name: &str,
-        setup: impl FnMut(&Instance, InitPhase),
+        mut setup: impl FnMut(&Instance, InitPhase),
         mut disturb: impl FnMut(&CueingRun),
     ) -> Vec<CueingRow> {
-        let mut run = CueingRun::with_setup(&self.cueing, name, setup);
+        let algorithm = value_references::<CueingFmu>(&["algorithm"]);
+        let mut run = CueingRun::with_setup(&self.cueing, name, |instance, phase| {
+            if phase == InitPhase::InitializationMode && self.cueing_algorithm != 1 {
+                assert_eq!(
+                    instance.set_integer(&algorithm, &[self.cueing_algorithm]),
+                    OK
+                );
+                instance.take_log();
+            }
+            setup(instance, phase);
+        });
         run.profile_start = CUEING_PROFILE_START;
         (0..STEPS)
             .map(|k| {
@@ -413,8 +453,8 @@ macro_rules! each_call {
 
 #[test]
 fn null_pointer_arguments_are_refused_by_name() {
-    let h = Harness::new();
-    for side in all_sides() {
+    let harnesses = harnesses();
+    for (h, side) in each_side(&harnesses) {
         let (output, input) = output_and_input(side);
         type Case = (
             &'static str,
@@ -746,8 +786,8 @@ fn call_every_function(library: &Library, c: Component) -> Vec<(&'static str, St
 
 #[test]
 fn a_null_foreign_or_bogus_component_is_refused_by_every_function() {
-    let h = Harness::new();
-    for side in all_sides() {
+    let harnesses = harnesses();
+    for (h, side) in each_side(&harnesses) {
         h.mid_run(
             &format!("{side:?} bad components"),
             side,
@@ -777,8 +817,8 @@ fn a_null_foreign_or_bogus_component_is_refused_by_every_function() {
 
 #[test]
 fn zero_length_arrays_may_be_null() {
-    let h = Harness::new();
-    for side in all_sides() {
+    let harnesses = harnesses();
+    for (h, side) in each_side(&harnesses) {
         h.mid_run(&format!("{side:?} nvr = 0"), side, |i, _| {
             let c = i.component;
             let l = i.library;
@@ -842,8 +882,8 @@ fn lengths_no_array_can_have_are_refused_before_any_element_is_read() {
 
 #[test]
 fn more_value_references_than_variables() {
-    let h = Harness::new();
-    for side in all_sides() {
+    let harnesses = harnesses();
+    for (h, side) in each_side(&harnesses) {
         let (output, input) = output_and_input(side);
         let n = 3 * variable_count(side);
         // Repeated value references are legal: every element is served.
@@ -924,8 +964,8 @@ fn more_value_references_than_variables() {
 
 #[test]
 fn misaligned_arrays_are_refused() {
-    let h = Harness::new();
-    for side in all_sides() {
+    let harnesses = harnesses();
+    for (h, side) in each_side(&harnesses) {
         let (output, _) = output_and_input(side);
         h.mid_run(&format!("{side:?} misaligned"), side, |i, _| {
             // 8-byte aligned, so one byte further is aligned for neither u32 nor f64.
@@ -943,8 +983,8 @@ fn misaligned_arrays_are_refused() {
 
 #[test]
 fn unknown_and_wrongly_typed_value_references_are_refused_by_number_and_name() {
-    let h = Harness::new();
-    for side in all_sides() {
+    let harnesses = harnesses();
+    for (h, side) in each_side(&harnesses) {
         let (output, input) = output_and_input(side);
         let count = variable_count(side) as c_uint;
         h.mid_run(&format!("{side:?} unknown vrs"), side, |i, _| {
@@ -1048,8 +1088,8 @@ fn refuse_value(i: &Instance, vr: c_uint, name: &str, value: f64, why: &str) {
 
 #[test]
 fn nan_and_infinities_are_refused_on_every_real_input_and_parameter() {
-    let h = Harness::new();
-    for side in all_sides() {
+    let harnesses = harnesses();
+    for (h, side) in each_side(&harnesses) {
         let variables = settable_reals_of(side);
         assert!(variables.len() > 10, "{side:?}: {}", variables.len());
         // Before and during initialization every one of them can be set, so each refusal
@@ -1297,9 +1337,10 @@ fn extreme_finite_parameters_never_make_a_variable_read_nan_or_infinity() {
 
 #[test]
 fn nonsense_step_sizes_and_communication_points_are_refused() {
-    let h = Harness::new();
+    let harnesses = harnesses();
+    let h = &harnesses[0];
     let t = MIDDLE as f64 * H;
-    for side in all_sides() {
+    for (h, side) in each_side(&harnesses) {
         for step in [0.0, -0.0, -H, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
             h.mid_run(&format!("{side:?} h = {step}"), side, |i, _| {
                 let status = i.do_step(t, step);
@@ -1323,6 +1364,23 @@ fn nonsense_step_sizes_and_communication_points_are_refused() {
             });
         }
     }
+    // Predictive cueing re-plans every 10 ms: it refuses steps of more than 1e5 samples
+    // (100 s at T_cueing = 1 ms), and takes a step of 1 s (100 re-plans).
+    let predictive = &harnesses[1];
+    for step in [100.0 + 10.0 * H, 1e4] {
+        predictive.mid_run(&format!("predictive h = {step}"), Side::Cueing, |i, _| {
+            let status = i.do_step(t, step);
+            assert_refused(
+                i,
+                "fmi2DoStep",
+                status,
+                &["communicationStepSize refused", "predictive cueing", "1e5"],
+            );
+        });
+    }
+    let mut run = CueingRun::with_algorithm(&predictive.cueing, "predictive long step", 2);
+    run.step_size = 1.0;
+    run.step();
 }
 
 #[test]
@@ -1412,8 +1470,8 @@ fn steps_past_the_stop_time_and_bad_experiments_are_refused() {
 
 #[test]
 fn status_kinds_of_another_type_or_none_are_refused() {
-    let h = Harness::new();
-    for side in all_sides() {
+    let harnesses = harnesses();
+    for (h, side) in each_side(&harnesses) {
         h.mid_run(&format!("{side:?} status kinds"), side, |i, _| {
             let l = i.library;
             let c = i.component;
@@ -1440,8 +1498,8 @@ fn status_kinds_of_another_type_or_none_are_refused() {
 
 #[test]
 fn unknown_log_categories_are_refused_and_change_nothing() {
-    let h = Harness::new();
-    for side in all_sides() {
+    let harnesses = harnesses();
+    for (h, side) in each_side(&harnesses) {
         h.mid_run(&format!("{side:?} log categories"), side, |i, _| {
             // One known name before the unknown one: still nothing is switched on.
             let status = i.set_debug_logging(true, &["logCalls", "logEverything"]);
@@ -1526,8 +1584,8 @@ fn works(library: &Library, c: Component) {
 
 #[test]
 fn bad_instantiation_arguments() {
-    let h = Harness::new();
-    for side in all_sides() {
+    let harnesses = harnesses();
+    for (h, side) in each_side(&harnesses) {
         let library = h.library(side);
         let guid = guid_of(side);
         let other_guid = guid_of(other_side(side));
@@ -1677,8 +1735,8 @@ fn bad_instantiation_arguments() {
 
 #[test]
 fn foreign_and_freed_fmu_states_are_refused() {
-    let h = Harness::new();
-    for side in all_sides() {
+    let harnesses = harnesses();
+    for (h, side) in each_side(&harnesses) {
         h.mid_run(
             &format!("{side:?} foreign states"),
             side,
@@ -1760,8 +1818,8 @@ fn current_bytes(i: &Instance) -> (FmuState, Vec<u8>) {
 
 #[test]
 fn too_small_serialization_buffers_are_refused_untouched() {
-    let h = Harness::new();
-    for side in all_sides() {
+    let harnesses = harnesses();
+    for (h, side) in each_side(&harnesses) {
         h.mid_run(&format!("{side:?} small buffer"), side, |i, _| {
             let (state, bytes) = current_bytes(i);
             for size in [0, 1, bytes.len() / 2, bytes.len() - 1] {
@@ -1812,8 +1870,8 @@ fn refuse_bytes(i: &Instance, bytes: &[u8], slot: FmuState, why: &[&str]) {
 
 #[test]
 fn damaged_serialized_states_are_refused_and_leave_the_target_state_alone() {
-    let h = Harness::new();
-    for side in all_sides() {
+    let harnesses = harnesses();
+    for (h, side) in each_side(&harnesses) {
         // Truncated at every length, every single bit flipped, random bytes, trailing bytes.
         h.mid_run(&format!("{side:?} damaged bytes"), side, |i, _| {
             let (slot, bytes) = current_bytes(i);
@@ -1937,9 +1995,26 @@ fn crafted_states<M: FmuModel>(library: &Library) -> (usize, usize) {
                 target.take_log();
                 continue;
             };
-            accepted += 1;
-            assert_eq!(target.set_state(restored), OK);
+            // Setting it may still be refused: a MotionCueing state that asks for a preview
+            // this instance has no drive for (the FMU state holds no drive, see
+            // src/fmus/cueing_preview.rs).
+            let status = target.set_state(restored);
             target.free_state(restored);
+            if status != OK {
+                let log = target.take_log();
+                assert!(
+                    status == ERROR
+                        && log
+                            .iter()
+                            .any(|l| l.2.contains("cannot run with this instance's resources")),
+                    "{} byte {at} = {special}: fmi2SetFMUstate {}: {log:?}",
+                    M::MODEL_IDENTIFIER,
+                    status_name(status)
+                );
+                refused += 1;
+                continue;
+            }
+            accepted += 1;
             assert_readable_reals_finite::<M>(&target, &format!("byte {at} = {special}"));
             let statuses = exercise(library, target.component, t);
             assert_readable_reals_finite::<M>(&target, &format!("byte {at} = {special}"));

@@ -120,6 +120,10 @@ struct Fmu {
     /// declared [min, max], which fmi2SetReal would refuse at once.
     invalid_parameter: (c_uint, f64, &'static str),
     step_failure: Option<StepFailure>,
+    /// An Integer parameter every session sets in initialization mode (MotionCueing's
+    /// `algorithm` = 2: the table holds for predictive cueing too), and so the instance the
+    /// serialized state comes from.
+    initial: Option<(c_uint, c_int)>,
     /// Serialized state of another instance of the model, taken in StepComplete.
     valid_bytes: Vec<u8>,
 }
@@ -128,8 +132,12 @@ fn vr<M: FmuModel>(name: &str) -> c_uint {
     value_references::<M>(&[name])[0]
 }
 
-fn serialized_state<M: FmuModel>(library: &Library) -> Vec<u8> {
-    let source = Instance::initialized::<M>(library, "bytes-source", |_| {});
+fn serialized_state<M: FmuModel>(library: &Library, initial: Option<(c_uint, c_int)>) -> Vec<u8> {
+    let source = Instance::initialized::<M>(library, "bytes-source", |i| {
+        if let Some((vr, value)) = initial {
+            assert_eq!(i.set_integer(&[vr], &[value]), OK);
+        }
+    });
     assert_eq!(source.do_step(0.0, H), OK);
     let state = source.get_state();
     source.serialize(state)
@@ -138,7 +146,7 @@ fn serialized_state<M: FmuModel>(library: &Library) -> Vec<u8> {
 fn plant() -> Fmu {
     type M = PlantFmu;
     let library = Library::plant();
-    let valid_bytes = serialized_state::<M>(&library);
+    let valid_bytes = serialized_state::<M>(&library, None);
     let geometry = [
         ("base_radius", 1.0),
         ("platform_radius", 0.1),
@@ -160,6 +168,7 @@ fn plant() -> Fmu {
             parameters: with_vr(&geometry),
             inputs: with_vr(&commands),
         }),
+        initial: None,
         valid_bytes,
         library,
     }
@@ -168,7 +177,7 @@ fn plant() -> Fmu {
 fn controller() -> Fmu {
     type M = ControllerFmu;
     let library = Library::controller();
-    let valid_bytes = serialized_state::<M>(&library);
+    let valid_bytes = serialized_state::<M>(&library, None);
     Fmu {
         guid: CString::new(model_guid::<M>().unwrap()).unwrap(),
         input: vr::<M>("roll_ref"),
@@ -176,6 +185,7 @@ fn controller() -> Fmu {
         integer_parameter: Some((vr::<M>("mode"), 3)),
         invalid_parameter: (vr::<M>("T_outer"), 0.0015, "T_outer"),
         step_failure: None,
+        initial: None,
         valid_bytes,
         library,
     }
@@ -184,7 +194,7 @@ fn controller() -> Fmu {
 fn motion_system() -> Fmu {
     type M = MotionSystemFmu;
     let library = Library::motion_system();
-    let valid_bytes = serialized_state::<M>(&library);
+    let valid_bytes = serialized_state::<M>(&library, None);
     // The plant's failing geometry (shared with the controller), and references the
     // controller chases into strokes that have no pose.
     let geometry = [
@@ -208,22 +218,26 @@ fn motion_system() -> Fmu {
             parameters: with_vr(&geometry),
             inputs: with_vr(&references),
         }),
+        initial: None,
         valid_bytes,
         library,
     }
 }
 
-fn motion_cueing() -> Fmu {
+/// MotionCueing with `algorithm` (None: left at its default, and no Integer row sets it).
+fn motion_cueing(algorithm: Option<c_int>) -> Fmu {
     type M = CueingFmu;
     let library = Library::motion_cueing();
-    let valid_bytes = serialized_state::<M>(&library);
+    let initial = algorithm.map(|a| (vr::<M>("algorithm"), a));
+    let valid_bytes = serialized_state::<M>(&library, initial);
     Fmu {
         guid: CString::new(model_guid::<M>().unwrap()).unwrap(),
         input: vr::<M>("f_x"),
         output: vr::<M>("pitch_ref"),
-        integer_parameter: None,
+        integer_parameter: initial,
         invalid_parameter: (vr::<M>("omega_heave"), 2000.0, "omega_heave"),
         step_failure: None,
+        initial,
         valid_bytes,
         library,
     }
@@ -277,6 +291,9 @@ fn session_in<M: FmuModel>(fmu: &Fmu, state: Reach) -> Option<Session<'_>> {
         unsafe {
             assert_eq!((lib.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0), OK);
             assert_eq!((lib.enter_initialization_mode)(c), OK);
+        }
+        if let Some((vr, value)) = fmu.initial {
+            assert_eq!(s.instance.set_integer(&[vr], &[value]), OK);
         }
     }
     match state {
@@ -1044,7 +1061,15 @@ fn controller_steps_never_fail() {
 fn motion_cueing_follows_the_state_table_in_every_reachable_state() {
     // StepFailed is out of reach for MotionCueing (see the module documentation and
     // `motion_cueing_steps_never_fail`).
-    let checked = check_every_cell::<CueingFmu>(&motion_cueing());
+    let checked = check_every_cell::<CueingFmu>(&motion_cueing(None));
+    assert_eq!(checked, 34 * 5);
+}
+
+#[test]
+fn predictive_motion_cueing_follows_the_state_table_in_every_reachable_state() {
+    // algorithm = 2 set in every session: the planner's steps and states obey the table as
+    // the washout's do.
+    let checked = check_every_cell::<CueingFmu>(&motion_cueing(Some(2)));
     assert_eq!(checked, 34 * 5);
 }
 
@@ -1055,7 +1080,7 @@ fn motion_cueing_steps_never_fail() {
     // communication steps of one sample, of ten and between samples, every step completes
     // and the references stay finite and inside the workspace's range.
     type M = CueingFmu;
-    let fmu = motion_cueing();
+    let fmu = motion_cueing(None);
     let inputs = value_references::<M>(&CUEING_INPUTS);
     let references = value_references::<M>(&CUEING_OUTPUTS[..3]);
     for (i, magnitude) in [0.0, 0.3, 10.0, 1e6, 1e300, f64::MAX]

@@ -7,7 +7,9 @@
 #[path = "support/fmi_host.rs"]
 mod fmi_host;
 
-use fmi_host::{CoSimulation, CueingRow, CueingRun, Library, Row, SystemRun};
+use fmi_host::{
+    assert_cueing_worked, CoSimulation, CueingRow, CueingRun, Library, Row, SystemRun, ALGORITHMS,
+};
 
 #[path = "support/threads.rs"]
 mod threads;
@@ -48,11 +50,11 @@ fn eight_motion_system_threads_match_a_single_threaded_run_bit_for_bit() {
     }
 }
 
-/// MotionCueing over the vehicle profile from 12 s (where the workspace guard starts to
-/// work), at a communication step the "mode" picks: 1 ms, 10 ms (ten samples a step) or
-/// 2.5 ms (communication points between samples).
-fn run_cueing(cueing: &Library, mode: i32, name: &str) -> Vec<CueingRow> {
-    let mut run = CueingRun::new(cueing, name);
+/// MotionCueing with `algorithm` over the vehicle profile from 12 s (where the workspace
+/// guard starts to work), at a communication step the "mode" picks: 1 ms, 10 ms (ten samples
+/// a step) or 2.5 ms (communication points between samples).
+fn run_cueing(cueing: &Library, algorithm: i32, mode: i32, name: &str) -> Vec<CueingRow> {
+    let mut run = CueingRun::with_algorithm(cueing, name, algorithm);
     run.step_size = [0.001, 0.01, 0.0025][(mode - 1) as usize];
     run.profile_start = 12.0;
     (0..STEPS).map(|_| run.step()).collect()
@@ -61,12 +63,13 @@ fn run_cueing(cueing: &Library, mode: i32, name: &str) -> Vec<CueingRow> {
 #[test]
 fn eight_motion_cueing_threads_match_a_single_threaded_run_bit_for_bit() {
     let cueing = Library::motion_cueing();
-    let solo = threads_match_solo("MotionCueing", |mode, name| run_cueing(&cueing, mode, name));
-    // The runs did work: the guard scaled the references back in each of them.
-    for (mode, rows) in (1..=3).zip(&solo) {
-        assert!(
-            rows.iter().any(|r| r[8] < 1.0),
-            "mode {mode}: the guard never worked"
+    for algorithm in ALGORITHMS {
+        let solo = threads_match_solo(
+            &format!("MotionCueing, algorithm {algorithm}"),
+            |mode, name| run_cueing(&cueing, algorithm, mode, name),
         );
+        for (mode, rows) in (1..=3).zip(&solo) {
+            assert_cueing_worked(algorithm, mode, rows);
+        }
     }
 }

@@ -13,7 +13,9 @@ mod fmi_host;
 mod threads;
 
 use fmi3_host::{CoSimulation3, CueingRun3, Library3, SystemRun3};
-use fmi_host::{CoSimulation, CueingRow, CueingRun, Library, Row, SystemRun};
+use fmi_host::{
+    assert_cueing_worked, CoSimulation, CueingRow, CueingRun, Library, Row, SystemRun, ALGORITHMS,
+};
 use threads::{references, threads_match_solo, STEPS};
 
 fn run_pair(plant: &Library3, controller: &Library3, mode: i32, name: &str) -> Vec<Row> {
@@ -29,8 +31,8 @@ fn run_system(system: &Library3, mode: i32, name: &str) -> Vec<Row> {
 /// As tests/concurrency.rs: from 12 s of the vehicle profile, at 1 ms, 10 ms or 2.5 ms.
 const CUEING_STEPS: [f64; 3] = [0.001, 0.01, 0.0025];
 
-fn run_cueing(cueing: &Library3, mode: i32, name: &str) -> Vec<CueingRow> {
-    let mut run = CueingRun3::new(cueing, name);
+fn run_cueing(cueing: &Library3, algorithm: i32, mode: i32, name: &str) -> Vec<CueingRow> {
+    let mut run = CueingRun3::with_algorithm(cueing, name, algorithm);
     run.step_size = CUEING_STEPS[(mode - 1) as usize];
     run.profile_start = 12.0;
     (0..STEPS).map(|_| run.step()).collect()
@@ -70,22 +72,22 @@ fn eight_fmi3_motion_system_threads_match_a_single_threaded_run_and_fmi2() {
 #[test]
 fn eight_fmi3_motion_cueing_threads_match_a_single_threaded_run_and_fmi2() {
     let cueing = Library3::motion_cueing();
-    let solo = threads_match_solo("FMI 3 MotionCueing", |mode, name| {
-        run_cueing(&cueing, mode, name)
-    });
     let cueing2 = Library::motion_cueing();
-    for (mode, rows) in (1..=3).zip(&solo) {
-        assert!(
-            rows.iter().any(|r| r[8] < 1.0),
-            "mode {mode}: the guard never worked"
+    for algorithm in ALGORITHMS {
+        let solo = threads_match_solo(
+            &format!("FMI 3 MotionCueing, algorithm {algorithm}"),
+            |mode, name| run_cueing(&cueing, algorithm, mode, name),
         );
-        let mut run = CueingRun::new(&cueing2, "fmi2");
-        run.step_size = CUEING_STEPS[(mode - 1) as usize];
-        run.profile_start = 12.0;
-        let fmi2: Vec<CueingRow> = (0..STEPS).map(|_| run.step()).collect();
-        assert!(
-            rows == &fmi2,
-            "mode {mode}: FMI 3 MotionCueing differs from FMI 2"
-        );
+        for (mode, rows) in (1..=3).zip(&solo) {
+            assert_cueing_worked(algorithm, mode, rows);
+            let mut run = CueingRun::with_algorithm(&cueing2, "fmi2", algorithm);
+            run.step_size = CUEING_STEPS[(mode - 1) as usize];
+            run.profile_start = 12.0;
+            let fmi2: Vec<CueingRow> = (0..STEPS).map(|_| run.step()).collect();
+            assert!(
+                rows == &fmi2,
+                "algorithm {algorithm}, mode {mode}: FMI 3 MotionCueing differs from FMI 2"
+            );
+        }
     }
 }

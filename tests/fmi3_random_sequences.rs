@@ -354,6 +354,12 @@ fn reach(name: &str) -> Reach {
 }
 
 fn run_sequence<M: FmuModel>(number: u64) {
+    run_sequence_with::<M>(number, &[]);
+}
+
+/// [`run_sequence`], with `initial` (Int32 value references and values) set in initialization
+/// mode by the sequences that start from Step Mode (MotionCueing's `algorithm` = 2).
+fn run_sequence_with<M: FmuModel>(number: u64, initial: &[(u32, i32)]) {
     let mut rng = Rng(number.wrapping_mul(0x2545_f491_4f6c_dd1d) ^ 0x3f3);
     let length = 1 + rng.below(40);
     let event_mode_used = rng.chance(30);
@@ -371,6 +377,9 @@ fn run_sequence<M: FmuModel>(number: u64) {
     // Half the sequences start from Step Mode, to reach deep states more often.
     if sequence.rng.chance(50) {
         assert_eq!(sequence.s.enter_init(0.0, None), Fmi3Status::Ok);
+        for &(vr, value) in initial {
+            assert_eq!(sequence.s.set_i32(&[vr], &[value]), Fmi3Status::Ok);
+        }
         assert_eq!(sequence.s.exit_init(), Fmi3Status::Ok);
         if event_mode_used {
             assert_eq!(
@@ -452,4 +461,15 @@ fn random_fmi3_sequences_keep_the_motion_system_consistent() {
 #[test]
 fn random_fmi3_sequences_keep_motion_cueing_consistent() {
     (0..count()).for_each(run_sequence::<CueingFmu>);
+}
+
+/// The same with predictive cueing (`algorithm` = 2) in the sequences that start from Step
+/// Mode: a fifth as many (`FMI3_RANDOM_SEQUENCES` / 5), each step re-planning every 10 ms.
+#[test]
+fn random_fmi3_sequences_keep_predictive_motion_cueing_consistent() {
+    let algorithm = CueingFmu::VARIABLES
+        .iter()
+        .position(|v| v.name == "algorithm")
+        .expect("algorithm") as u32;
+    (0..count() / 5).for_each(|number| run_sequence_with::<CueingFmu>(number, &[(algorithm, 2)]));
 }

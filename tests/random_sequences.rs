@@ -16,7 +16,8 @@
 //! test of its own that runs alongside, 40,000 for the MotionSystem
 //! (`RANDOM_SYSTEM_SEQUENCES` overrides): its steps run both parts and its states hold both,
 //! so each of its sequences costs more; and 30,000 for MotionCueing
-//! (`RANDOM_CUEING_SEQUENCES` overrides; about 10 s). Each sequence is reproducible from its number: a
+//! (`RANDOM_CUEING_SEQUENCES` overrides; about 10 s), and 3,000 for MotionCueing with predictive
+//! cueing (`algorithm` = 2, `RANDOM_PREDICTIVE_SEQUENCES`). Each sequence is reproducible from its number: a
 //! failure prints it (with the model), and a failing sequence becomes a regression test in
 //! `REGRESSIONS`, `SYSTEM_REGRESSIONS` or `CUEING_REGRESSIONS` below.
 
@@ -45,10 +46,24 @@ const CUEING_REGRESSIONS: &[u64] = &[];
 struct Fixtures {
     own: Vec<u8>,
     other: Vec<u8>,
+    /// Integer parameters the sequences that start from step mode set in initialization
+    /// mode, and so the instance of `own` (MotionCueing's `algorithm` = 2); usually none.
+    initial: Vec<(c_uint, c_int)>,
 }
 
 fn stepped_state_bytes<M: FmuModel>(library: &Library) -> Vec<u8> {
-    let instance = Instance::initialized::<M>(library, "fixture", |_| {});
+    stepped_state_bytes_with::<M>(library, &[])
+}
+
+fn stepped_state_bytes_with<M: FmuModel>(
+    library: &Library,
+    initial: &[(c_uint, c_int)],
+) -> Vec<u8> {
+    let instance = Instance::initialized::<M>(library, "fixture", |i| {
+        for &(vr, value) in initial {
+            assert_eq!(i.set_integer(&[vr], &[value]), OK);
+        }
+    });
     for k in 0..70 {
         assert_eq!(instance.do_step(k as f64 * 0.001, 0.001), OK);
     }
@@ -476,6 +491,9 @@ fn run_sequence<M: FmuModel>(library: &Library, fixtures: &Fixtures, number: u64
             unsafe {
                 assert_eq!((l.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0), OK);
                 assert_eq!((l.enter_initialization_mode)(c), OK);
+                for &(vr, value) in &fixtures.initial {
+                    assert_eq!((l.set_integer)(c, &vr, 1, &value), OK);
+                }
                 assert_eq!((l.exit_initialization_mode)(c), OK);
             }
         }
@@ -526,10 +544,12 @@ fn random_call_sequences_never_crash_panic_or_hang() {
     let plant_fixtures = Fixtures {
         own: plant_bytes.clone(),
         other: controller_bytes.clone(),
+        initial: Vec::new(),
     };
     let controller_fixtures = Fixtures {
         own: controller_bytes,
         other: plant_bytes,
+        initial: Vec::new(),
     };
     for number in REGRESSIONS.iter().copied().chain(0..total) {
         if number % 2 == 0 {
@@ -548,6 +568,7 @@ fn random_call_sequences_never_crash_panic_or_hang_the_motion_system() {
     let fixtures = Fixtures {
         own: stepped_state_bytes::<MotionSystemFmu>(&system),
         other: stepped_state_bytes::<PlantFmu>(&Library::plant()),
+        initial: Vec::new(),
     };
     for number in SYSTEM_REGRESSIONS.iter().copied().chain(0..total) {
         run_sequence::<MotionSystemFmu>(&system, &fixtures, number);
@@ -565,6 +586,28 @@ fn random_call_sequences_never_crash_panic_or_hang_motion_cueing() {
     let fixtures = Fixtures {
         own: stepped_state_bytes::<CueingFmu>(&cueing),
         other: stepped_state_bytes::<MotionSystemFmu>(&Library::motion_system()),
+        initial: Vec::new(),
+    };
+    for number in CUEING_REGRESSIONS.iter().copied().chain(0..total) {
+        run_sequence::<CueingFmu>(&cueing, &fixtures, number);
+    }
+}
+
+/// The same with predictive cueing (`algorithm` = 2) in the sequences that start from step
+/// mode and in the state bytes they draw from: 3,000 (`RANDOM_PREDICTIVE_SEQUENCES`
+/// overrides), each step re-planning every 10 ms; the other model's bytes are the washout's.
+#[test]
+fn random_call_sequences_never_crash_panic_or_hang_predictive_motion_cueing() {
+    let total = sequence_count("RANDOM_PREDICTIVE_SEQUENCES", 3_000);
+    let cueing = Library::motion_cueing();
+    let initial = vec![(
+        fmi_host::value_references::<CueingFmu>(&["algorithm"])[0],
+        2,
+    )];
+    let fixtures = Fixtures {
+        own: stepped_state_bytes_with::<CueingFmu>(&cueing, &initial),
+        other: stepped_state_bytes::<CueingFmu>(&cueing),
+        initial,
     };
     for number in CUEING_REGRESSIONS.iter().copied().chain(0..total) {
         run_sequence::<CueingFmu>(&cueing, &fixtures, number);

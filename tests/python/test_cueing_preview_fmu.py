@@ -270,3 +270,13 @@ def test_the_tool_replaces_a_packed_drive_and_refuses_another_fmu(tmp_path):
             assert z.read(name) == original.read(name), name
     assert preview_main(["--drive", str(DRIVES / "bump.csv"), "--out", str(tmp_path / "c.fmu"),
                          "--fmu", str(_require(MOTION[2]))]) == 2
+
+
+def test_the_tool_is_the_platform_cosim_cueing_subcommand(tmp_path):
+    from platform_cosim.cli import main
+
+    out = tmp_path / "MotionCueing-bump.fmu"
+    assert main(["cueing", "preview-fmu", "--drive", str(DRIVES / "bump.csv"), "--out", str(out),
+                 "--fmu", str(_require(CUEING[2]))]) == 0
+    with zipfile.ZipFile(out) as z:
+        assert z.read(PREVIEW_ENTRY).decode() == (DRIVES / "bump.csv").read_text()

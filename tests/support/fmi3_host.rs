@@ -539,9 +539,18 @@ pub struct CueingRun3<'a> {
 
 impl<'a> CueingRun3<'a> {
     pub fn new(library: &'a Library3, name: &str) -> Self {
+        Self::with_algorithm(library, name, 1)
+    }
+
+    /// As [`CueingRun3::new`], with `algorithm` (1 the classical washout, the default; 2
+    /// predictive cueing) set in initialization mode.
+    pub fn with_algorithm(library: &'a Library3, name: &str, algorithm: i32) -> Self {
         use pneumatic_platform::fmus::CueingFmu;
+        let vr = fmi3_value_references::<CueingFmu>(&["algorithm"]);
         Self {
-            cueing: Instance3::initialized::<CueingFmu>(library, name, |_| {}),
+            cueing: Instance3::initialized::<CueingFmu>(library, name, |instance| {
+                assert_eq!(instance.set_i32(&vr, &[algorithm]), Fmi3Status::Ok);
+            }),
             inputs: fmi3_value_references::<CueingFmu>(&CUEING_INPUTS),
             outputs: fmi3_value_references::<CueingFmu>(&CUEING_OUTPUTS),
             step_size: 0.001,

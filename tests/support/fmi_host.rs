@@ -849,9 +849,24 @@ pub struct CueingRun<'a> {
     pub profile_start: f64,
 }
 
+/// MotionCueing's algorithms (`algorithm`: 1 the classical washout, the default; 2 predictive
+/// cueing), for the guarantees that must hold with either.
+pub const ALGORITHMS: [c_int; 2] = [1, 2];
+
 impl<'a> CueingRun<'a> {
     pub fn new(library: &'a Library, name: &str) -> Self {
         Self::with_setup(library, name, |_, _| {})
+    }
+
+    /// As [`CueingRun::new`], with `algorithm` set in initialization mode.
+    pub fn with_algorithm(library: &'a Library, name: &str, algorithm: c_int) -> Self {
+        use pneumatic_platform::fmus::CueingFmu;
+        let vr = value_references::<CueingFmu>(&["algorithm"]);
+        Self::with_setup(library, name, |instance, phase| {
+            if phase == InitPhase::InitializationMode {
+                assert_eq!(instance.set_integer(&vr, &[algorithm]), OK);
+            }
+        })
     }
 
     /// As [`CueingRun::new`], with `setup` called in Instantiated and in initialization
@@ -897,5 +912,21 @@ impl<'a> CueingRun<'a> {
         assert_eq!(self.cueing.get_real(&self.outputs, &mut row), OK);
         self.step_index += 1;
         row
+    }
+}
+
+/// The runs did work: the washout's guard scaled the references back in each of them; the
+/// planner moved the platform in each.
+pub fn assert_cueing_worked(algorithm: i32, mode: i32, rows: &[CueingRow]) {
+    if algorithm == 1 {
+        assert!(
+            rows.iter().any(|r| r[8] < 1.0),
+            "mode {mode}: the guard never worked"
+        );
+    } else {
+        assert!(
+            rows.iter().any(|r| r[0].abs() > 0.01 && r[2].abs() > 1e-3),
+            "algorithm {algorithm}, mode {mode}: the planner never rolled and heaved"
+        );
     }
 }
