@@ -105,7 +105,13 @@ fn main() {
     for algorithm in [1, 2] {
         let mut run = CueingRun3::with_algorithm(&cueing, "memcheck3-cueing", algorithm);
         run.step_size = 0.01;
-        for _ in 0..steps / 10 {
+        // Predictive cueing: a tenth as many steps (its QP every 10 ms is slow under valgrind).
+        let cueing_steps = if algorithm == 1 {
+            steps / 10
+        } else {
+            steps / 100
+        };
+        for _ in 0..cueing_steps {
             run.step();
         }
         let mut state = run.cueing.get_state();

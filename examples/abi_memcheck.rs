@@ -127,9 +127,15 @@ fn main() {
 
     let cueing_library = Library::motion_cueing();
     for algorithm in ALGORITHMS {
-        motion_cueing(&cueing_library, &system_library, system_steps, algorithm);
+        // Predictive cueing solves a QP every 10 ms (a few ms natively, ~50 times that under
+        // valgrind): a tenth of the washout's steps still re-plan hundreds of times.
+        let cueing_steps = match algorithm {
+            1 => system_steps,
+            _ => (system_steps / 10).max(30),
+        };
+        motion_cueing(&cueing_library, &system_library, cueing_steps, algorithm);
         println!(
-            "memcheck workload, MotionCueing algorithm {algorithm}: {system_steps} steps of 10 \
+            "memcheck workload, MotionCueing algorithm {algorithm}: {cueing_steps} steps of 10 \
              ms, restore and deserialize repeat bit for bit, error paths refused"
         );
     }
