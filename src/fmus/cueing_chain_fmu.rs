@@ -175,6 +175,20 @@ impl FmuModel for CueingChainFmu {
         Ok(())
     }
 
+    /// Both parts get the directory: the cueing reads its preview there (`preview`), as in
+    /// its own FMU.
+    fn set_resource_directory(&mut self, directory: &str) {
+        self.cueing.set_resource_directory(directory);
+        self.motion.set_resource_directory(directory);
+    }
+
+    fn keep_instance_constants(&mut self, replaced: &Self) -> Result<(), String> {
+        self.cueing
+            .keep_instance_constants(&replaced.cueing)
+            .map_err(|e| format!("cueing: {e}"))?;
+        self.motion.keep_instance_constants(&replaced.motion)
+    }
+
     fn tunable_parameters_changed(&mut self) -> Result<(), String> {
         self.cueing.tunable_parameters_changed()?;
         self.motion.tunable_parameters_changed()
