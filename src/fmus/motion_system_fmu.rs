@@ -78,12 +78,12 @@ impl Composed for MotionSystemFmu {
 
 impl MotionSystemFmu {
     #[cfg(test)]
-    fn plant_params(&self) -> &crate::plant::PlantParams {
+    pub(super) fn plant_params(&self) -> &crate::plant::PlantParams {
         self.plant.params()
     }
 
     #[cfg(test)]
-    fn controller_params(&self) -> &crate::control::CascadeParams {
+    pub(super) fn controller_params(&self) -> &crate::control::CascadeParams {
         self.controller.params()
     }
 
@@ -232,6 +232,22 @@ impl FmuModel for MotionSystemFmu {
             Self::composition().connections_into::<ControllerFmu>(),
         );
         Ok(())
+    }
+
+    /// Each part gets the directory (neither needs resources today; a part that did would
+    /// find them as in its own FMU).
+    fn set_resource_directory(&mut self, directory: &str) {
+        self.plant.set_resource_directory(directory);
+        self.controller.set_resource_directory(directory);
+    }
+
+    fn keep_instance_constants(&mut self, replaced: &Self) -> Result<(), String> {
+        self.plant
+            .keep_instance_constants(&replaced.plant)
+            .map_err(|e| format!("plant: {e}"))?;
+        self.controller
+            .keep_instance_constants(&replaced.controller)
+            .map_err(|e| format!("controller: {e}"))
     }
 
     fn tunable_parameters_changed(&mut self) -> Result<(), String> {

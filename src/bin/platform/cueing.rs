@@ -12,13 +12,13 @@ use clap::Args;
 
 use pneumatic_platform::control::{CascadeParams, ControlMode};
 use pneumatic_platform::cueing::evaluation::{
-    evaluate, evaluate_against, evaluate_with, Chain, Manoeuvre, ManoeuvreMetrics, NoMotion,
+    evaluate_master_chained, evaluate_with, Chain, Manoeuvre, ManoeuvreMetrics, NoMotion,
     VEHICLE_CSV_HEADER, WARMUP,
 };
 use pneumatic_platform::cueing::metrics::AXES;
 use pneumatic_platform::cueing::random_drive::random_manoeuvre;
 use pneumatic_platform::cueing::tuning::{
-    dominant_axis, dominant_ratio, manoeuvre_cost, objective, summed_ratio, KNOBS,
+    dominant_axis, dominant_ratio, knobs_of, manoeuvre_cost, objective, summed_ratio,
 };
 use pneumatic_platform::cueing::CueingParams;
 use pneumatic_platform::fmi::FmuModel;
@@ -49,6 +49,10 @@ drive runs both the cueing and no motion through the chain: several minutes.
 --set: any parameter of MotionCueing.fmu by its FMI name (gravity=9.81 for a vehicle model
 with g = 9.81). Manoeuvres named braking or step_steer (by file stem) are sustained cues,
 judged on their dominant axis too.
+--master-step 0.01: the references reach the platform once per 10 ms, as MotionCueing.fmu and
+MotionSystem.fmu chained by a master at 10 ms (each step's references held, in cascade_ff moved
+towards across the step as MotionSystem does); scored at every 1 ms sample. Without it, the chain
+at 1 ms: what CueingChain.fmu computes at any master step (issue 22).
 
 With --json: one object with \"axes\", \"manoeuvres\" and \"units\" (the unit of each
 metric by its name).
@@ -63,6 +67,9 @@ knobs' values, in MotionCueing's units}} (every other number dimensionless), or 
 \"failed\", \"message\"} for a candidate the model refuses or the chain cannot run. With
 --baseline R1,R2,...: each manoeuvre's summed-error ratio held to R (one per --vehicle, in
 order; a ratio above it is charged), as the search holds the ratios it starts from.
+--objective with --preview: the predictive planner is given each manoeuvre's cues ahead.
+--knobs (and the \"parameters\" --objective answers with): those of the algorithm --set
+selects, the washout's or, with algorithm=2, the predictive planner's.
 --knobs: the parameters the tuning searches, their ranges and their values with the --set
 ones, as JSON, without running anything.
 
@@ -137,9 +144,37 @@ pub struct CueingArgs {
     json: bool,
 
     /// Predictive cueing (--set algorithm=2): give the planner each manoeuvre's cues ahead
-    /// (a scripted or recorded drive); without it the planner forecasts them
-    #[arg(long, conflicts_with = "objective")]
+    /// (a scripted or recorded drive); without it the planner forecasts them (with
+    /// --objective too: the planner's tuning with preview)
+    #[arg(long)]
     preview: bool,
+
+    /// The references reach the platform once per master step of SECONDS (a whole multiple
+    /// of T_cueing), as MotionCueing.fmu and MotionSystem.fmu chained by a master at that
+    /// step; without it every T_cueing, as CueingChain.fmu at any master step
+    #[arg(long, value_name = "SECONDS", conflicts_with = "objective", value_parser = parse_step)]
+    master_step: Option<f64>,
+}
+
+fn parse_step(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(h) if h.is_finite() && h > 0.0 => Ok(h),
+        _ => Err(format!(
+            "'{text}' is not a step (a finite number of seconds > 0)"
+        )),
+    }
+}
+
+/// The samples of T_cueing in one master step of `h` seconds, if a whole number of them.
+fn master_samples(h: Option<f64>, period: f64) -> Result<u64, Failure> {
+    let Some(h) = h else { return Ok(1) };
+    let samples = (h / period).round();
+    if samples < 1.0 || (samples * period - h).abs() > 1e-9 * h || samples > 1e7 {
+        return Err(Failure::usage(format!(
+            "--master-step {h}: not a whole multiple of T_cueing = {period} s (at most 1e7 of them)"
+        )));
+    }
+    Ok(samples as u64)
 }
 
 fn parse_duration(text: &str) -> Result<f64, String> {
@@ -232,7 +267,7 @@ fn sustained(manoeuvres: &[Manoeuvre]) -> Vec<bool> {
 
 /// `--knobs`: the searched parameters, their ranges (the search's bounds) and their values.
 fn write_knobs(cueing: &CueingParams, out: &mut Output) -> Outcome {
-    let knobs: Vec<serde_json::Value> = KNOBS
+    let knobs: Vec<serde_json::Value> = knobs_of(cueing)
         .iter()
         .map(|k| {
             let unit = CueingFmu::variables()
@@ -259,15 +294,28 @@ fn write_knobs(cueing: &CueingParams, out: &mut Output) -> Outcome {
 }
 
 /// One candidate's answer under `--objective`: the objective and its parts, or why not.
+/// What `--objective` evaluates every candidate on: the manoeuvres, their no-motion cues
+/// (computed once), which are sustained, and whether the planner is given them ahead.
+struct Library<'a> {
+    manoeuvres: &'a [Manoeuvre],
+    no_motion: &'a [Option<NoMotion>],
+    sustained: &'a [bool],
+    preview: bool,
+}
+
 fn objective_line(
     line: &str,
     base: &CueingFmu,
     chain: &Chain,
-    manoeuvres: &[Manoeuvre],
-    no_motion: &[Option<NoMotion>],
-    sustained: &[bool],
+    library: &Library,
     baseline: &[f64],
 ) -> Result<serde_json::Value, String> {
+    let Library {
+        manoeuvres,
+        no_motion,
+        sustained,
+        preview,
+    } = *library;
     let sets: Vec<Setting<CueingFmu>> = line
         .split_whitespace()
         .map(parse_setting)
@@ -280,8 +328,10 @@ fn objective_line(
         .iter()
         .zip(no_motion)
         .map(|(m, still)| match still {
-            Some(still) if still.fits(m, &chain) => evaluate_against(m, &chain, still),
-            _ => evaluate(m, &chain),
+            Some(still) if still.fits(m, &chain) => evaluate_with(m, &chain, still, preview),
+            _ => {
+                NoMotion::of(m, &chain).and_then(|still| evaluate_with(m, &chain, &still, preview))
+            }
         })
         .zip(manoeuvres)
         .map(|(r, m)| r.map_err(|e| format!("{}: {e}", m.name)))
@@ -302,7 +352,7 @@ fn objective_line(
             })
         })
         .collect();
-    let parameters: serde_json::Map<String, serde_json::Value> = KNOBS
+    let parameters: serde_json::Map<String, serde_json::Value> = knobs_of(&chain.cueing)
         .iter()
         .map(|k| (k.name.to_owned(), (k.get)(&chain.cueing).into()))
         .collect();
@@ -325,6 +375,7 @@ fn run_objective(
     chain: &Chain,
     manoeuvres: &[Manoeuvre],
     baseline: &[f64],
+    preview: bool,
 ) -> Outcome {
     if !baseline.is_empty() && baseline.len() != manoeuvres.len() {
         return Err(Failure::usage(format!(
@@ -351,7 +402,16 @@ fn run_objective(
     for (number, line) in std::io::stdin().lock().lines().enumerate() {
         let line = line.map_err(|e| Failure::runtime(format!("cannot read stdin: {e}")))?;
         let answer = objective_line(
-            &line, &base, chain, manoeuvres, &no_motion, &sustained, baseline,
+            &line,
+            &base,
+            chain,
+            &Library {
+                manoeuvres,
+                no_motion: &no_motion,
+                sustained: &sustained,
+                preview,
+            },
+            baseline,
         )
         .unwrap_or_else(|message| {
             failed += 1;
@@ -399,11 +459,20 @@ pub fn run(args: CueingArgs) -> Outcome {
         warmup: WARMUP,
     };
     if args.objective {
-        return run_objective(&args.sets, &chain, &manoeuvres, &args.baseline);
+        return run_objective(
+            &args.sets,
+            &chain,
+            &manoeuvres,
+            &args.baseline,
+            args.preview,
+        );
     }
+    let samples = master_samples(args.master_step, chain.cueing.period)?;
     let results: Vec<ManoeuvreMetrics> = manoeuvres
         .iter()
-        .map(|m| evaluate_with(m, &chain, &NoMotion::of(m, &chain)?, args.preview))
+        .map(|m| {
+            evaluate_master_chained(m, &chain, &NoMotion::of(m, &chain)?, args.preview, samples)
+        })
         .collect::<Result<_, _>>()
         .map_err(|e| Failure::runtime(format!("the evaluation failed: {e}")))?;
     if args.json {

@@ -56,8 +56,10 @@ pub const RATE_SHARE: f64 = 0.9;
 /// in every plan that uses the outer 30 % of the workspace).
 pub const GUARD_KNEE: f64 = 0.98;
 
-/// The program's weights: the perceived errors in threshold units, the washout from the
-/// parameters, small penalties on rates and accelerations (to keep the plan smooth).
+/// The program's weights: the perceived errors in threshold units, the washout and the
+/// accelerations' weights from the parameters (the ones the tuning moves: they matter), small
+/// fixed penalties on the rates (keeping the plan smooth; a tenfold change moved no
+/// manoeuvre's ratio by more than 0.02, docs/cueing-tuning.md).
 fn weights(params: &CueingParams) -> Weights {
     Weights {
         error: THRESHOLDS.map(|t| 1.0 / (t * t)),
@@ -65,8 +67,8 @@ fn weights(params: &CueingParams) -> Weights {
         heave: params.washout_heave,
         tilt_rate: 1.0,
         heave_rate: 10.0,
-        tilt_acceleration: 0.01,
-        heave_acceleration: 0.01,
+        tilt_acceleration: params.smoothing_tilt,
+        heave_acceleration: params.smoothing_heave,
     }
 }
 
@@ -319,6 +321,25 @@ impl PredictiveCueing {
     pub fn set_preview(&mut self, preview: Option<Arc<Manoeuvre>>, start: f64) {
         self.preview = preview.map(|p| (p, start));
         self.state.preview_cursor = 0;
+    }
+
+    /// [`PredictiveCueing::set_preview`] for a planner restored from an FMU state, which
+    /// holds where in the preview it looked but not the preview (a constant of the FMU
+    /// instance): the cursor is kept, and must point into `preview`.
+    pub fn restore_preview(
+        &mut self,
+        preview: Option<Arc<Manoeuvre>>,
+        start: f64,
+    ) -> Result<(), String> {
+        let cursor = self.state.preview_cursor;
+        let samples = preview.as_ref().map_or(0, |p| p.samples.len());
+        if cursor != 0 && cursor >= samples {
+            return Err(format!(
+                "the state looked at sample {cursor} of a preview, which has {samples}"
+            ));
+        }
+        self.preview = preview.map(|p| (p, start));
+        Ok(())
     }
 
     pub fn params(&self) -> &CueingParams {
