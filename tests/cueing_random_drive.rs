@@ -2,14 +2,13 @@
 //! steps up to ±8 m/s², ±60°/s, held 0.05–2 s, noise on every sample) through the in-process
 //! chain at 1 ms (MotionCueing, then plant and controller: what MotionSystem computes).
 //!
-//! What holds today: the chain runs the drive with every metric finite, and the predictive
-//! planner's solves all succeed. What does not (measured with these tests, 3 minutes of seed
-//! 1): the platform's true strokes leave the stroke margin, its legs exceed `rate_fraction ·
-//! v_max`, and pistons touch the end stops, with both algorithms, although every reference
-//! the cueing sends is inside with its margin and rate (the planner's unit tests and the
-//! guard's check that). The closed loop does not follow such references closely enough
-//! near the workspace's edge; the two tests that assert zero are ignored until it does
-//! (`cargo test --release --test cueing_random_drive -- --ignored` shows the counts).
+//! What holds: the chain runs the drive with every metric finite, the predictive planner's
+//! solves all succeed (its workspace rows are soft, so every program is feasible), and the
+//! platform's TRUE strokes stay out of the stroke margin, its legs within `rate_fraction ·
+//! v_max` (central differences over ±5 ms) and off the end stops, with both algorithms.
+//! That is the guard's doing (src/cueing/guard.rs): the references keep the closed loop's
+//! tracking room from the margin, a share of the rate limit, a stroke-acceleration limit
+//! and stoppability, so they are smooth enough for the platform to follow.
 //!
 //! Three minutes of the drive here (about a minute in release mode); the full 30 minutes run
 //! through `platform cueing --random-drive SEED` and, for the planner's time, in
@@ -80,14 +79,12 @@ fn the_chain_runs_the_random_drive_finite_without_fallbacks() {
 }
 
 #[test]
-#[ignore = "fails today: the platform leaves the stroke margin and the speed limit on the random drive (module doc)"]
 fn the_predictive_chain_stays_inside_on_the_random_drive() {
     assert_inside(&run(Algorithm::Predictive, 1, 3.0));
     assert_inside(&run(Algorithm::Predictive, 2, 1.0));
 }
 
 #[test]
-#[ignore = "fails today: the platform leaves the stroke margin and the speed limit on the random drive (module doc)"]
 fn the_classical_chain_stays_inside_on_the_random_drive() {
     assert_inside(&run(Algorithm::Classical, 1, 3.0));
 }

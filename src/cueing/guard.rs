@@ -1,6 +1,9 @@
-//! The workspace guard: whatever the washout asks for, the references stay where the
-//! platform can go (SPEC §9): nominal inverse-kinematics strokes within
-//! `[margin, stroke − margin]` and stroke rates within `rate_fraction · v_max`.
+//! The workspace guard: whatever the washout (or the planner) asks for, the references stay
+//! where the platform can follow them and stay in its workspace (SPEC §9, issue 22 item 4):
+//! nominal inverse-kinematics strokes within `[margin, stroke − margin]` widened by the closed
+//! loop's tracking room, stroke rates within a share of `rate_fraction · v_max`, stroke
+//! accelerations limited, and every stroke always able to stop before its margin at that
+//! deceleration (see [`Guard::apply`]).
 //!
 //! A reference far inside passes unchanged. Along the ray from home through it, a reference
 //! beyond `knee` of the way to the workspace boundary is pulled in smoothly (the distance is
@@ -9,18 +12,20 @@
 
 use crate::kinematics::{forward_kinematics, Geometry, Pose};
 
-/// What the platform (the cascade controller with feedforward on the as-built plant, SPEC §7)
-/// follows within the workspace the cueing promises (strokes `stroke_margin` from the end
-/// stops, leg speeds within `rate_fraction · v_max`): the references keep `TRACKING_MARGIN`
-/// further in, their stroke rates within `TRACKING_RATE_SHARE` of the rate limit and their
-/// stroke accelerations within `STROKE_ACCELERATION`, m/s². Chosen from the true strokes
-/// through the closed loop on the seeded random drive (docs/cueing.md, "Safe under
-/// anything"): the loop lags its references by up to 10 mm at these rates (RMS 4.9 mm),
-/// and overshoots in speed once the references' stroke rates change by more than about
-/// 3 m/s² (at 5 m/s², 0.8 of the rate: leg speeds to 0.57 m/s, strokes into the margin).
-pub const STROKE_ACCELERATION: f64 = 3.0;
+/// What the platform (the cascade controller with feedforward on the as-built plant) follows
+/// within the workspace the cueing promises (true strokes `stroke_margin` from the end stops,
+/// leg speeds within `rate_fraction · v_max`): the references keep `TRACKING_MARGIN` further
+/// in, their stroke rates within `TRACKING_RATE_SHARE` of the rate limit and their stroke
+/// accelerations within `STROKE_ACCELERATION`, m/s². Chosen from the true strokes through
+/// the closed loop on the seeded random drive (docs/cueing.md, "Safe under anything"): the
+/// loop lags its references (true minus reference stroke up to 10 mm, RMS 4.9 mm, with
+/// references at 0.3 m/s and 1–2 m/s²), and overshoots them in speed where their rates
+/// change fast (at 5 m/s² and 0.8 of the rate, legs reach 0.57 m/s against 0.48 allowed).
+/// The predictive planner with its tuned weights still exceeded the leg speed 7–47 times in
+/// 3 minutes at 3 m/s² with 0.7–0.75 of the rate; at these values both algorithms give 0.
+pub const STROKE_ACCELERATION: f64 = 2.5;
 pub const TRACKING_MARGIN: f64 = 0.012;
-pub const TRACKING_RATE_SHARE: f64 = 0.75;
+pub const TRACKING_RATE_SHARE: f64 = 0.7;
 
 /// Bisection steps that locate the boundary along a ray: to 2⁻²⁴ of the ray's length.
 const BISECTIONS: u32 = 24;
@@ -127,6 +132,7 @@ impl Guard {
     pub fn apply(
         &self,
         wanted: Pose,
+        previous_wanted: &Pose,
         previous: &Pose,
         previous_strokes: &[f64; 3],
         before: &[f64; 3],
@@ -135,6 +141,23 @@ impl Guard {
         let mut pose = scaled(&wanted, scale);
         let mut strokes = self.strokes(&pose);
         let (b, r) = (self.max_stroke_acceleration_step, self.max_stroke_step);
+        // Where the wanted strokes were a sample ago (pulled in alike): the step wanted is
+        // theirs since then, plus a correction of what the references lag them (or lead),
+        // itself stoppable (at most `stoppable_step` of the lag, so it never overshoots).
+        // Without it, a reference held back by the acceleration limit would chase the wanted
+        // one bang-bang and oscillate about a constant one forever.
+        let wanted_before = self.strokes(&scaled(
+            previous_wanted,
+            self.workspace_scale(previous_wanted),
+        ));
+        let desired: [f64; 3] = std::array::from_fn(|i| {
+            let lag = previous_strokes[i] - wanted_before[i];
+            let correction = -lag.signum() * stoppable_step(lag.abs(), b);
+            strokes[i] - wanted_before[i] + correction
+        });
+        // Whether the desired step is the wanted one (the references follow exactly).
+        let mut follows =
+            (0..3).all(|i| (previous_strokes[i] + desired[i] - strokes[i]).abs() <= 1e-13);
         let mut brake = [0.0; 3];
         let mut lowest = [0.0; 3];
         let mut highest = [0.0; 3];
@@ -155,18 +178,19 @@ impl Guard {
                 highest[i] = lowest[i];
                 brake[i] = lowest[i];
             }
-            let step = strokes[i] - s;
+            let step = desired[i];
             if step > highest[i] {
                 fraction = fraction.min((highest[i] - brake[i]) / (step - brake[i]));
             } else if step < lowest[i] {
                 fraction = fraction.min((lowest[i] - brake[i]) / (step - brake[i]));
             }
         }
-        if fraction < 1.0 {
+        follows &= fraction >= 1.0;
+        if !follows {
             // Rounding must not carry the step past its limit: a hair less than allowed.
-            let fraction = (fraction * (1.0 - 1e-9)).max(0.0);
+            let fraction = (fraction.min(1.0) * (1.0 - 1e-9)).max(0.0);
             let target: [f64; 3] = std::array::from_fn(|i| {
-                let step = brake[i] + fraction * (strokes[i] - previous_strokes[i] - brake[i]);
+                let step = brake[i] + fraction * (desired[i] - brake[i]);
                 previous_strokes[i] + step.clamp(lowest[i], highest[i])
             });
             match forward_kinematics(&self.geometry, &target, previous) {
@@ -176,7 +200,7 @@ impl Guard {
                 }
                 Err(_) => return (*previous, *previous_strokes, 0.0),
             }
-            scale = scale.min(fraction);
+            scale = scale.min(fraction).min(1.0 - f64::EPSILON);
         }
         let slack = 1e-12;
         let within_rate = (0..3)
@@ -239,7 +263,6 @@ fn scaled(pose: &Pose, factor: f64) -> Pose {
     Pose::new(pose.roll * factor, pose.pitch * factor, pose.heave * factor)
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -274,5 +297,79 @@ mod tests {
             surely > 1000,
             "the bound is too weak to be of use: {surely}"
         );
+    }
+
+    /// Wanted poses that jump anywhere (far outside too) every sample: every reference is
+    /// inside the guard's margin, its strokes' rates within the rate limit, their changes
+    /// within the acceleration limit, and the strokes can always still stop before the
+    /// margin (each assertion would fail if the limits ever contradicted each other, for
+    /// the guard would then hold the last reference, a step in rate).
+    #[test]
+    fn references_keep_rate_acceleration_and_stoppability_whatever_is_wanted() {
+        let (rate, period) = (0.48, 1e-3);
+        let guard = Guard::new(
+            GeometryParams::nominal().build().unwrap(),
+            0.01,
+            rate,
+            STROKE_ACCELERATION,
+            period,
+            0.7,
+        );
+        let (step, change) = (
+            TRACKING_RATE_SHARE * rate * period,
+            STROKE_ACCELERATION * period * period,
+        );
+        let mut numbers = Numbers(0x5afe);
+        let mut last = Pose::HOME;
+        let mut strokes = guard.strokes(&last);
+        let mut before = strokes;
+        let mut wanted = Pose::HOME;
+        let mut last_wanted = Pose::HOME;
+        let mut limited = 0;
+        for k in 0..200_000 {
+            if k % 400 == 0 {
+                wanted = Pose::new(
+                    numbers.range(-0.6, 0.6),
+                    numbers.range(-0.6, 0.6),
+                    numbers.range(-0.4, 0.4),
+                );
+            }
+            let noisy = Pose::new(
+                wanted.roll + numbers.range(-0.02, 0.02),
+                wanted.pitch + numbers.range(-0.02, 0.02),
+                wanted.heave + numbers.range(-0.01, 0.01),
+            );
+            let (pose, now, scale) = guard.apply(noisy, &last_wanted, &last, &strokes, &before);
+            last_wanted = noisy;
+            assert_eq!(now, guard.strokes(&pose));
+            assert!(guard.inside(&pose), "{k}: {pose:?}");
+            if scale < 1.0 {
+                limited += 1;
+            }
+            for i in 0..3 {
+                let (v, v_before) = (now[i] - strokes[i], strokes[i] - before[i]);
+                assert!(v.abs() <= step * (1.0 + 1e-6), "{k}: rate {}", v / period);
+                assert!(
+                    (v - v_before).abs() <= change * (1.0 + 1e-6) + 1e-15,
+                    "{k}: acceleration {}",
+                    (v - v_before) / (period * period)
+                );
+                let braking = v * v / (2.0 * change);
+                // Stopping takes `braking` further the way the stroke moves.
+                assert!(
+                    if v > 0.0 {
+                        now[i] + braking <= guard.high + 1e-9
+                    } else {
+                        now[i] - braking >= guard.low - 1e-9
+                    },
+                    "{k}: leg {i} at {} moving {} cannot stop",
+                    now[i],
+                    v / period
+                );
+            }
+            (before, strokes, last) = (strokes, now, pose);
+        }
+        // The test drives the limits: most samples are limited.
+        assert!(limited > 100_000, "{limited}");
     }
 }

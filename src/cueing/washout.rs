@@ -404,8 +404,16 @@ impl MotionCueing {
             None => return,
         };
         let before = guard.strokes(&self.head.last());
+        // What was wanted a sample ago, from its outputs (the guard follows its rate).
+        let o = &self.outputs;
+        let wanted_before = Pose::new(
+            o.tilt[0] + o.rotation[0],
+            o.tilt[1] + o.rotation[1],
+            o.heave,
+        );
         let (reference, strokes, guard_scale) = guard.apply(
             wanted,
+            &wanted_before,
             &self.last_reference,
             &self.history_strokes,
             &before,

@@ -121,6 +121,9 @@ struct Derived {
     rate_limit: f64,
     #[cfg(test)]
     guard_geometry: Geometry,
+    /// The slack the last successful solve used (see [`condensed::SLACK_LINEAR`]).
+    #[cfg(test)]
+    last_slack: f64,
     /// Scratch: the linear cost, the right-hand side and the forecast (allocated once).
     q: Vec<f64>,
     b: Vec<f64>,
@@ -161,6 +164,8 @@ impl Derived {
             rate_limit,
             #[cfg(test)]
             guard_geometry: params.geometry.build()?,
+            #[cfg(test)]
+            last_slack: 0.0,
         })
     }
 }
@@ -493,6 +498,10 @@ fn sample(
         s.solves += 1;
         match d.solver.solve(&d.q, &d.b) {
             Ok(z) => {
+                #[cfg(test)]
+                {
+                    d.last_slack = z[d.program.variables() - 1];
+                }
                 for (k, u) in s.plan.iter_mut().enumerate() {
                     let at = Condensed::u_index(k);
                     *u = [z[at], z[at + 1], z[at + 2]];
@@ -548,8 +557,16 @@ fn sample(
     }
     let wanted = Pose::new(s.x[ROLL], s.x[PITCH], s.x[HEAVE]);
     let before = d.guard.strokes(&s.head.last());
-    let (reference, strokes, guard_scale) =
-        d.guard.apply(wanted, &s.last_reference, &s.history_strokes, &before);
+    // What was wanted a sample ago (the guard follows its rate).
+    let o = &s.outputs;
+    let wanted_before = Pose::new(o.tilt[0], o.tilt[1], o.heave);
+    let (reference, strokes, guard_scale) = d.guard.apply(
+        wanted,
+        &wanted_before,
+        &s.last_reference,
+        &s.history_strokes,
+        &before,
+    );
     if reference != wanted {
         // The model follows what the platform is sent.
         let last = s.last_reference;

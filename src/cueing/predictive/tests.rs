@@ -76,6 +76,9 @@ fn the_plans_respect_the_constraints_on_random_cues() {
     let mut hold = 0;
     let mut last = Pose::HOME;
     let (mut checked, mut worst) = (0, (f64::NEG_INFINITY, f64::NEG_INFINITY, 0.0f64));
+    // Plans that used the slack: the state the guard left them (braking at its acceleration
+    // limit where a plan would stop harder) had no plan within the hard rows.
+    let mut softened = 0;
     for k in 0..20_000u64 {
         if hold == 0 {
             hold = numbers.range(50.0, 1000.0) as u32;
@@ -96,7 +99,10 @@ fn the_plans_respect_the_constraints_on_random_cues() {
         let x0 = p.state.x;
         let solves = p.solves();
         p.do_step(k as f64 * 1e-3, 1e-3, &noisy);
-        if replans && p.solves() > solves && p.fallbacks() == 0 {
+        let slack = p.derived.as_ref().unwrap().last_slack;
+        if replans && p.solves() > solves && p.fallbacks() == 0 && slack > 1e-7 {
+            softened += 1;
+        } else if replans && p.solves() > solves && p.fallbacks() == 0 {
             let v = plan_violation(&p, &x0);
             worst = (worst.0.max(v.0), worst.1.max(v.1), worst.2.max(v.2));
             checked += 1;
@@ -105,7 +111,9 @@ fn the_plans_respect_the_constraints_on_random_cues() {
         last = p.outputs().reference;
     }
     assert_eq!(p.fallbacks(), 0, "no solve should fail on these cues");
+    eprintln!("{checked} plans within the hard rows, {softened} used the slack");
     assert!(checked > 1500, "{checked}");
+    assert!(softened * 10 < checked, "{softened} of {checked}");
     assert!(
         worst.0 < 1e-6 && worst.1 < 1e-6 && worst.2 < 1e-6,
         "{worst:?}"
@@ -284,18 +292,18 @@ fn the_condensed_program_has_the_sparse_optimum() {
         )
         .unwrap();
         solver.solve();
-        assert_eq!(solver.solution.status, SolverStatus::Solved);
-        solver.solution.x
+        (solver.solution.status == SolverStatus::Solved).then(|| solver.solution.x.clone())
     };
     let params = predictive();
     let mut p = PredictiveCueing::new(params, 0.0).unwrap();
     let model = Continuous::new(params.gravity, params.head_height);
     let geometry = params.geometry.build().unwrap();
-    let workspace = linearised_workspace(
-        &geometry,
-        params.stroke_margin,
-        RATE_SHARE * params.rate_fraction * params.v_max,
-    );
+    // The planner's workspace: the guard's limits (with the closed loop's room).
+    let (margin, rate) = {
+        let d = p.derived.as_ref().unwrap();
+        (d.guard.margin(), d.rate_limit)
+    };
+    let workspace = linearised_workspace(&geometry, margin, RATE_SHARE * rate);
     let (_, lengths) = blocks_of(params.period);
     let sparse = qp::Program::new(&model, &weights(&params), &workspace, lengths);
     let mut sparse_solver = QpSolver::new(
@@ -313,6 +321,7 @@ fn the_condensed_program_has_the_sparse_optimum() {
     let mut cue = VehicleCues::REST;
     let mut hold = 0;
     let mut compared = 0;
+    let mut infeasible = 0;
     // The largest differences: tight against tight, the planner's plan and the sparse
     // program's at the planner's tolerances against the tight optimum (accelerations as a
     // fraction of the largest), and the planner's cost against the optimum's.
@@ -345,10 +354,23 @@ fn the_condensed_program_has_the_sparse_optimum() {
         let forecast = d.forecast.clone();
         let mut b = sparse.b.clone();
         sparse.write_dynamics(&mut b, &x0, &forecast);
-        let z = tight(&sparse.p, &sparse.q, &sparse.a, &b, &sparse.cones);
         let (mut qc, mut bc) = (d.q.clone(), d.b.clone());
         d.program.write(&mut qc, &mut bc, &x0, &forecast);
-        let condensed = tight(&d.program.p, &qc, &d.program.a, &bc, &d.program.cones);
+        let condensed = tight(&d.program.p, &qc, &d.program.a, &bc, &d.program.cones)
+            .expect("the condensed program, its rows soft, is always feasible");
+        // A state the guard left with no plan within the hard rows: the sparse program (hard
+        // rows) is infeasible, the condensed one uses its slack; nothing to compare.
+        let z = match tight(&sparse.p, &sparse.q, &sparse.a, &b, &sparse.cones) {
+            Some(z) => z,
+            None => {
+                assert!(
+                    condensed[blocks * NU] > 1e-9,
+                    "feasible, yet no sparse optimum"
+                );
+                infeasible += 1;
+                continue;
+            }
+        };
         let production = sparse_solver.solve(&sparse.q, &b).unwrap().to_vec();
         // A plan in the sparse variables (its states run through the blocks).
         let expand = |plan: &[[f64; NU]]| {
@@ -363,8 +385,10 @@ fn the_condensed_program_has_the_sparse_optimum() {
             z
         };
         let planned = expand(&p.state.plan);
-        let condensed_plan: Vec<[f64; NU]> =
-            condensed.chunks(NU).map(|u| [u[0], u[1], u[2]]).collect();
+        let condensed_plan: Vec<[f64; NU]> = condensed[..blocks * NU]
+            .chunks(NU)
+            .map(|u| [u[0], u[1], u[2]])
+            .collect();
         let relative = |z: &[f64], optimum: f64| {
             (half_quadratic(&sparse.p, z) - optimum).abs() / optimum.abs().max(1e-9)
         };
@@ -387,8 +411,10 @@ fn the_condensed_program_has_the_sparse_optimum() {
          of the largest acceleration, its cost within {tight_cost:.2e}; the planner's plan within {planner_u:.2e} (the sparse \
          program at the planner's tolerances: {sparse_u:.2e}), its cost within {planner_cost:.2e}"
     );
+    eprintln!("{infeasible} states with no plan within the hard rows (not compared)");
     assert_eq!(p.fallbacks(), 0);
     assert!(compared >= 150, "{compared}");
+    assert!(infeasible * 10 < compared, "{infeasible} of {compared}");
     // The cost is flat along some plans (the accelerations' weights are small): the optimum's
     // cost is determined far more sharply than its accelerations (to about 1e-3 of them).
     assert!(
