@@ -403,21 +403,59 @@ mod tests {
         }
     }
 
+    fn set_boolean(model: &mut CueingChainFmu, name: &str, value: bool) {
+        match &variable(name).kind {
+            VariableKind::Boolean { set: Some(set), .. } => set.write(model, value),
+            _ => panic!("{name} is not a settable Boolean"),
+        }
+    }
+
+    /// A resources directory (ending in a separator, as the layer gives it) holding
+    /// `manoeuvre` as the preview drive.
+    fn resources_with(manoeuvre: &Manoeuvre) -> std::path::PathBuf {
+        let dir = std::env::temp_dir().join(format!(
+            "cueing-chain-preview-{}-{:?}",
+            std::process::id(),
+            std::thread::current().id()
+        ));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut text = format!("{}\n", crate::cueing::evaluation::VEHICLE_CSV_HEADER);
+        for (t, c) in &manoeuvre.samples {
+            let [fx, fy, fz] = c.specific_force;
+            let [wx, wy, wz] = c.angular_velocity;
+            text += &format!("{t},{fx},{fy},{fz},{wx},{wy},{wz}\n");
+        }
+        std::fs::write(dir.join(super::super::PREVIEW_FILE), text).unwrap();
+        dir
+    }
+
     /// The chain stepped by a master at 10 ms (cues held over each step) against the
     /// in-process chain at 1 ms fed the same cues (the manoeuvre sampled every 10 ms): the
     /// platform's motion is the same at every communication point, bit for bit, for both
-    /// algorithms.
+    /// algorithms, and for the predictive one with the drive as its preview (read from the
+    /// chain's resources, handed to its cueing part).
     #[test]
     fn steps_of_ten_milliseconds_equal_the_in_process_chain() {
         let h = 0.01;
         let manoeuvre = pulse_and_bump();
-        for algorithm in [1, 2] {
+        for (algorithm, preview) in [(1, false), (2, false), (2, true)] {
             let mut model = CueingChainFmu::new_default();
             set_integer(&mut model, "algorithm", algorithm);
+            let resources = preview.then(|| resources_with(&manoeuvre));
+            if let Some(dir) = &resources {
+                let period = model.cueing.params().period;
+                set_boolean(&mut model, "preview", true);
+                set_real(
+                    &mut model,
+                    "preview_start",
+                    (WARMUP / period).round() * period,
+                );
+                model.set_resource_directory(&format!("{}/", dir.display()));
+            }
             let chain = chain_of(&model);
             model.initialize(0.0).unwrap();
             let warmup = (WARMUP / h).round() as u64;
-            let reference = run(&manoeuvre, &chain, false, 1).unwrap().poses;
+            let reference = run(&manoeuvre, &chain, preview, 1).unwrap().poses;
             let steps = warmup + manoeuvre.samples.len() as u64 - 1;
             assert_eq!(reference.len() as u64, 10 * steps);
             for k in 0..steps {
@@ -436,8 +474,11 @@ mod tests {
                 assert_eq!(
                     pose.map(f64::to_bits),
                     expected.map(f64::to_bits),
-                    "algorithm {algorithm}: step {k}"
+                    "algorithm {algorithm}, preview {preview}: step {k}"
                 );
+            }
+            if let Some(dir) = resources {
+                std::fs::remove_dir_all(dir).unwrap();
             }
         }
     }
