@@ -250,7 +250,7 @@ fn motion_cueing(algorithm: Option<c_int>) -> Fmu {
 fn cueing_chain() -> Fmu {
     type M = CueingChainFmu;
     let library = Library::cueing_chain();
-    let valid_bytes = serialized_state::<M>(&library);
+    let valid_bytes = serialized_state::<M>(&library, None);
     Fmu {
         guid: CString::new(model_guid::<M>().unwrap()).unwrap(),
         input: vr::<M>("f_x"),
@@ -258,6 +258,7 @@ fn cueing_chain() -> Fmu {
         integer_parameter: Some((vr::<M>("algorithm"), 2)),
         invalid_parameter: (vr::<M>("stroke"), 0.0, "stroke"),
         step_failure: None,
+        initial: None,
         valid_bytes,
         library,
     }

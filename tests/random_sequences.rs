@@ -626,6 +626,7 @@ fn random_call_sequences_never_crash_panic_or_hang_the_cueing_chain() {
     let fixtures = Fixtures {
         own: stepped_state_bytes::<CueingChainFmu>(&chain),
         other: stepped_state_bytes::<MotionSystemFmu>(&Library::motion_system()),
+        initial: Vec::new(),
     };
     for number in 0..total {
         run_sequence::<CueingChainFmu>(&chain, &fixtures, number);
