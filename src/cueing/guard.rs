@@ -1,20 +1,38 @@
-//! The workspace guard: whatever the washout asks for, the references stay where the
-//! platform can go (SPEC §9): nominal inverse-kinematics strokes within
-//! `[margin, stroke − margin]` and stroke rates within `rate_fraction · v_max`.
+//! The workspace guard: whatever the washout (or the planner) asks for, the references stay
+//! where the platform can follow them and stay in its workspace (SPEC §9, issue 22 item 4):
+//! nominal inverse-kinematics strokes within `[margin, stroke − margin]` widened by the closed
+//! loop's tracking room, stroke rates within a share of `rate_fraction · v_max`, stroke
+//! accelerations limited, and every stroke always able to stop before its margin at that
+//! deceleration (see [`Guard::apply`]).
 //!
 //! A reference far inside passes unchanged. Along the ray from home through it, a reference
 //! beyond `knee` of the way to the workspace boundary is pulled in smoothly (the distance is
 //! mapped through a `tanh` that meets the identity with slope 1 at the knee and never reaches
 //! the boundary), so the motion is scaled back, never clipped into a step.
 
-use crate::kinematics::{Geometry, Pose};
+use crate::kinematics::{forward_kinematics, Geometry, Pose};
+
+/// What the platform (the cascade controller with feedforward on the as-built plant) follows
+/// within the workspace the cueing promises (true strokes `stroke_margin` from the end stops,
+/// leg speeds within `rate_fraction · v_max`): the references keep `TRACKING_MARGIN` further
+/// in, their stroke rates within `TRACKING_RATE_SHARE` of the rate limit and their stroke
+/// accelerations within `STROKE_ACCELERATION`, m/s². Chosen from the true strokes through
+/// the closed loop on the seeded random drive (docs/cueing.md, "Safe under anything"): the
+/// loop lags its references (true minus reference stroke up to 10 mm, RMS 4.9 mm, with
+/// references at 0.3 m/s and 1–2 m/s²), and overshoots them in speed where their rates
+/// change fast (at 5 m/s² and 0.8 of the rate, legs reach 0.57 m/s against 0.48 allowed).
+/// The predictive planner with its tuned weights still exceeded the leg speed 7–47 times in
+/// 3 minutes at 3 m/s² with 0.7–0.75 of the rate; at these values both algorithms give 0.
+pub const STROKE_ACCELERATION: f64 = 2.5;
+pub const TRACKING_MARGIN: f64 = 0.012;
+pub const TRACKING_RATE_SHARE: f64 = 0.7;
 
 /// Bisection steps that locate the boundary along a ray: to 2⁻²⁴ of the ray's length.
 const BISECTIONS: u32 = 24;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Guard {
-    geometry: Geometry,
+    pub(crate) geometry: Geometry,
     low: f64,
     high: f64,
     /// How far every stroke is from its limits at home, m, and the platform radius: a pose
@@ -22,13 +40,30 @@ pub struct Guard {
     /// stroke moves at most 1 m per m of heave and `radius` m per rad of tilt).
     clearance: f64,
     radius: f64,
-    /// The largest stroke change in one sample, m.
+    /// The largest stroke change in one sample, m, and the largest change of that change
+    /// from one sample to the next (the stroke acceleration limit times the period²), m.
     max_stroke_step: f64,
+    max_stroke_acceleration_step: f64,
     knee: f64,
 }
 
 impl Guard {
-    pub fn new(geometry: Geometry, margin: f64, max_stroke_step: f64, knee: f64) -> Self {
+    /// The guard of `geometry` for a platform that must keep strokes `margin` from the ends
+    /// and stroke rates within `rate`, m/s: the references keep `margin + TRACKING_MARGIN`,
+    /// `TRACKING_RATE_SHARE · rate` and stroke accelerations within `acceleration`, m/s², at
+    /// one reference every `period` s.
+    pub fn new(
+        geometry: Geometry,
+        margin: f64,
+        rate: f64,
+        acceleration: f64,
+        period: f64,
+        knee: f64,
+    ) -> Self {
+        // The closed loop's room: the references keep further in, and slower, than the
+        // platform must.
+        let margin = margin + TRACKING_MARGIN;
+        let rate = rate * TRACKING_RATE_SHARE;
         let (low, high) = (margin, geometry.stroke - margin);
         let home = geometry.strokes(&Pose::HOME);
         let clearance = home
@@ -47,9 +82,20 @@ impl Guard {
             // A thousandth less, for the rounding of the bound itself.
             clearance: 0.999 * clearance,
             radius,
-            max_stroke_step,
+            max_stroke_step: rate * period,
+            max_stroke_acceleration_step: acceleration * period * period,
             knee,
         }
+    }
+
+    /// The margin the references keep from the end stops, m, and their largest stroke
+    /// rate, m/s, (as the guard enforces them) for a planner that should not be reshaped.
+    pub fn margin(&self) -> f64 {
+        self.low
+    }
+
+    pub fn rate(&self, period: f64) -> f64 {
+        self.max_stroke_step / period
     }
 
     pub fn strokes(&self, pose: &Pose) -> [f64; 3] {
@@ -71,34 +117,99 @@ impl Guard {
     }
 
     /// The reference for `wanted`, given the last one, `previous` (inside, with its
-    /// strokes): `(reference, its strokes, scale)`, `scale` < 1 where the guard pulled it in.
+    /// strokes), and the strokes of the one before, `before` (their difference is the
+    /// strokes' rate now): `(reference, its strokes, scale)`, `scale` < 1 where the guard
+    /// pulled it in or held its rate or acceleration back.
+    ///
+    /// Each stroke's step is kept within the acceleration limit of the last step, within the
+    /// rate limit, and stoppable: after the step, braking at the acceleration limit stops the
+    /// stroke before the margin (`s + Δ²/(2·b) ≤ high`, `b` the largest change of a step in
+    /// one sample, and alike below). Braking by `b` from a stoppable state is stoppable
+    /// again (`s + Δ + (Δ − b)²/(2b) = s + Δ²/(2b) − b/2`), so some step always satisfies all
+    /// three: the limits can never contradict each other (feasible by construction). The
+    /// step taken is the one of braking, moved as far toward the wanted one as the limits
+    /// allow, in stroke space, then turned back into a pose (forward kinematics).
     pub fn apply(
         &self,
         wanted: Pose,
+        previous_wanted: &Pose,
         previous: &Pose,
         previous_strokes: &[f64; 3],
+        before: &[f64; 3],
     ) -> (Pose, [f64; 3], f64) {
         let mut scale = self.workspace_scale(&wanted);
         let mut pose = scaled(&wanted, scale);
         let mut strokes = self.strokes(&pose);
-        // Stroke rates: a step too long is shortened along itself (the strokes are smooth,
-        // so a shorter step in the pose is a proportionally shorter one in the strokes).
-        // The strokes are not linear in the pose, so a few rounds may be needed.
-        for _ in 0..8 {
-            let longest = (0..3)
-                .map(|i| (strokes[i] - previous_strokes[i]).abs())
-                .fold(0.0, f64::max);
-            if longest <= self.max_stroke_step {
-                break;
+        let (b, r) = (self.max_stroke_acceleration_step, self.max_stroke_step);
+        // Where the wanted strokes were a sample ago (pulled in alike): the step wanted is
+        // theirs since then, plus a correction of what the references lag them (or lead),
+        // itself stoppable (at most `stoppable_step` of the lag, so it never overshoots).
+        // Without it, a reference held back by the acceleration limit would chase the wanted
+        // one bang-bang and oscillate about a constant one forever.
+        let wanted_before = self.strokes(&scaled(
+            previous_wanted,
+            self.workspace_scale(previous_wanted),
+        ));
+        let desired: [f64; 3] = std::array::from_fn(|i| {
+            let lag = previous_strokes[i] - wanted_before[i];
+            let correction = -lag.signum() * stoppable_step(lag.abs(), b);
+            strokes[i] - wanted_before[i] + correction
+        });
+        // Whether the desired step is the wanted one (the references follow exactly).
+        let mut follows =
+            (0..3).all(|i| (previous_strokes[i] + desired[i] - strokes[i]).abs() <= 1e-13);
+        let mut brake = [0.0; 3];
+        let mut lowest = [0.0; 3];
+        let mut highest = [0.0; 3];
+        let mut fraction: f64 = 1.0;
+        for i in 0..3 {
+            let s = previous_strokes[i];
+            let rate = (previous_strokes[i] - before[i]).clamp(-r, r);
+            brake[i] = rate - rate.signum() * rate.abs().min(b);
+            let room_up = stoppable_step(self.high - s, b);
+            let room_down = stoppable_step(s - self.low, b);
+            lowest[i] = (rate - b).max(-r).max(-room_down);
+            highest[i] = (rate + b).min(r).min(room_up);
+            if lowest[i] > brake[i] || highest[i] < brake[i] {
+                // Only a state that was not stoppable (decoded, or the first samples of a
+                // run started at the margin) gets here: brake, within the workspace.
+                lowest[i] = brake[i].min((self.high - s).max(0.0));
+                lowest[i] = lowest[i].max((self.low - s).min(0.0));
+                highest[i] = lowest[i];
+                brake[i] = lowest[i];
             }
-            let fraction = 0.999 * self.max_stroke_step / longest;
-            pose = toward(previous, &pose, fraction);
-            strokes = self.strokes(&pose);
-            scale = scale.min(fraction);
+            let step = desired[i];
+            if step > highest[i] {
+                fraction = fraction.min((highest[i] - brake[i]) / (step - brake[i]));
+            } else if step < lowest[i] {
+                fraction = fraction.min((lowest[i] - brake[i]) / (step - brake[i]));
+            }
         }
-        let within_rate =
-            (0..3).all(|i| (strokes[i] - previous_strokes[i]).abs() <= self.max_stroke_step);
-        if !within_rate || !strokes.iter().all(|&s| s >= self.low && s <= self.high) {
+        follows &= fraction >= 1.0;
+        if !follows {
+            // Rounding must not carry the step past its limit: a hair less than allowed.
+            let fraction = (fraction.min(1.0) * (1.0 - 1e-9)).max(0.0);
+            let target: [f64; 3] = std::array::from_fn(|i| {
+                let step = brake[i] + fraction * (desired[i] - brake[i]);
+                previous_strokes[i] + step.clamp(lowest[i], highest[i])
+            });
+            match forward_kinematics(&self.geometry, &target, previous) {
+                Ok(solution) => {
+                    pose = solution.pose;
+                    strokes = self.strokes(&pose);
+                }
+                Err(_) => return (*previous, *previous_strokes, 0.0),
+            }
+            scale = scale.min(fraction).min(1.0 - f64::EPSILON);
+        }
+        let slack = 1e-12;
+        let within_rate = (0..3)
+            .all(|i| (strokes[i] - previous_strokes[i]).abs() <= self.max_stroke_step + slack);
+        if !within_rate
+            || !strokes
+                .iter()
+                .all(|&s| s >= self.low - slack && s <= self.high + slack)
+        {
             return (*previous, *previous_strokes, 0.0);
         }
         (pose, strokes, scale)
@@ -137,16 +248,19 @@ impl Guard {
     }
 }
 
-fn scaled(pose: &Pose, factor: f64) -> Pose {
-    Pose::new(pose.roll * factor, pose.pitch * factor, pose.heave * factor)
+/// The longest step (m per sample) after which a stroke `room` from its margin can still
+/// stop there braking by `b` per sample: the root of `Δ + Δ²/(2b) = room` (`room` itself
+/// when there is none, which moves back in).
+fn stoppable_step(room: f64, b: f64) -> f64 {
+    if room <= 0.0 {
+        room
+    } else {
+        b * ((1.0 + 2.0 * room / b).sqrt() - 1.0)
+    }
 }
 
-fn toward(from: &Pose, to: &Pose, fraction: f64) -> Pose {
-    Pose::new(
-        from.roll + fraction * (to.roll - from.roll),
-        from.pitch + fraction * (to.pitch - from.pitch),
-        from.heave + fraction * (to.heave - from.heave),
-    )
+fn scaled(pose: &Pose, factor: f64) -> Pose {
+    Pose::new(pose.roll * factor, pose.pitch * factor, pose.heave * factor)
 }
 
 #[cfg(test)]
@@ -158,7 +272,14 @@ mod tests {
     /// The bound never calls a pose inside that is not: it may only skip the exact check.
     #[test]
     fn the_lipschitz_bound_is_conservative() {
-        let guard = Guard::new(GeometryParams::nominal().build().unwrap(), 0.01, 1e-3, 0.7);
+        let guard = Guard::new(
+            GeometryParams::nominal().build().unwrap(),
+            0.01,
+            1.0,
+            STROKE_ACCELERATION,
+            1e-3,
+            0.7,
+        );
         let mut numbers = Numbers(0xb0);
         let mut surely = 0;
         for _ in 0..200_000 {
@@ -176,5 +297,79 @@ mod tests {
             surely > 1000,
             "the bound is too weak to be of use: {surely}"
         );
+    }
+
+    /// Wanted poses that jump anywhere (far outside too) every sample: every reference is
+    /// inside the guard's margin, its strokes' rates within the rate limit, their changes
+    /// within the acceleration limit, and the strokes can always still stop before the
+    /// margin (each assertion would fail if the limits ever contradicted each other, for
+    /// the guard would then hold the last reference, a step in rate).
+    #[test]
+    fn references_keep_rate_acceleration_and_stoppability_whatever_is_wanted() {
+        let (rate, period) = (0.48, 1e-3);
+        let guard = Guard::new(
+            GeometryParams::nominal().build().unwrap(),
+            0.01,
+            rate,
+            STROKE_ACCELERATION,
+            period,
+            0.7,
+        );
+        let (step, change) = (
+            TRACKING_RATE_SHARE * rate * period,
+            STROKE_ACCELERATION * period * period,
+        );
+        let mut numbers = Numbers(0x5afe);
+        let mut last = Pose::HOME;
+        let mut strokes = guard.strokes(&last);
+        let mut before = strokes;
+        let mut wanted = Pose::HOME;
+        let mut last_wanted = Pose::HOME;
+        let mut limited = 0;
+        for k in 0..200_000 {
+            if k % 400 == 0 {
+                wanted = Pose::new(
+                    numbers.range(-0.6, 0.6),
+                    numbers.range(-0.6, 0.6),
+                    numbers.range(-0.4, 0.4),
+                );
+            }
+            let noisy = Pose::new(
+                wanted.roll + numbers.range(-0.02, 0.02),
+                wanted.pitch + numbers.range(-0.02, 0.02),
+                wanted.heave + numbers.range(-0.01, 0.01),
+            );
+            let (pose, now, scale) = guard.apply(noisy, &last_wanted, &last, &strokes, &before);
+            last_wanted = noisy;
+            assert_eq!(now, guard.strokes(&pose));
+            assert!(guard.inside(&pose), "{k}: {pose:?}");
+            if scale < 1.0 {
+                limited += 1;
+            }
+            for i in 0..3 {
+                let (v, v_before) = (now[i] - strokes[i], strokes[i] - before[i]);
+                assert!(v.abs() <= step * (1.0 + 1e-6), "{k}: rate {}", v / period);
+                assert!(
+                    (v - v_before).abs() <= change * (1.0 + 1e-6) + 1e-15,
+                    "{k}: acceleration {}",
+                    (v - v_before) / (period * period)
+                );
+                let braking = v * v / (2.0 * change);
+                // Stopping takes `braking` further the way the stroke moves.
+                assert!(
+                    if v > 0.0 {
+                        now[i] + braking <= guard.high + 1e-9
+                    } else {
+                        now[i] - braking >= guard.low - 1e-9
+                    },
+                    "{k}: leg {i} at {} moving {} cannot stop",
+                    now[i],
+                    v / period
+                );
+            }
+            (before, strokes, last) = (strokes, now, pose);
+        }
+        // The test drives the limits: most samples are limited.
+        assert!(limited > 100_000, "{limited}");
     }
 }

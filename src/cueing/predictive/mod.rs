@@ -32,7 +32,7 @@ use self::model::{Continuous, Discrete, HEAVE, NU, NW, NX, PITCH, ROLL};
 use self::qp::{blocks_of, Weights, Workspace};
 use self::solver::{QpSolver, ITERATION_BUDGET};
 use super::evaluation::{Manoeuvre, THRESHOLDS};
-use super::guard::Guard;
+use super::guard::{Guard, STROKE_ACCELERATION};
 use super::head::HeadKinematics;
 use super::params::CueingParams;
 use super::washout::{CueingOutputs, VehicleCues};
@@ -121,6 +121,9 @@ struct Derived {
     rate_limit: f64,
     #[cfg(test)]
     guard_geometry: Geometry,
+    /// The slack the last successful solve used (see [`condensed::SLACK_LINEAR`]).
+    #[cfg(test)]
+    last_slack: f64,
     /// Scratch: the linear cost, the right-hand side and the forecast (allocated once).
     q: Vec<f64>,
     b: Vec<f64>,
@@ -132,18 +135,23 @@ impl Derived {
         let geometry = params.geometry.build()?;
         let model = Continuous::new(params.gravity, params.head_height);
         let rate_limit = params.rate_fraction * params.v_max;
+        let guard = Guard::new(
+            geometry,
+            params.stroke_margin,
+            rate_limit,
+            STROKE_ACCELERATION,
+            params.period,
+            GUARD_KNEE,
+        );
+        // The plan keeps the guard's limits (not the looser ones of the parameters), so that
+        // the guard does not reshape it.
+        let rate_limit = guard.rate(params.period);
         let workspace =
-            linearised_workspace(&geometry, params.stroke_margin, RATE_SHARE * rate_limit);
+            linearised_workspace(&guard.geometry, guard.margin(), RATE_SHARE * rate_limit);
         let (block_samples, lengths) = blocks_of(params.period);
         let program = Condensed::new(&model, &weights(params), &workspace, lengths);
         let solver = solver_of(&program, ITERATION_BUDGET)
             .map_err(|e| ParamError::new("algorithm", 2.0, e))?;
-        let guard = Guard::new(
-            geometry,
-            params.stroke_margin,
-            rate_limit * params.period,
-            GUARD_KNEE,
-        );
         Ok(Derived {
             step: model.hold(params.period),
             q: vec![0.0; program.variables()],
@@ -156,6 +164,8 @@ impl Derived {
             rate_limit,
             #[cfg(test)]
             guard_geometry: params.geometry.build()?,
+            #[cfg(test)]
+            last_slack: 0.0,
         })
     }
 }
@@ -488,6 +498,10 @@ fn sample(
         s.solves += 1;
         match d.solver.solve(&d.q, &d.b) {
             Ok(z) => {
+                #[cfg(test)]
+                {
+                    d.last_slack = z[d.program.variables() - 1];
+                }
                 for (k, u) in s.plan.iter_mut().enumerate() {
                     let at = Condensed::u_index(k);
                     *u = [z[at], z[at + 1], z[at + 2]];
@@ -542,8 +556,17 @@ fn sample(
         }
     }
     let wanted = Pose::new(s.x[ROLL], s.x[PITCH], s.x[HEAVE]);
-    let (reference, strokes, guard_scale) =
-        d.guard.apply(wanted, &s.last_reference, &s.history_strokes);
+    let before = d.guard.strokes(&s.head.last());
+    // What was wanted a sample ago (the guard follows its rate).
+    let o = &s.outputs;
+    let wanted_before = Pose::new(o.tilt[0], o.tilt[1], o.heave);
+    let (reference, strokes, guard_scale) = d.guard.apply(
+        wanted,
+        &wanted_before,
+        &s.last_reference,
+        &s.history_strokes,
+        &before,
+    );
     if reference != wanted {
         // The model follows what the platform is sent.
         let last = s.last_reference;
