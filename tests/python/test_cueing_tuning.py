@@ -53,8 +53,14 @@ def test_the_objective_of_the_defaults_matches_the_clis_own_evaluation(cli_path)
         assert row[f"dominant.{name}"] == pytest.approx(m["dominant_ratio"], rel=1e-12)
         assert row[f"guard.{name}"] == m["guard_active_fraction"]
         assert row[f"contacts.{name}"] == m["end_stop_contacts"]
-    # No manoeuvre misses a target at the defaults, so each cost is its ratio, the objective their mean.
-    assert all(row[f"cost.{n}"] == row[f"ratio.{n}"] for n in plain)
+    # At the defaults the one target missed is the guard's budget (5 %) on the step steer:
+    # since issue 22 the guard limits the references' stroke acceleration and shapes 19 % of
+    # it. So each cost is its ratio plus that penalty (20 per unit over the budget, 0 where
+    # the guard stays within it), the objective their mean.
+    for n in plain:
+        penalty = 20.0 * max(row[f"guard.{n}"] - 0.05, 0.0)
+        assert row[f"cost.{n}"] == pytest.approx(row[f"ratio.{n}"] + penalty, rel=1e-12), n
+    assert any(row[f"guard.{n}"] > 0.05 for n in plain) and row["cost.braking"] == row["ratio.braking"]
     assert row["objective"] == pytest.approx(np.mean([row[f"cost.{n}"] for n in plain]), rel=1e-12)
     knobs = read_knobs(cli_path, GRAVITY)
     assert len(knobs) == 12 and {k.name for k in knobs} <= set(row)
