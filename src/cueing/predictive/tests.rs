@@ -5,6 +5,20 @@ use super::*;
 use crate::cueing::params::Algorithm;
 use crate::test_numbers::Numbers;
 
+/// A cue of the random drives these tests hold for a while: specific forces up to ±8 m/s²
+/// (vertical 9.81 ± `heave`), roll and pitch rates up to ±60°/s.
+fn random_cue(numbers: &mut Numbers, heave: f64) -> VehicleCues {
+    let rate = 60f64.to_radians();
+    VehicleCues {
+        specific_force: [
+            numbers.range(-8.0, 8.0),
+            numbers.range(-8.0, 8.0),
+            9.81 + numbers.range(-heave, heave),
+        ],
+        angular_velocity: [numbers.range(-rate, rate), numbers.range(-rate, rate), 0.0],
+    }
+}
+
 fn predictive() -> CueingParams {
     CueingParams {
         algorithm: Algorithm::Predictive,
@@ -82,15 +96,7 @@ fn the_plans_respect_the_constraints_on_random_cues() {
     for k in 0..20_000u64 {
         if hold == 0 {
             hold = numbers.range(50.0, 1000.0) as u32;
-            let rate = 60f64.to_radians();
-            cue = VehicleCues {
-                specific_force: [
-                    numbers.range(-8.0, 8.0),
-                    numbers.range(-8.0, 8.0),
-                    9.81 + numbers.range(-3.0, 3.0),
-                ],
-                angular_velocity: [numbers.range(-rate, rate), numbers.range(-rate, rate), 0.0],
-            };
+            cue = random_cue(&mut numbers, 3.0);
         }
         hold -= 1;
         let mut noisy = cue;
@@ -330,15 +336,7 @@ fn the_condensed_program_has_the_sparse_optimum() {
     for k in 0..12_000u64 {
         if hold == 0 {
             hold = numbers.range(50.0, 1500.0) as u32;
-            let rate = 60f64.to_radians();
-            cue = VehicleCues {
-                specific_force: [
-                    numbers.range(-8.0, 8.0),
-                    numbers.range(-8.0, 8.0),
-                    9.81 + numbers.range(-4.0, 4.0),
-                ],
-                angular_velocity: [numbers.range(-rate, rate), numbers.range(-rate, rate), 0.0],
-            };
+            cue = random_cue(&mut numbers, 4.0);
         }
         hold -= 1;
         let mut noisy = cue;
