@@ -2167,7 +2167,7 @@ fn the_motion_system_repeats_the_two_fmu_loop_bit_for_bit() {
 #[test]
 fn the_motion_cueing_fmu_repeats_the_in_process_washout_bit_for_bit() {
     // What makes its undisturbed run the right reference: the FMU's rows are the washout's
-    // outputs for the same cues, and the run has the guard at work (scale < 1) and released.
+    // outputs for the same cues, and the run has the guard at work (scale < 1).
     use pneumatic_platform::cueing::{CueingParams, MotionCueing, VehicleCues};
     let h = Harness::new();
     let mut washout = MotionCueing::new(CueingParams::default(), 0.0).unwrap();
@@ -2203,11 +2203,11 @@ fn the_motion_cueing_fmu_repeats_the_in_process_washout_bit_for_bit() {
         })
         .collect();
     h.assert_undisturbed_cueing("the in-process washout", &rows);
+    // Since issue 22 the guard also limits the references' stroke acceleration: over this
+    // window of the profile (0.7 g lateral, ±5 m/s² heave) it shapes every step (it was
+    // released in about half of them before), so the run compares the guard's limited path.
     let guarded = rows.iter().filter(|r| r[8] < 1.0).count();
-    assert!(
-        guarded > 100 && guarded < STEPS - 100,
-        "the guard scaled {guarded} of {STEPS} steps"
-    );
+    assert!(guarded > 100, "the guard scaled {guarded} of {STEPS} steps");
     assert!(
         rows[MIDDLE][8] < 1.0,
         "the guard is at work at step {MIDDLE}"

@@ -164,7 +164,9 @@ impl Guard {
         let mut fraction: f64 = 1.0;
         for i in 0..3 {
             let s = previous_strokes[i];
-            let rate = (previous_strokes[i] - before[i]).clamp(-r, r);
+            // max/min, not clamp: limits a decoded state or extreme finite parameters made
+            // NaN or infinite must not panic (the result is refused below).
+            let rate = (previous_strokes[i] - before[i]).max(-r).min(r);
             brake[i] = rate - rate.signum() * rate.abs().min(b);
             let room_up = stoppable_step(self.high - s, b);
             let room_down = stoppable_step(s - self.low, b);
@@ -191,8 +193,11 @@ impl Guard {
             let fraction = (fraction.min(1.0) * (1.0 - 1e-9)).max(0.0);
             let target: [f64; 3] = std::array::from_fn(|i| {
                 let step = brake[i] + fraction * (desired[i] - brake[i]);
-                previous_strokes[i] + step.clamp(lowest[i], highest[i])
+                previous_strokes[i] + step.max(lowest[i]).min(highest[i])
             });
+            if !target.iter().all(|s| s.is_finite()) {
+                return (*previous, *previous_strokes, 0.0);
+            }
             match forward_kinematics(&self.geometry, &target, previous) {
                 Ok(solution) => {
                     pose = solution.pose;
