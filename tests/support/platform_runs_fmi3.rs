@@ -112,7 +112,9 @@ pub fn run_fmi3(case: Case, libraries: &Fmi3Libraries) -> Vec<f64> {
             let inputs = Access::new::<CueingFmu>(&CUEING_INPUTS);
             let columns = case.columns();
             let outputs = Access::new::<CueingFmu>(&columns);
-            let cueing = Instance3::initialized(&libraries.cueing, "cueing", |_| {});
+            let cueing = Instance3::initialized(&libraries.cueing, "cueing", |i| {
+                i.set_int32::<CueingFmu>("algorithm", case.mode);
+            });
             let steps = (CUEING_DURATION / h).round() as usize;
             let mut point = vec![0.0; columns.len()];
             for k in 0..steps {
