@@ -26,7 +26,7 @@ from reference_fmu import build_reference_fmu
 
 FMI3_DIR = REPO_ROOT / "dist" / "fmi3"
 #: The four models of issue 19 in FMI 3 (dist/fmi3/<ModelIdentifier>.fmu).
-FMI3_MODELS = ("PneumaticPlatform", "CascadeController", "MotionSystem", "MotionCueing")
+FMI3_MODELS = ("PneumaticPlatform", "CascadeController", "MotionSystem", "MotionCueing", "CueingChain")
 
 
 @pytest.fixture(scope="session")
