@@ -6,6 +6,11 @@
 //! inside an array, NaN and infinities, out-of-range values, NULL output pointers of
 //! fmi3DoStep and of the FMU state functions, corrupted serialized states, a wrong
 //! instantiation token, and a NULL log callback.
+//!
+//! Each check runs on every [`Case`]: the MotionSystem and MotionCueing with either
+//! `algorithm` (1 the washout, 2 predictive), each warmed up by ten 10 ms steps with an
+//! input away from rest, so that the state a refusal must leave alone is one the model
+//! computed (and the warm-up asserts the algorithm read back and an output that moved).
 
 #[path = "support/fmi3_calls.rs"]
 mod fmi3_calls;
@@ -15,7 +20,7 @@ mod fmi3_support;
 
 use std::ptr;
 
-use fmi3_calls::{snapshot, table};
+use fmi3_calls::{fmi3_vr, snapshot, table, TableModel};
 use fmi3_states::StepMode;
 use fmi3_support::toy::Toy;
 use fmi3_support::{instantiate, token, Capture, Session};
@@ -27,10 +32,54 @@ use pneumatic_platform::fmus::{
     ControllerFmu, CueingChainFmu, CueingFmu, MotionSystemFmu, PlantFmu,
 };
 
-type M = MotionSystemFmu;
+/// A model the bad arguments are tried on, and how its session is warmed up.
+#[derive(Clone, Copy, Debug)]
+struct Case {
+    /// A Float64 input (settable in Step Mode), driven to `drive` for the warm-up.
+    input: &'static str,
+    drive: f64,
+    /// A Float64 array of three.
+    array: &'static str,
+    /// An output the warm-up must move from 0.
+    output: &'static str,
+    /// MotionCueing's `algorithm`, set in initialization mode (None: left at the default).
+    algorithm: Option<i32>,
+}
+
+const SYSTEM: Case = Case {
+    input: "roll_ref",
+    drive: 0.05,
+    array: "q",
+    output: "roll",
+    algorithm: None,
+};
+const WASHOUT: Case = Case {
+    input: "f_x",
+    drive: -4.0,
+    array: "azimuth",
+    output: "pitch_ref",
+    algorithm: Some(1),
+};
+const PREDICTIVE: Case = Case {
+    algorithm: Some(2),
+    ..WASHOUT
+};
+
+/// Runs the generic check `$check` on every case.
+macro_rules! on_every_case {
+    ($check:ident) => {
+        $check::<MotionSystemFmu>(SYSTEM);
+        $check::<CueingFmu>(WASHOUT);
+        $check::<CueingFmu>(PREDICTIVE);
+    };
+}
+
+/// The warm-up: steps of [`WARM_UP_STEP`].
+const WARM_UP_STEPS: usize = 10;
+const WARM_UP_STEP: f64 = 0.01;
 
 /// The FMI 3 value reference and length of `name` (an FMI 3 name: `q`, `roll_ref`, …).
-fn variable(name: &str) -> (u32, usize) {
+fn variable<M: FmuModel>(name: &str) -> (u32, usize) {
     let v = fmi3_variables(M::variables())
         .unwrap()
         .into_iter()
@@ -41,7 +90,7 @@ fn variable(name: &str) -> (u32, usize) {
 
 /// Asserts that `status` is fmi3Error with exactly one logged error naming `function` and
 /// containing `text`, and that the instance did not change.
-fn assert_refused(
+fn assert_refused<M: FmuModel>(
     s: &Session<M>,
     before: &Option<Vec<u8>>,
     status: Fmi3Status,
@@ -49,7 +98,10 @@ fn assert_refused(
     text: &str,
 ) {
     let lines = s.log.take();
-    let what = format!("{function} ({text}): {status:?} {lines:?}");
+    let what = format!(
+        "{} {function} ({text}): {status:?} {lines:?}",
+        M::MODEL_IDENTIFIER
+    );
     assert_eq!(status, Fmi3Status::Error, "{what}");
     assert_eq!(lines.len(), 1, "{what}");
     assert_eq!(lines[0].status, Fmi3Status::Error, "{what}");
@@ -61,7 +113,7 @@ fn assert_refused(
     assert_eq!(&snapshot_of(s), before, "{what}: the instance changed");
 }
 
-fn snapshot_of(s: &Session<M>) -> Option<Vec<u8>> {
+fn snapshot_of<M: FmuModel>(s: &Session<M>) -> Option<Vec<u8>> {
     let mut state = s.get_state();
     let bytes = s.serialize(state);
     assert_eq!(s.free_state(&mut state), Fmi3Status::Ok);
@@ -69,39 +121,82 @@ fn snapshot_of(s: &Session<M>) -> Option<Vec<u8>> {
     Some(bytes)
 }
 
-fn started() -> (Session<M>, Option<Vec<u8>>) {
-    let s = Session::<M>::started(0.0);
+/// A session of `case`, warmed up in Step Mode; its serialized state; the time it is at.
+fn started<M: FmuModel>(case: Case) -> (Session<M>, Option<Vec<u8>>, f64) {
+    let s = Session::<M>::new();
+    assert_eq!(s.enter_init(0.0, None), Fmi3Status::Ok);
+    if let Some(algorithm) = case.algorithm {
+        let vr = fmi3_vr::<M>("algorithm");
+        assert_eq!(s.set_i32(&[vr], &[algorithm]), Fmi3Status::Ok);
+    }
+    assert_eq!(s.exit_init(), Fmi3Status::Ok, "{:?}", s.log.lines());
+    let (input, _) = variable::<M>(case.input);
+    assert_eq!(s.set_f64(&[input], &[case.drive]), Fmi3Status::Ok);
+    let mut time = 0.0;
+    for _ in 0..WARM_UP_STEPS {
+        let step = s.step(time, WARM_UP_STEP);
+        assert_eq!(step.status, Fmi3Status::Ok, "{:?}", s.log.lines());
+        time = step.last_successful_time;
+    }
+    assert!((time - WARM_UP_STEPS as f64 * WARM_UP_STEP).abs() < 1e-12);
+    if let Some(algorithm) = case.algorithm {
+        let vr = fmi3_vr::<M>("algorithm");
+        assert_eq!(s.get_i32(&[vr], 1), (Fmi3Status::Ok, vec![algorithm]));
+    }
+    let (output, _) = variable::<M>(case.output);
+    let (status, value) = s.get_f64(&[output], 1);
+    assert_eq!(status, Fmi3Status::Ok);
+    assert!(
+        value[0].is_finite() && value[0] != 0.0,
+        "{case:?}: {} = {}",
+        case.output,
+        value[0]
+    );
+    s.log.clear();
     let before = snapshot_of(&s);
-    (s, before)
+    (s, before, time)
 }
 
-#[test]
-fn a_null_instance_is_an_error_on_every_function() {
+/// Every row of the state table's ([`table`]) on a NULL instance of `M`, next to a live
+/// `session` that must not change.
+fn null_instance_is_an_error<M: TableModel>(session: impl Fn() -> Session<M>) {
     let bytes = {
-        let s = Session::<Toy>::started(0.0);
+        let s = session();
         let state = s.get_state();
         s.serialize(state)
     };
-    let rows = table();
+    let rows = table::<M>();
     assert_eq!(rows.len(), 70);
     for row in rows {
-        let mut s = Session::<Toy>::started(0.0);
+        let mut s = session();
         let before = snapshot(&s, StepMode);
         let live = std::mem::replace(&mut s.instance, ptr::null_mut());
         let status = (row.call)(&s, ptr::null_mut(), &bytes);
         s.instance = live;
-        assert_eq!(status, Fmi3Status::Error, "{} on NULL", row.function);
-        assert_eq!(snapshot(&s, StepMode), before, "{}", row.function);
+        let what = format!("{} {} on NULL", M::MODEL_IDENTIFIER, row.function);
+        assert_eq!(status, Fmi3Status::Error, "{what}");
+        assert_eq!(snapshot(&s, StepMode), before, "{what}");
     }
     // And fmi3FreeInstance(NULL) does nothing.
-    unsafe { abi::fmi3FreeInstance::<Toy>(ptr::null_mut()) };
+    unsafe { abi::fmi3FreeInstance::<M>(ptr::null_mut()) };
+}
+
+#[test]
+fn a_null_instance_is_an_error_on_every_function() {
+    null_instance_is_an_error(|| Session::<Toy>::started(0.0));
+    null_instance_is_an_error(|| started::<CueingFmu>(WASHOUT).0);
+    null_instance_is_an_error(|| started::<CueingFmu>(PREDICTIVE).0);
 }
 
 #[test]
 fn null_arrays_with_entries_are_refused_on_every_get_and_set() {
-    let (s, before) = started();
+    on_every_case!(null_arrays_with_entries_are_refused);
+}
+
+fn null_arrays_with_entries_are_refused<M: FmuModel>(case: Case) {
+    let (s, before, _) = started::<M>(case);
     let i = s.instance;
-    let (roll, _) = variable("roll_ref");
+    let (roll, _) = variable::<M>(case.input);
     let vrs = [roll, roll];
     macro_rules! check {
         ($get:ident, $set:ident, $t:ty, $name_get:literal, $name_set:literal) => {{
@@ -192,10 +287,14 @@ fn null_arrays_with_entries_are_refused_on_every_get_and_set() {
 
 #[test]
 fn wrong_counts_unknown_references_and_elements_of_arrays_are_refused() {
-    let (s, before) = started();
-    let (q, len) = variable("q");
-    assert_eq!(len, 3, "q is an array of three");
-    let (roll, _) = variable("roll_ref");
+    on_every_case!(wrong_counts_unknown_references_and_elements_of_arrays);
+}
+
+fn wrong_counts_unknown_references_and_elements_of_arrays<M: FmuModel>(case: Case) {
+    let (s, before, _) = started::<M>(case);
+    let (q, len) = variable::<M>(case.array);
+    assert_eq!(len, 3, "{} is an array of three", case.array);
+    let (roll, _) = variable::<M>(case.input);
     // nValues must be the sum of the variables' sizes.
     for n in [0, 1, 2, 4] {
         let (status, _) = s.get_f64(&[q], n);
@@ -209,8 +308,8 @@ fn wrong_counts_unknown_references_and_elements_of_arrays_are_refused() {
     }
     let status = s.set_f64(&[roll], &[0.0, 0.0]);
     assert_refused(&s, &before, status, "fmi3SetFloat64", "nValues");
-    // Unknown value references: past the table and `time`; an element of an array (q[2]'s
-    // FMI 2 value reference) is none either.
+    // Unknown value references: past the table and `time`; an element of an array (the
+    // FMI 2 value reference of its second or third element) is none either.
     let past = M::variables().len() as u32 + 7;
     for vr in [past, u32::MAX, q + 1, q + 2] {
         let (status, _) = s.get_f64(&[vr], 1);
@@ -225,39 +324,49 @@ fn wrong_counts_unknown_references_and_elements_of_arrays_are_refused() {
 
 #[test]
 fn nan_infinities_and_out_of_range_values_are_refused() {
-    let (s, before) = started();
-    let (roll, _) = variable("roll_ref");
+    on_every_case!(not_finite_values_are_refused);
+    // The controller's mode and MotionCueing's algorithm are Int32 parameters with a range
+    // (fixed: set before the end of initialization).
+    out_of_range_integers_are_refused::<ControllerFmu>("mode", &[0, 99, i32::MIN, i32::MAX]);
+    out_of_range_integers_are_refused::<CueingFmu>("algorithm", &[0, 3, i32::MIN, i32::MAX]);
+}
+
+fn not_finite_values_are_refused<M: FmuModel>(case: Case) {
+    let (s, before, _) = started::<M>(case);
+    let (roll, _) = variable::<M>(case.input);
     for value in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
         let status = s.set_f64(&[roll], &[value]);
-        assert_refused(&s, &before, status, "fmi3SetFloat64", "roll_ref");
+        assert_refused(&s, &before, status, "fmi3SetFloat64", case.input);
     }
-    // The controller's mode is an Int32 parameter with a range (fixed: set before the end of
-    // initialization).
-    let c = Session::<ControllerFmu>::new();
+}
+
+/// Each of `values` set on `name` in initialization mode is refused naming it, and the
+/// initialization still ends well.
+fn out_of_range_integers_are_refused<M: FmuModel>(name: &str, values: &[i32]) {
+    let c = Session::<M>::new();
     assert_eq!(c.enter_init(0.0, None), Fmi3Status::Ok);
-    let mode = fmi3_variables(ControllerFmu::variables())
-        .unwrap()
-        .into_iter()
-        .find(|v| v.name == "mode")
-        .unwrap()
-        .first as u32;
-    for value in [0, 99, i32::MIN, i32::MAX] {
+    let (vr, _) = variable::<M>(name);
+    for &value in values {
         assert_eq!(
-            c.set_i32(&[mode], &[value]),
+            c.set_i32(&[vr], &[value]),
             Fmi3Status::Error,
-            "mode {value}"
+            "{name} {value}"
         );
         let lines = c.log.take();
         assert_eq!(lines.len(), 1, "{lines:?}");
         assert!(lines[0].message.starts_with("fmi3SetInt32: "), "{lines:?}");
-        assert!(lines[0].message.contains("mode"), "{lines:?}");
+        assert!(lines[0].message.contains(name), "{lines:?}");
     }
     assert_eq!(c.exit_init(), Fmi3Status::Ok, "{:?}", c.log.lines());
 }
 
 #[test]
 fn do_step_refuses_null_outputs_and_bad_steps() {
-    let (s, before) = started();
+    on_every_case!(do_step_refuses_null_outputs_and_bad_steps_of);
+}
+
+fn do_step_refuses_null_outputs_and_bad_steps_of<M: FmuModel>(case: Case) {
+    let (s, before, now) = started::<M>(case);
     let i = s.instance;
     let (mut a, mut b, mut c, mut t) = (0u8, 0u8, 0u8, 0.0f64);
     let n8 = ptr::null_mut::<u8>();
@@ -274,28 +383,32 @@ fn do_step_refuses_null_outputs_and_bad_steps() {
         ),
     ];
     for (e, ts, er, l, name) in cases {
-        let status = unsafe { abi::fmi3DoStep::<M>(i, 0.0, 0.01, FMI3_FALSE, e, ts, er, l) };
+        let status = unsafe { abi::fmi3DoStep::<M>(i, now, 0.01, FMI3_FALSE, e, ts, er, l) };
         assert_refused(&s, &before, status, "fmi3DoStep", name);
     }
     for (t0, h) in [
-        (0.0, 0.0),
-        (0.0, -0.01),
-        (0.0, f64::NAN),
-        (0.0, f64::INFINITY),
+        (now, 0.0),
+        (now, -0.01),
+        (now, f64::NAN),
+        (now, f64::INFINITY),
         (f64::NAN, 0.01),
-        (0.5, 0.01),
+        (now + 0.5, 0.01),
     ] {
         let step = s.step(t0, h);
         assert_refused(&s, &before, step.status, "fmi3DoStep", "");
         // The outputs say the truth: nothing happened.
         assert_eq!(step.early_return, FMI3_FALSE);
-        assert_eq!(step.last_successful_time, 0.0, "t = {t0}, h = {h}");
+        assert_eq!(step.last_successful_time, now, "t = {t0}, h = {h}");
     }
 }
 
 #[test]
 fn fmu_state_functions_refuse_null_pointers_and_corrupted_bytes() {
-    let (s, before) = started();
+    on_every_case!(fmu_state_functions_refuse_null_pointers_and_corrupted_bytes_of);
+}
+
+fn fmu_state_functions_refuse_null_pointers_and_corrupted_bytes_of<M: FmuModel>(case: Case) {
+    let (s, before, _) = started::<M>(case);
     let i = s.instance;
     let status = unsafe { abi::fmi3GetFMUState::<M>(i, ptr::null_mut()) };
     assert_refused(&s, &before, status, "fmi3GetFMUState", "FMUState");
@@ -404,6 +517,10 @@ fn every_fmu_refuses_a_wrong_instantiation_token() {
 /// A master may pass no log callback: the FMU then works and refuses bad calls silently.
 #[test]
 fn a_null_log_callback_is_no_crash() {
+    on_every_case!(a_null_log_callback_is_no_crash_for);
+}
+
+fn a_null_log_callback_is_no_crash_for<M: FmuModel>(case: Case) {
     let token = token::<M>();
     let i = unsafe {
         abi::fmi3InstantiateCoSimulation::<M>(
@@ -428,7 +545,39 @@ fn a_null_log_callback_is_no_crash() {
             abi::fmi3EnterInitializationMode::<M>(i, FMI3_FALSE, 0.0, 0.0, FMI3_FALSE, 0.0),
             Fmi3Status::Ok
         );
+        if let Some(algorithm) = case.algorithm {
+            let (vr, value) = ([fmi3_vr::<M>("algorithm")], [algorithm]);
+            let status = abi::fmi3SetInt32::<M>(i, vr.as_ptr(), 1, value.as_ptr(), 1);
+            assert_eq!(status, Fmi3Status::Ok);
+        }
         assert_eq!(abi::fmi3ExitInitializationMode::<M>(i), Fmi3Status::Ok);
+        // It computes: a step with the input away from rest moves the output.
+        let (input, output) = (
+            [variable::<M>(case.input).0],
+            [variable::<M>(case.output).0],
+        );
+        let drive = [case.drive];
+        let status = abi::fmi3SetFloat64::<M>(i, input.as_ptr(), 1, drive.as_ptr(), 1);
+        assert_eq!(status, Fmi3Status::Ok);
+        let (mut e, mut t, mut r, mut last) = (0u8, 0u8, 0u8, 0.0);
+        let status = abi::fmi3DoStep::<M>(
+            i,
+            0.0,
+            WARM_UP_STEP,
+            FMI3_FALSE,
+            &mut e,
+            &mut t,
+            &mut r,
+            &mut last,
+        );
+        assert_eq!((status, last), (Fmi3Status::Ok, WARM_UP_STEP), "{case:?}");
+        let mut moved = [0.0];
+        let status = abi::fmi3GetFloat64::<M>(i, output.as_ptr(), 1, moved.as_mut_ptr(), 1);
+        assert_eq!(status, Fmi3Status::Ok);
+        assert!(
+            moved[0].is_finite() && moved[0] != 0.0,
+            "{case:?}: {moved:?}"
+        );
         let vr = [u32::MAX];
         let mut v = [0.0];
         assert_eq!(

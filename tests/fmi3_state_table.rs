@@ -1,7 +1,10 @@
 //! The FMI 3.0 Co-Simulation state machine: every fmi3 function that takes an instance, in
-//! every state a toy instance can be driven to, against a table written from the FMI 3.0.2
-//! standard's text, not from the implementation (src/fmi/fmi3/functions.rs is never read
-//! here).
+//! every state a toy instance can be driven to, and in every state a MotionCueing instance
+//! can be driven to with either `algorithm` (1 the washout, 2 predictive: the table holds for
+//! the planner too), against a table written from the FMI 3.0.2 standard's text, not from
+//! the implementation (src/fmi/fmi3/functions.rs is never read here). The MotionCueing cases
+//! also read back the algorithm each session runs and the references its step computed, and
+//! require the two algorithms' to differ, so neither case can pass by running the other.
 //!
 //! The table, from the standard:
 //! - §2.3.1 "Super State: FMU State Setable" (entered by fmi3InstantiateCoSimulation, left by
@@ -55,10 +58,11 @@ use fmi3_support::toy::{vr, Toy};
 use fmi3_support::*;
 use pneumatic_platform::fmi::fmi3::abi;
 use pneumatic_platform::fmi::fmi3::types::*;
+use pneumatic_platform::fmus::CueingFmu;
 
-/// A session (with `eventModeUsed`, so that Event Mode is reachable) in `state`, and an FMU
-/// state taken right after instantiation.
-fn session_in(state: Reach) -> (Session<Toy>, Fmi3FmuState) {
+/// A toy session (with `eventModeUsed`, so that Event Mode is reachable) in `state`, and an
+/// FMU state taken right after instantiation.
+fn toy_session_in(state: Reach) -> (Session<Toy>, Fmi3FmuState) {
     let s = Session::<Toy>::with(false, true);
     let saved = s.get_state();
     match state {
@@ -67,6 +71,64 @@ fn session_in(state: Reach) -> (Session<Toy>, Fmi3FmuState) {
         Fatal => assert_eq!(s.set_i32(&[vr::PANIC_AT_STEP], &[0]), Fmi3Status::Ok),
         _ => {}
     }
+    reach(&s, state, |s| {
+        assert_eq!(s.set_f64(&[vr::DISCARD_ABOVE], &[-1.0]), Fmi3Status::Ok);
+    });
+    (s, saved)
+}
+
+/// The states of the table a MotionCueing instance can be driven to. Not Step Discarded:
+/// its step has no failure (the workspace guard holds the last reference where it cannot
+/// place a new one; tests/abi_state_machine.rs, `motion_cueing_steps_never_fail`); not
+/// Fatal: no input reaches a panic. Those two columns are the toy's.
+const CUEING_REACHABLE: [Reach; 6] = [
+    Instantiated,
+    InitializationMode,
+    EventMode,
+    StepMode,
+    Terminated,
+    Error,
+];
+
+/// A MotionCueing session with `algorithm` (1 the washout, 2 predictive), `eventModeUsed`,
+/// and a braking-like cue f_x = -4 m/s² set, in `state`; and an FMU state taken right
+/// after instantiation. Error: `omega_heave` = 2000 1/s, which fmi3ExitInitializationMode
+/// refuses.
+fn cueing_session_in(algorithm: i32, state: Reach) -> (Session<CueingFmu>, Fmi3FmuState) {
+    let s = Session::<CueingFmu>::with(false, true);
+    let saved = s.get_state();
+    let set = |name: &str, value: f64| {
+        let status = s.set_f64(&[fmi3_vr::<CueingFmu>(name)], &[value]);
+        assert_eq!(status, Fmi3Status::Ok, "{name}: {:?}", s.log.lines());
+    };
+    let algorithm_vr = fmi3_vr::<CueingFmu>("algorithm");
+    assert_eq!(s.set_i32(&[algorithm_vr], &[algorithm]), Fmi3Status::Ok);
+    set("f_x", CUE_F_X);
+    if state == Error {
+        // Inside the declared range (fmi3SetFloat64 takes it), refused at initialization's
+        // end (the heave high-pass's frequency must stay below half the Nyquist frequency).
+        set("omega_heave", 2000.0);
+    }
+    reach(&s, state, |_| {
+        unreachable!("MotionCueing has no Step Discarded")
+    });
+    if state != Instantiated {
+        // The instance runs the algorithm asked for (read back from the FMU).
+        assert_eq!(
+            s.get_i32(&[algorithm_vr], 1),
+            (Fmi3Status::Ok, vec![algorithm])
+        );
+        s.log.clear();
+    }
+    (s, saved)
+}
+
+/// The cue the MotionCueing sessions are given (m/s²).
+const CUE_F_X: f64 = -4.0;
+
+/// Drives a fresh session (still Instantiated, its failure for Error or Fatal arranged) to
+/// `state`; `discard` arranges the next step's fmi3Discard. Leaves the log empty.
+fn reach<M: TableModel>(s: &Session<M>, state: Reach, discard: impl FnOnce(&Session<M>)) {
     if state != Instantiated {
         assert_eq!(s.enter_init(0.0, None), Fmi3Status::Ok);
     }
@@ -77,11 +139,11 @@ fn session_in(state: Reach) -> (Session<Toy>, Fmi3FmuState) {
         _ => assert_eq!(s.exit_init(), Fmi3Status::Ok, "{:?}", s.log.lines()),
     }
     if !matches!(state, Instantiated | InitializationMode | EventMode | Error) {
-        assert_eq!(enter_step_mode(&s), Fmi3Status::Ok, "{:?}", s.log.lines());
+        assert_eq!(enter_step_mode(s), Fmi3Status::Ok, "{:?}", s.log.lines());
     }
     match state {
         StepDiscarded => {
-            assert_eq!(s.set_f64(&[vr::DISCARD_ABOVE], &[-1.0]), Fmi3Status::Ok);
+            discard(s);
             assert_eq!(s.step(0.0, H).status, Fmi3Status::Discard);
         }
         Terminated => assert_eq!(s.terminate(), Fmi3Status::Ok),
@@ -89,14 +151,19 @@ fn session_in(state: Reach) -> (Session<Toy>, Fmi3FmuState) {
         _ => {}
     }
     s.log.clear();
-    assert_eq!(state_name(&s), name_of(state));
-    (s, saved)
+    assert_eq!(state_name(s), name_of(state));
 }
 
-#[test]
-fn every_function_in_every_reachable_state_follows_the_standard() {
-    let bytes = valid_bytes();
-    let rows = table();
+/// Every row of the table in every state of `reachable`, each on a fresh session from
+/// `session_in`; `after` sees each session after its call (for the model's own checks).
+/// Returns the number of cells checked.
+fn check_table<M: TableModel>(
+    reachable: &[Reach],
+    session_in: impl Fn(Reach) -> (Session<M>, Fmi3FmuState),
+    mut after: impl FnMut(&Row<M>, Reach, &Session<M>),
+) -> usize {
+    let bytes = valid_bytes::<M>();
+    let rows = table::<M>();
     // Every function of fmi3Functions.h that takes an instance, but fmi3FreeInstance (below).
     assert_eq!(rows.len(), 70);
     let mut names: Vec<&str> = rows.iter().map(|r| r.function).collect();
@@ -105,13 +172,14 @@ fn every_function_in_every_reachable_state_follows_the_standard() {
     assert_eq!(names.len(), 70, "a function is listed twice");
     let mut checked = 0;
     for row in &rows {
-        for state in REACHABLE {
+        for &state in reachable {
             let (s, saved) = session_in(state);
             let before = snapshot(&s, state);
             let status = (row.call)(&s, saved, &bytes);
             let lines = s.log.take();
             let context = format!(
-                "{} in {}: {status:?} {lines:?}",
+                "{} {} in {}: {status:?} {lines:?}",
+                M::MODEL_IDENTIFIER,
                 row.function,
                 name_of(state)
             );
@@ -165,10 +233,52 @@ fn every_function_in_every_reachable_state_follows_the_standard() {
                     "{context}: a refused call changed the instance"
                 );
             }
+            after(row, state, &s);
             checked += 1;
         }
     }
+    checked
+}
+
+#[test]
+fn every_function_in_every_reachable_state_follows_the_standard() {
+    let checked = check_table(&REACHABLE, toy_session_in, |_, _, _| {});
     assert_eq!(checked, 70 * REACHABLE.len());
+}
+
+/// The table on MotionCueing with `algorithm`; returns the references (roll, pitch, heave)
+/// its one fmi3DoStep in Step Mode computed from [`CUE_F_X`].
+fn motion_cueing_follows_the_table(algorithm: i32) -> Vec<f64> {
+    let references: Vec<u32> = ["roll_ref", "pitch_ref", "heave_ref"]
+        .map(fmi3_vr::<CueingFmu>)
+        .to_vec();
+    let mut stepped = None;
+    let checked = check_table(
+        &CUEING_REACHABLE,
+        |state| cueing_session_in(algorithm, state),
+        |row, state, s| {
+            if row.function == "fmi3DoStep" && state == StepMode {
+                let (status, values) = s.get_f64(&references, 3);
+                assert_eq!(status, Fmi3Status::Ok);
+                stepped = Some(values);
+            }
+        },
+    );
+    assert_eq!(checked, 70 * CUEING_REACHABLE.len());
+    let references = stepped.expect("fmi3DoStep ran in Step Mode");
+    assert!(references.iter().all(|r| r.is_finite()), "{references:?}");
+    // A braking cue tilts the platform (pitch) from the first step on, with either
+    // algorithm.
+    assert!(references[1] != 0.0, "{references:?}");
+    references
+}
+
+#[test]
+fn motion_cueing_follows_the_standard_with_either_algorithm() {
+    let washout = motion_cueing_follows_the_table(1);
+    let predictive = motion_cueing_follows_the_table(2);
+    // The two cases run two algorithms, not one twice.
+    assert_ne!(washout, predictive);
 }
 
 #[test]
@@ -199,7 +309,7 @@ fn initialization_ends_in_step_mode_without_event_mode_used() {
 #[test]
 fn free_instance_works_in_every_state_and_on_null() {
     for state in REACHABLE {
-        let (s, _saved) = session_in(state);
+        let (s, _saved) = toy_session_in(state);
         // An FMU state still held must not keep the instance from being freed (nor leak).
         let _more = (state != Fatal).then(|| s.get_state());
         drop(s);

@@ -1,7 +1,8 @@
-//! Every fmi3 function that takes an instance, as one call with valid arguments on a toy
-//! instance, and what the FMI 3.0.2 standard says about it in each state (the table and its
-//! sources: tests/fmi3_state_table.rs). Shared by the state-table test, which runs each call
-//! in every state, and the bad-arguments test, which runs each on a NULL instance.
+//! Every fmi3 function that takes an instance, as one call with valid arguments on an
+//! instance of a [`TableModel`] (the toy, MotionCueing), and what the FMI 3.0.2 standard says
+//! about it in each state (the table and its sources: tests/fmi3_state_table.rs). Shared by
+//! the state-table test, which runs each call in every state, and the bad-arguments test,
+//! which runs each on a NULL instance.
 #![allow(dead_code)]
 
 use std::ptr;
@@ -9,30 +10,100 @@ use std::ptr;
 use pneumatic_platform::fmi::fmi3::abi;
 use pneumatic_platform::fmi::fmi3::types::*;
 
+use pneumatic_platform::fmi::shapes::fmi3_variables;
+use pneumatic_platform::fmi::FmuModel;
+use pneumatic_platform::fmus::CueingFmu;
+
 use super::fmi3_states::*;
 use super::fmi3_support::toy::{vr, Toy};
-use super::fmi3_support::Session;
+use super::fmi3_support::{fmi3_bool, Session};
 
 pub const H: f64 = 0.01;
 
-pub fn enter_event_mode(s: &Session<Toy>) -> Fmi3Status {
-    unsafe { abi::fmi3EnterEventMode::<Toy>(s.instance) }
+/// The variables the rows read and write, each model's own, so that the one table runs on
+/// the toy and on the packaged models alike. A type the model has no variable of (or none
+/// settable in every state of [`SET`]) is `None`: its row passes an empty list (nvr = 0),
+/// which the table allows or refuses exactly as a list with entries.
+pub struct TableVariables {
+    /// A Float64 readable wherever fmi3GetFloat64 is allowed.
+    pub float64_get: u32,
+    /// A Float64 input (or tunable parameter) and a valid value of it: settable in every
+    /// state of [`SET`].
+    pub float64_set: (u32, f64),
+    pub int32_get: Option<u32>,
+    /// An Int32 settable in every state of [`SET`] and a valid value of it.
+    pub int32_set: Option<(u32, i32)>,
+    /// An Enumeration (read through fmi3GetInt64).
+    pub int64_get: Option<u32>,
+    pub boolean_get: Option<u32>,
+    /// A Boolean settable in every state of [`SET`] and a valid value of it.
+    pub boolean_set: Option<(u32, bool)>,
 }
 
-pub fn enter_step_mode(s: &Session<Toy>) -> Fmi3Status {
-    unsafe { abi::fmi3EnterStepMode::<Toy>(s.instance) }
+/// A model the table runs on.
+pub trait TableModel: FmuModel {
+    fn table_variables() -> TableVariables;
 }
 
-/// Valid serialized bytes of a toy state.
-pub fn valid_bytes() -> Vec<u8> {
-    let s = Session::<Toy>::started(0.0);
+/// The FMI 3 value reference of `M`'s variable `name` (an FMI 3 name: `q`, `roll_ref`, …).
+pub fn fmi3_vr<M: FmuModel>(name: &str) -> u32 {
+    fmi3_variables(M::variables())
+        .expect("FMI 3 variables")
+        .into_iter()
+        .find(|v| v.name == name)
+        .unwrap_or_else(|| panic!("{} has no {name}", M::MODEL_IDENTIFIER))
+        .first as u32
+}
+
+impl TableModel for Toy {
+    fn table_variables() -> TableVariables {
+        TableVariables {
+            float64_get: vr::X,
+            float64_set: (vr::U, 1.0),
+            int32_get: Some(vr::STEPS),
+            int32_set: Some((vr::INCREMENT, 2)),
+            int64_get: Some(vr::MODE),
+            boolean_get: Some(vr::ENABLED),
+            boolean_set: Some((vr::ENABLED, true)),
+        }
+    }
+}
+
+/// MotionCueing: its Int32 (`algorithm`) and Boolean (`preview`) are fixed parameters, not
+/// settable in Event or Step Mode, so those set rows pass empty lists; it has no
+/// Enumeration.
+impl TableModel for CueingFmu {
+    fn table_variables() -> TableVariables {
+        TableVariables {
+            float64_get: fmi3_vr::<Self>("pitch_ref"),
+            float64_set: (fmi3_vr::<Self>("f_x"), 3.0),
+            int32_get: Some(fmi3_vr::<Self>("algorithm")),
+            int32_set: None,
+            int64_get: None,
+            boolean_get: Some(fmi3_vr::<Self>("preview")),
+            boolean_set: None,
+        }
+    }
+}
+
+pub fn enter_event_mode<M: FmuModel>(s: &Session<M>) -> Fmi3Status {
+    unsafe { abi::fmi3EnterEventMode::<M>(s.instance) }
+}
+
+pub fn enter_step_mode<M: FmuModel>(s: &Session<M>) -> Fmi3Status {
+    unsafe { abi::fmi3EnterStepMode::<M>(s.instance) }
+}
+
+/// Valid serialized bytes of a state of `M`.
+pub fn valid_bytes<M: FmuModel>() -> Vec<u8> {
+    let s = Session::<M>::started(0.0);
     let state = s.get_state();
     s.serialize(state)
 }
 
 /// The serialized form of the instance's current state (`None` in Fatal, where nothing but
 /// freeing is allowed).
-pub fn snapshot(s: &Session<Toy>, state: Reach) -> Option<Vec<u8>> {
+pub fn snapshot<M: FmuModel>(s: &Session<M>, state: Reach) -> Option<Vec<u8>> {
     (state != Fatal).then(|| {
         let mut current = s.get_state();
         let bytes = s.serialize(current);
@@ -42,7 +113,7 @@ pub fn snapshot(s: &Session<Toy>, state: Reach) -> Option<Vec<u8>> {
     })
 }
 
-pub type Call = fn(&Session<Toy>, Fmi3FmuState, &[u8]) -> Fmi3Status;
+pub type Call<M> = fn(&Session<M>, Fmi3FmuState, &[u8]) -> Fmi3Status;
 
 /// What the standard says about one function.
 #[derive(Clone, Copy)]
@@ -58,9 +129,9 @@ pub enum Expect {
     NotProvided,
 }
 
-pub struct Row {
+pub struct Row<M: FmuModel> {
     pub function: &'static str,
-    pub call: Call,
+    pub call: Call<M>,
     pub expect: Expect,
 }
 
@@ -76,7 +147,7 @@ pub fn ok_in(states: &'static [Reach]) -> Expect {
     allowed(states, Fmi3Status::Ok, None)
 }
 
-pub fn row(function: &'static str, call: Call, expect: Expect) -> Row {
+pub fn row<M: FmuModel>(function: &'static str, call: Call<M>, expect: Expect) -> Row<M> {
     Row {
         function,
         call,
@@ -84,14 +155,14 @@ pub fn row(function: &'static str, call: Call, expect: Expect) -> Row {
     }
 }
 
-/// fmi3Get/Set{VariableType} with an empty list, for the types the toy has no variable of.
+/// fmi3Get/Set{VariableType} with an empty list, for the types the rows use no variable of.
 macro_rules! empty_get {
     ($name:literal, $f:ident, $t:ty, $zero:expr) => {
         row(
             $name,
             |s, _, _| {
                 let mut value: [$t; 1] = [$zero];
-                unsafe { abi::$f::<Toy>(s.instance, ptr::null(), 0, value.as_mut_ptr(), 0) }
+                unsafe { abi::$f::<M>(s.instance, ptr::null(), 0, value.as_mut_ptr(), 0) }
             },
             ok_in(GET),
         )
@@ -103,20 +174,20 @@ macro_rules! empty_set {
             $name,
             |s, _, _| {
                 let value: [$t; 1] = [$zero];
-                unsafe { abi::$f::<Toy>(s.instance, ptr::null(), 0, value.as_ptr(), 0) }
+                unsafe { abi::$f::<M>(s.instance, ptr::null(), 0, value.as_ptr(), 0) }
             },
             ok_in(SET),
         )
     };
 }
 
-pub fn table() -> Vec<Row> {
+pub fn table<M: TableModel>() -> Vec<Row<M>> {
     use Fmi3Status as S;
     let mut rows = vec![
         row(
             "fmi3SetDebugLogging",
             |s, _, _| unsafe {
-                abi::fmi3SetDebugLogging::<Toy>(s.instance, FMI3_FALSE, 0, ptr::null())
+                abi::fmi3SetDebugLogging::<M>(s.instance, FMI3_FALSE, 0, ptr::null())
             },
             ok_in(SETABLE),
         ),
@@ -147,7 +218,7 @@ pub fn table() -> Vec<Row> {
                 let (mut a, mut b, mut c, mut d, mut e) = (0u8, 0u8, 0u8, 0u8, 0u8);
                 let mut next = 0.0;
                 unsafe {
-                    abi::fmi3UpdateDiscreteStates::<Toy>(
+                    abi::fmi3UpdateDiscreteStates::<M>(
                         s.instance, &mut a, &mut b, &mut c, &mut d, &mut e, &mut next,
                     )
                 }
@@ -171,38 +242,61 @@ pub fn table() -> Vec<Row> {
         ),
         row(
             "fmi3GetFloat64",
-            |s, _, _| s.get_f64(&[vr::X], 1).0,
+            |s, _, _| s.get_f64(&[M::table_variables().float64_get], 1).0,
             ok_in(GET),
         ),
         row(
             "fmi3GetInt32",
-            |s, _, _| s.get_i32(&[vr::STEPS], 1).0,
+            |s, _, _| {
+                let vrs = Vec::from_iter(M::table_variables().int32_get);
+                s.get_i32(&vrs, vrs.len()).0
+            },
             ok_in(GET),
         ),
         // An Enumeration is read and written through the Int64 functions.
         row(
             "fmi3GetInt64",
-            |s, _, _| s.get_i64(&[vr::MODE], 1).0,
+            |s, _, _| {
+                let vrs = Vec::from_iter(M::table_variables().int64_get);
+                s.get_i64(&vrs, vrs.len()).0
+            },
             ok_in(GET),
         ),
         row(
             "fmi3GetBoolean",
-            |s, _, _| s.get_bool(&[vr::ENABLED], 1).0,
+            |s, _, _| {
+                let vrs = Vec::from_iter(M::table_variables().boolean_get);
+                s.get_bool(&vrs, vrs.len()).0
+            },
             ok_in(GET),
         ),
         row(
             "fmi3SetFloat64",
-            |s, _, _| s.set_f64(&[vr::U], &[1.0]),
+            |s, _, _| {
+                let (vr, value) = M::table_variables().float64_set;
+                s.set_f64(&[vr], &[value])
+            },
             ok_in(SET),
         ),
         row(
             "fmi3SetInt32",
-            |s, _, _| s.set_i32(&[vr::INCREMENT], &[2]),
+            |s, _, _| {
+                let (vrs, values): (Vec<u32>, Vec<i32>) =
+                    M::table_variables().int32_set.into_iter().unzip();
+                s.set_i32(&vrs, &values)
+            },
             ok_in(SET),
         ),
         row(
             "fmi3SetBoolean",
-            |s, _, _| s.set_bool(&[vr::ENABLED], &[FMI3_TRUE]),
+            |s, _, _| {
+                let (vrs, values): (Vec<u32>, Vec<Fmi3Boolean>) = M::table_variables()
+                    .boolean_set
+                    .into_iter()
+                    .map(|(vr, value)| (vr, fmi3_bool(value)))
+                    .unzip();
+                s.set_bool(&vrs, &values)
+            },
             ok_in(SET),
         ),
         empty_get!("fmi3GetFloat32", fmi3GetFloat32, f32, 0.0),
@@ -228,7 +322,7 @@ pub fn table() -> Vec<Row> {
                 let mut sizes = [0usize; 1];
                 let mut values: [Fmi3Binary; 1] = [ptr::null()];
                 unsafe {
-                    abi::fmi3GetBinary::<Toy>(
+                    abi::fmi3GetBinary::<M>(
                         s.instance,
                         ptr::null(),
                         0,
@@ -246,7 +340,7 @@ pub fn table() -> Vec<Row> {
                 let sizes = [0usize; 1];
                 let values: [Fmi3Binary; 1] = [ptr::null()];
                 unsafe {
-                    abi::fmi3SetBinary::<Toy>(
+                    abi::fmi3SetBinary::<M>(
                         s.instance,
                         ptr::null(),
                         0,
@@ -264,16 +358,16 @@ pub fn table() -> Vec<Row> {
         row(
             "fmi3GetClock",
             |s, _, _| {
-                let (v, mut values) = ([vr::X], [FMI3_FALSE; 1]);
-                unsafe { abi::fmi3GetClock::<Toy>(s.instance, v.as_ptr(), 1, values.as_mut_ptr()) }
+                let (v, mut values) = ([M::table_variables().float64_get], [FMI3_FALSE; 1]);
+                unsafe { abi::fmi3GetClock::<M>(s.instance, v.as_ptr(), 1, values.as_mut_ptr()) }
             },
             Expect::NotProvided,
         ),
         row(
             "fmi3SetClock",
             |s, _, _| {
-                let (v, values) = ([vr::X], [FMI3_TRUE; 1]);
-                unsafe { abi::fmi3SetClock::<Toy>(s.instance, v.as_ptr(), 1, values.as_ptr()) }
+                let (v, values) = ([M::table_variables().float64_get], [FMI3_TRUE; 1]);
+                unsafe { abi::fmi3SetClock::<M>(s.instance, v.as_ptr(), 1, values.as_ptr()) }
             },
             Expect::NotProvided,
         ),
@@ -281,9 +375,9 @@ pub fn table() -> Vec<Row> {
             "fmi3GetFMUState",
             |s, _, _| {
                 let mut state = ptr::null_mut();
-                let status = unsafe { abi::fmi3GetFMUState::<Toy>(s.instance, &mut state) };
+                let status = unsafe { abi::fmi3GetFMUState::<M>(s.instance, &mut state) };
                 if !state.is_null() {
-                    unsafe { abi::fmi3FreeFMUState::<Toy>(s.instance, &mut state) };
+                    unsafe { abi::fmi3FreeFMUState::<M>(s.instance, &mut state) };
                 }
                 status
             },
@@ -307,7 +401,7 @@ pub fn table() -> Vec<Row> {
             "fmi3SerializedFMUStateSize",
             |s, saved, _| {
                 let mut size = 0;
-                unsafe { abi::fmi3SerializedFMUStateSize::<Toy>(s.instance, saved, &mut size) }
+                unsafe { abi::fmi3SerializedFMUStateSize::<M>(s.instance, saved, &mut size) }
             },
             ok_in(SETABLE),
         ),
@@ -316,7 +410,7 @@ pub fn table() -> Vec<Row> {
             |s, saved, _| {
                 let mut bytes = vec![0u8; 1 << 16];
                 unsafe {
-                    abi::fmi3SerializeFMUState::<Toy>(
+                    abi::fmi3SerializeFMUState::<M>(
                         s.instance,
                         saved,
                         bytes.as_mut_ptr(),
@@ -331,7 +425,7 @@ pub fn table() -> Vec<Row> {
             |s, _, bytes| {
                 let mut state = ptr::null_mut();
                 let status = unsafe {
-                    abi::fmi3DeserializeFMUState::<Toy>(
+                    abi::fmi3DeserializeFMUState::<M>(
                         s.instance,
                         bytes.as_ptr(),
                         bytes.len(),
@@ -339,7 +433,7 @@ pub fn table() -> Vec<Row> {
                     )
                 };
                 if !state.is_null() {
-                    unsafe { abi::fmi3FreeFMUState::<Toy>(s.instance, &mut state) };
+                    unsafe { abi::fmi3FreeFMUState::<M>(s.instance, &mut state) };
                 }
                 status
             },
@@ -352,19 +446,25 @@ pub fn table() -> Vec<Row> {
 
 /// The functions that do not apply to a Co-Simulation FMU without clocks, structural
 /// parameters, dependencies or derivatives.
-pub fn not_provided_rows() -> Vec<Row> {
-    let not = |function, call: Call| row(function, call, Expect::NotProvided);
+pub fn not_provided_rows<M: TableModel>() -> Vec<Row<M>> {
+    let not = |function, call: Call<M>| row(function, call, Expect::NotProvided);
     vec![
         not("fmi3GetNumberOfVariableDependencies", |s, _, _| {
             let mut n = 0usize;
-            unsafe { abi::fmi3GetNumberOfVariableDependencies::<Toy>(s.instance, vr::X, &mut n) }
+            unsafe {
+                abi::fmi3GetNumberOfVariableDependencies::<M>(
+                    s.instance,
+                    M::table_variables().float64_get,
+                    &mut n,
+                )
+            }
         }),
         not("fmi3GetVariableDependencies", |s, _, _| {
             let (mut a, mut b, mut c, mut d) = ([0usize; 1], [0u32; 1], [0usize; 1], [0i32; 1]);
             unsafe {
-                abi::fmi3GetVariableDependencies::<Toy>(
+                abi::fmi3GetVariableDependencies::<M>(
                     s.instance,
-                    vr::X,
+                    M::table_variables().float64_get,
                     a.as_mut_ptr(),
                     b.as_mut_ptr(),
                     c.as_mut_ptr(),
@@ -374,9 +474,14 @@ pub fn not_provided_rows() -> Vec<Row> {
             }
         }),
         not("fmi3GetDirectionalDerivative", |s, _, _| {
-            let (u, k, seed, mut out) = ([vr::X], [vr::U], [1.0], [0.0]);
+            let (u, k, seed, mut out) = (
+                [M::table_variables().float64_get],
+                [M::table_variables().float64_set.0],
+                [1.0],
+                [0.0],
+            );
             unsafe {
-                abi::fmi3GetDirectionalDerivative::<Toy>(
+                abi::fmi3GetDirectionalDerivative::<M>(
                     s.instance,
                     u.as_ptr(),
                     1,
@@ -390,9 +495,14 @@ pub fn not_provided_rows() -> Vec<Row> {
             }
         }),
         not("fmi3GetAdjointDerivative", |s, _, _| {
-            let (u, k, seed, mut out) = ([vr::X], [vr::U], [1.0], [0.0]);
+            let (u, k, seed, mut out) = (
+                [M::table_variables().float64_get],
+                [M::table_variables().float64_set.0],
+                [1.0],
+                [0.0],
+            );
             unsafe {
-                abi::fmi3GetAdjointDerivative::<Toy>(
+                abi::fmi3GetAdjointDerivative::<M>(
                     s.instance,
                     u.as_ptr(),
                     1,
@@ -406,15 +516,15 @@ pub fn not_provided_rows() -> Vec<Row> {
             }
         }),
         not("fmi3EnterConfigurationMode", |s, _, _| unsafe {
-            abi::fmi3EnterConfigurationMode::<Toy>(s.instance)
+            abi::fmi3EnterConfigurationMode::<M>(s.instance)
         }),
         not("fmi3ExitConfigurationMode", |s, _, _| unsafe {
-            abi::fmi3ExitConfigurationMode::<Toy>(s.instance)
+            abi::fmi3ExitConfigurationMode::<M>(s.instance)
         }),
         not("fmi3GetIntervalDecimal", |s, _, _| {
-            let (v, mut i, mut q) = ([vr::X], [0.0], [0i32]);
+            let (v, mut i, mut q) = ([M::table_variables().float64_get], [0.0], [0i32]);
             unsafe {
-                abi::fmi3GetIntervalDecimal::<Toy>(
+                abi::fmi3GetIntervalDecimal::<M>(
                     s.instance,
                     v.as_ptr(),
                     1,
@@ -424,9 +534,10 @@ pub fn not_provided_rows() -> Vec<Row> {
             }
         }),
         not("fmi3GetIntervalFraction", |s, _, _| {
-            let (v, mut c, mut r, mut q) = ([vr::X], [0u64], [0u64], [0i32]);
+            let (v, mut c, mut r, mut q) =
+                ([M::table_variables().float64_get], [0u64], [0u64], [0i32]);
             unsafe {
-                abi::fmi3GetIntervalFraction::<Toy>(
+                abi::fmi3GetIntervalFraction::<M>(
                     s.instance,
                     v.as_ptr(),
                     1,
@@ -437,13 +548,13 @@ pub fn not_provided_rows() -> Vec<Row> {
             }
         }),
         not("fmi3GetShiftDecimal", |s, _, _| {
-            let (v, mut i) = ([vr::X], [0.0]);
-            unsafe { abi::fmi3GetShiftDecimal::<Toy>(s.instance, v.as_ptr(), 1, i.as_mut_ptr()) }
+            let (v, mut i) = ([M::table_variables().float64_get], [0.0]);
+            unsafe { abi::fmi3GetShiftDecimal::<M>(s.instance, v.as_ptr(), 1, i.as_mut_ptr()) }
         }),
         not("fmi3GetShiftFraction", |s, _, _| {
-            let (v, mut c, mut r) = ([vr::X], [0u64], [0u64]);
+            let (v, mut c, mut r) = ([M::table_variables().float64_get], [0u64], [0u64]);
             unsafe {
-                abi::fmi3GetShiftFraction::<Toy>(
+                abi::fmi3GetShiftFraction::<M>(
                     s.instance,
                     v.as_ptr(),
                     1,
@@ -453,78 +564,70 @@ pub fn not_provided_rows() -> Vec<Row> {
             }
         }),
         not("fmi3SetIntervalDecimal", |s, _, _| {
-            let (v, i) = ([vr::X], [1.0]);
-            unsafe { abi::fmi3SetIntervalDecimal::<Toy>(s.instance, v.as_ptr(), 1, i.as_ptr()) }
+            let (v, i) = ([M::table_variables().float64_get], [1.0]);
+            unsafe { abi::fmi3SetIntervalDecimal::<M>(s.instance, v.as_ptr(), 1, i.as_ptr()) }
         }),
         not("fmi3SetIntervalFraction", |s, _, _| {
-            let (v, c, r) = ([vr::X], [1u64], [1u64]);
+            let (v, c, r) = ([M::table_variables().float64_get], [1u64], [1u64]);
             unsafe {
-                abi::fmi3SetIntervalFraction::<Toy>(
-                    s.instance,
-                    v.as_ptr(),
-                    1,
-                    c.as_ptr(),
-                    r.as_ptr(),
-                )
+                abi::fmi3SetIntervalFraction::<M>(s.instance, v.as_ptr(), 1, c.as_ptr(), r.as_ptr())
             }
         }),
         not("fmi3SetShiftDecimal", |s, _, _| {
-            let (v, i) = ([vr::X], [1.0]);
-            unsafe { abi::fmi3SetShiftDecimal::<Toy>(s.instance, v.as_ptr(), 1, i.as_ptr()) }
+            let (v, i) = ([M::table_variables().float64_get], [1.0]);
+            unsafe { abi::fmi3SetShiftDecimal::<M>(s.instance, v.as_ptr(), 1, i.as_ptr()) }
         }),
         not("fmi3SetShiftFraction", |s, _, _| {
-            let (v, c, r) = ([vr::X], [1u64], [1u64]);
+            let (v, c, r) = ([M::table_variables().float64_get], [1u64], [1u64]);
             unsafe {
-                abi::fmi3SetShiftFraction::<Toy>(s.instance, v.as_ptr(), 1, c.as_ptr(), r.as_ptr())
+                abi::fmi3SetShiftFraction::<M>(s.instance, v.as_ptr(), 1, c.as_ptr(), r.as_ptr())
             }
         }),
         not("fmi3EvaluateDiscreteStates", |s, _, _| unsafe {
-            abi::fmi3EvaluateDiscreteStates::<Toy>(s.instance)
+            abi::fmi3EvaluateDiscreteStates::<M>(s.instance)
         }),
         not("fmi3EnterContinuousTimeMode", |s, _, _| unsafe {
-            abi::fmi3EnterContinuousTimeMode::<Toy>(s.instance)
+            abi::fmi3EnterContinuousTimeMode::<M>(s.instance)
         }),
         not("fmi3CompletedIntegratorStep", |s, _, _| {
             let (mut a, mut b) = (0u8, 0u8);
-            unsafe {
-                abi::fmi3CompletedIntegratorStep::<Toy>(s.instance, FMI3_TRUE, &mut a, &mut b)
-            }
+            unsafe { abi::fmi3CompletedIntegratorStep::<M>(s.instance, FMI3_TRUE, &mut a, &mut b) }
         }),
         not("fmi3SetTime", |s, _, _| unsafe {
-            abi::fmi3SetTime::<Toy>(s.instance, 0.5)
+            abi::fmi3SetTime::<M>(s.instance, 0.5)
         }),
         not("fmi3SetContinuousStates", |s, _, _| {
             let x = [0.0];
-            unsafe { abi::fmi3SetContinuousStates::<Toy>(s.instance, x.as_ptr(), 1) }
+            unsafe { abi::fmi3SetContinuousStates::<M>(s.instance, x.as_ptr(), 1) }
         }),
         not("fmi3GetContinuousStateDerivatives", |s, _, _| {
             let mut x = [0.0];
-            unsafe { abi::fmi3GetContinuousStateDerivatives::<Toy>(s.instance, x.as_mut_ptr(), 1) }
+            unsafe { abi::fmi3GetContinuousStateDerivatives::<M>(s.instance, x.as_mut_ptr(), 1) }
         }),
         not("fmi3GetEventIndicators", |s, _, _| {
             let mut x = [0.0];
-            unsafe { abi::fmi3GetEventIndicators::<Toy>(s.instance, x.as_mut_ptr(), 1) }
+            unsafe { abi::fmi3GetEventIndicators::<M>(s.instance, x.as_mut_ptr(), 1) }
         }),
         not("fmi3GetContinuousStates", |s, _, _| {
             let mut x = [0.0];
-            unsafe { abi::fmi3GetContinuousStates::<Toy>(s.instance, x.as_mut_ptr(), 1) }
+            unsafe { abi::fmi3GetContinuousStates::<M>(s.instance, x.as_mut_ptr(), 1) }
         }),
         not("fmi3GetNominalsOfContinuousStates", |s, _, _| {
             let mut x = [0.0];
-            unsafe { abi::fmi3GetNominalsOfContinuousStates::<Toy>(s.instance, x.as_mut_ptr(), 1) }
+            unsafe { abi::fmi3GetNominalsOfContinuousStates::<M>(s.instance, x.as_mut_ptr(), 1) }
         }),
         not("fmi3GetNumberOfEventIndicators", |s, _, _| {
             let mut n = 0usize;
-            unsafe { abi::fmi3GetNumberOfEventIndicators::<Toy>(s.instance, &mut n) }
+            unsafe { abi::fmi3GetNumberOfEventIndicators::<M>(s.instance, &mut n) }
         }),
         not("fmi3GetNumberOfContinuousStates", |s, _, _| {
             let mut n = 0usize;
-            unsafe { abi::fmi3GetNumberOfContinuousStates::<Toy>(s.instance, &mut n) }
+            unsafe { abi::fmi3GetNumberOfContinuousStates::<M>(s.instance, &mut n) }
         }),
         not("fmi3GetOutputDerivatives", |s, _, _| {
-            let (v, o, mut x) = ([vr::X], [1i32], [0.0]);
+            let (v, o, mut x) = ([M::table_variables().float64_get], [1i32], [0.0]);
             unsafe {
-                abi::fmi3GetOutputDerivatives::<Toy>(
+                abi::fmi3GetOutputDerivatives::<M>(
                     s.instance,
                     v.as_ptr(),
                     1,
@@ -535,7 +638,7 @@ pub fn not_provided_rows() -> Vec<Row> {
             }
         }),
         not("fmi3ActivateModelPartition", |s, _, _| unsafe {
-            abi::fmi3ActivateModelPartition::<Toy>(s.instance, vr::X, 0.0)
+            abi::fmi3ActivateModelPartition::<M>(s.instance, M::table_variables().float64_get, 0.0)
         }),
     ]
 }
