@@ -4,7 +4,8 @@
 //! foreign serialized states, NULL fmi3DoStep outputs, a wrong instantiation token, a
 //! discarded-free Error state): the workload `scripts/memcheck` runs under valgrind memcheck
 //! (0 errors, 0 bytes definitely lost). The plant and controller pair at 1 ms, the
-//! MotionSystem at 10 ms and MotionCueing at 10 ms, each over the same time.
+//! MotionSystem at 10 ms, MotionCueing and the CueingChain at 10 ms (predictive cueing over a
+//! tenth of that time: its QP solves are slow under valgrind).
 //!
 //! It checks its own results, so a memcheck run that "passes" on a broken FMU cannot hide
 //! it: restored and deserialized runs repeat the original bit for bit, every refused call is
@@ -100,36 +101,21 @@ fn main() {
     assert!(run.system.deserialize(&bytes[..bytes.len() / 2]).is_err());
     drop(run);
 
-    // 3. MotionCueing at 10 ms, with either algorithm (1 the washout, 2 predictive cueing).
+    // 3. MotionCueing, then the CueingChain (MotionCueing and MotionSystem in one FMU), at
+    // 10 ms, with either algorithm (1 the washout, 2 predictive cueing).
     let cueing = Library3::motion_cueing();
+    let chain = Library3::cueing_chain();
     for algorithm in [1, 2] {
-        let mut run = CueingRun3::with_algorithm(&cueing, "memcheck3-cueing", algorithm);
-        run.step_size = 0.01;
         // Predictive cueing: a tenth as many steps (its QP every 10 ms is slow under valgrind).
         let cueing_steps = if algorithm == 1 {
             steps / 10
         } else {
             steps / 100
         };
-        for _ in 0..cueing_steps {
-            run.step();
-        }
-        let mut state = run.cueing.get_state();
-        let bytes = run.cueing.serialize(state);
-        let mut copy = run.cueing.deserialize(&bytes).expect("cueing bytes");
-        assert_eq!(run.cueing.set_state(copy), Fmi3Status::Ok);
-        let k = run.step_index;
-        let after: Vec<_> = (0..5).map(|_| run.step()).collect();
-        assert_eq!(run.cueing.set_state(state), Fmi3Status::Ok);
-        run.step_index = k;
-        let again: Vec<_> = (0..5).map(|_| run.step()).collect();
-        assert!(
-            after == again,
-            "algorithm {algorithm}: restored run differs"
-        );
-        assert_eq!(run.cueing.free_state(&mut state), Fmi3Status::Ok);
-        assert_eq!(run.cueing.free_state(&mut copy), Fmi3Status::Ok);
-        drop(run);
+        let run = CueingRun3::with_algorithm(&cueing, "memcheck3-cueing", algorithm);
+        restore_repeats(run, cueing_steps, algorithm);
+        let run = CueingRun3::chain(&chain, "memcheck3-chain", algorithm);
+        restore_repeats(run, cueing_steps, algorithm);
     }
 
     // 4. A wrong instantiation token, no log callback: NULL, nothing kept.
@@ -151,7 +137,32 @@ fn main() {
         )
     };
     assert!(none.is_null(), "a wrong token was accepted");
-    println!("abi3_memcheck: {steps} pair steps, {} MotionSystem and MotionCueing steps: all checks passed", steps / 10);
+    println!("abi3_memcheck: {steps} pair steps, {} MotionSystem, MotionCueing and CueingChain steps: all checks passed", steps / 10);
+}
+
+/// `steps` steps of `run` at 10 ms, then its state captured, serialized, deserialized and
+/// restored: five steps from the copy and from the restored state repeat bit for bit; every
+/// state freed.
+fn restore_repeats<const N: usize>(mut run: CueingRun3<N>, steps: usize, algorithm: i32) {
+    run.step_size = 0.01;
+    for _ in 0..steps {
+        run.step();
+    }
+    let mut state = run.cueing.get_state();
+    let bytes = run.cueing.serialize(state);
+    let mut copy = run.cueing.deserialize(&bytes).expect("cueing bytes");
+    assert_eq!(run.cueing.set_state(copy), Fmi3Status::Ok);
+    let k = run.step_index;
+    let after: Vec<_> = (0..5).map(|_| run.step()).collect();
+    assert_eq!(run.cueing.set_state(state), Fmi3Status::Ok);
+    run.step_index = k;
+    let again: Vec<_> = (0..5).map(|_| run.step()).collect();
+    assert!(
+        after == again,
+        "algorithm {algorithm}: restored run differs"
+    );
+    assert_eq!(run.cueing.free_state(&mut state), Fmi3Status::Ok);
+    assert_eq!(run.cueing.free_state(&mut copy), Fmi3Status::Ok);
 }
 
 /// Refused calls on a live plant instance: each must be an error and leave nothing behind.

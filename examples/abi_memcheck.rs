@@ -7,7 +7,10 @@
 //! (10 inner samples per step, so as many model steps as the two-FMU run), a stretch at
 //! 2.5 ms (communication points between samples), and its own error paths. Then MotionCueing
 //! the same way: the vehicle profile for the same 26 s at 10 ms, a 2.5 ms stretch, its
-//! error paths and its Error state.
+//! error paths and its Error state; then the CueingChain (MotionCueing and MotionSystem in
+//! one FMU) through the same cueing workload. Each cueing workload runs with either
+//! `algorithm`, predictive cueing (2) over a tenth of the steps (its QP solves are slow under
+//! valgrind).
 //!
 //! It also checks its own results, so a memcheck run that "passes" on a broken FMU cannot
 //! hide it: the restored and deserialized runs must repeat the original bit for bit, and
@@ -22,13 +25,14 @@ mod fmi_host;
 use std::ptr;
 
 use fmi_host::{
-    assert_cueing_worked, capturing_callbacks, value_references, CoSimulation, CueingRow,
-    CueingRun, FmuState, Instance, Library, LogSink, Row, SystemRun, ALGORITHMS, DISCARD, ERROR,
-    OK, WARNING,
+    assert_cueing_worked, capturing_callbacks, value_references, CoSimulation, CueingRun, FmuState,
+    Instance, Library, LogSink, Row, SystemRun, ALGORITHMS, DISCARD, ERROR, OK, WARNING,
 };
 use pneumatic_platform::closed_loop::Run;
-use pneumatic_platform::fmi::fnv1a64;
-use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
+use pneumatic_platform::fmi::{fnv1a64, FmuModel};
+use pneumatic_platform::fmus::{
+    ControllerFmu, CueingChainFmu, CueingFmu, MotionSystemFmu, PlantFmu,
+};
 
 fn reference(t: f64) -> [f64; 3] {
     Run::Pulse.reference(t).to_array()
@@ -126,6 +130,7 @@ fn main() {
     );
 
     let cueing_library = Library::motion_cueing();
+    let chain_library = Library::cueing_chain();
     for algorithm in ALGORITHMS {
         // Predictive cueing solves a QP every 10 ms (a few ms natively, ~50 times that under
         // valgrind): a tenth of the washout's steps still re-plan hundreds of times.
@@ -133,25 +138,54 @@ fn main() {
             1 => system_steps,
             _ => (system_steps / 10).max(30),
         };
-        motion_cueing(&cueing_library, &system_library, cueing_steps, algorithm);
+        motion_cueing::<CueingFmu, 15>(
+            &cueing_library,
+            &system_library,
+            cueing_steps,
+            algorithm,
+            |library, name, algorithm| CueingRun::with_algorithm(library, name, algorithm),
+        );
         println!(
             "memcheck workload, MotionCueing algorithm {algorithm}: {cueing_steps} steps of 10 \
+             ms, restore and deserialize repeat bit for bit, error paths refused"
+        );
+        // The same workload on the CueingChain (MotionCueing and MotionSystem in one FMU).
+        motion_cueing::<CueingChainFmu, 21>(
+            &chain_library,
+            &system_library,
+            cueing_steps,
+            algorithm,
+            |library, name, algorithm| CueingRun::chain(library, name, algorithm),
+        );
+        println!(
+            "memcheck workload, CueingChain algorithm {algorithm}: {cueing_steps} steps of 10 \
              ms, restore and deserialize repeat bit for bit, error paths refused"
         );
     }
 }
 
-fn run_cueing(run: &mut CueingRun, steps: usize) -> Vec<CueingRow> {
+fn run_cueing<const N: usize>(run: &mut CueingRun<N>, steps: usize) -> Vec<[f64; N]> {
     (0..steps).map(|_| run.step()).collect()
 }
 
-/// The MotionCueing workload with `algorithm` (1 the washout, 2 predictive cueing): the
-/// vehicle profile with state capture, restore, serialization, frees in several orders, then
-/// its error paths and its Error state.
-fn motion_cueing(cueing: &Library, system: &Library, steps: usize, algorithm: i32) {
-    type M = CueingFmu;
+/// How a cueing workload makes its runs: MotionCueing's or the CueingChain's, with an
+/// algorithm.
+type Start<const N: usize> = for<'a> fn(&'a Library, &str, i32) -> CueingRun<'a, N>;
+
+/// The workload of MotionCueing, or of the CueingChain (`M`, its runs made by `start`), with
+/// `algorithm` (1 the washout, 2 predictive cueing): the vehicle profile with state capture,
+/// restore, serialization, frees in several orders, then its error paths and its Error
+/// state.
+fn motion_cueing<M: FmuModel, const N: usize>(
+    cueing: &Library,
+    system: &Library,
+    steps: usize,
+    algorithm: i32,
+    start: Start<N>,
+) {
+    let model = M::MODEL_IDENTIFIER;
     // 1. The whole run at 10 ms, with a state captured at one third.
-    let mut run = CueingRun::with_algorithm(cueing, "memcheck-cueing", algorithm);
+    let mut run = start(cueing, "memcheck-cueing", algorithm);
     run.step_size = 0.01;
     run_cueing(&mut run, steps / 3);
     let state = run.cueing.get_state();
@@ -163,26 +197,26 @@ fn motion_cueing(cueing: &Library, system: &Library, steps: usize, algorithm: i3
     run.step_index = (steps / 3) as u64;
     assert!(
         original == run_cueing(&mut run, steps - steps / 3),
-        "MotionCueing: restored run differs"
+        "{model}: restored run differs"
     );
 
     // 3. Serialize, deserialize into a fresh instance, continue: bit for bit.
     let bytes = run.cueing.serialize(state);
-    let mut fresh = CueingRun::with_algorithm(cueing, "memcheck-cueing-fresh", algorithm);
+    let mut fresh = start(cueing, "memcheck-cueing-fresh", algorithm);
     fresh.step_size = 0.01;
     let copy = fresh
         .cueing
         .deserialize(&bytes)
-        .expect("MotionCueing bytes");
+        .expect("the serialized bytes");
     assert_eq!(fresh.cueing.set_state(copy), OK);
     fresh.step_index = (steps / 3) as u64;
     assert!(
         original == run_cueing(&mut fresh, steps - steps / 3),
-        "MotionCueing: deserialized run differs"
+        "{model}: deserialized run differs"
     );
 
     // 4. Communication points between the samples (2.5 ms), restored and repeated.
-    let mut between = CueingRun::with_algorithm(cueing, "memcheck-cueing-between", algorithm);
+    let mut between = start(cueing, "memcheck-cueing-between", algorithm);
     between.step_size = 0.0025;
     between.profile_start = 12.0;
     run_cueing(&mut between, 40);
@@ -192,7 +226,7 @@ fn motion_cueing(cueing: &Library, system: &Library, steps: usize, algorithm: i3
     between.step_index = 40;
     assert!(
         once == run_cueing(&mut between, 40),
-        "MotionCueing: 2.5 ms restore differs"
+        "{model}: 2.5 ms restore differs"
     );
 
     // 5. Frees in several orders.
@@ -206,7 +240,7 @@ fn motion_cueing(cueing: &Library, system: &Library, steps: usize, algorithm: i3
     drop(broken);
 
     // 6. The error paths.
-    let mut run = CueingRun::with_algorithm(cueing, "cueing-errors", algorithm);
+    let mut run = start(cueing, "cueing-errors", algorithm);
     run_cueing(&mut run, 100);
     let s = &run.cueing;
     let t = run.step_index as f64 * run.step_size;

@@ -1,6 +1,6 @@
 //! The communication steps of the real FMUs allocate nothing: plant and controller in a
 //! closed loop through the FMI C functions, and MotionSystem, in every controller mode, and
-//! MotionCueing, logging off.
+//! MotionCueing and the CueingChain, logging off.
 //!
 //! A dlopened FMU library allocates through its own copy of the Rust allocator, which the
 //! counting allocator of this test binary cannot see. So the steps call the generic
@@ -22,7 +22,9 @@ use pneumatic_platform::control::{CascadeParams, ControlMode, FineInterpolator};
 use pneumatic_platform::fmi::fmi2::abi;
 use pneumatic_platform::fmi::fmi2::types::{Fmi2Status, FMI2_TRUE};
 use pneumatic_platform::fmi::FmuModel;
-use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
+use pneumatic_platform::fmus::{
+    ControllerFmu, CueingChainFmu, CueingFmu, MotionSystemFmu, PlantFmu,
+};
 use pneumatic_platform::plant::PlantParams;
 
 struct Counting;
@@ -372,5 +374,94 @@ fn motion_cueing_steps_allocate_nothing() {
         }
         let r = washout.outputs().reference;
         assert_eq!(y[..3], [r.roll, r.pitch, r.heave], "h = {h}: references");
+    }
+}
+
+/// The CueingChain's steps (SetReal of the six cues, DoStep, GetReal of every output: the
+/// cueing's and the platform's) allocate nothing either, at 1 ms and at 10 ms, with the
+/// guard at work; and its references are the MotionCueing FMU's driven alike. With the
+/// default `algorithm` (1, the washout): predictive cueing allocates once per re-plan
+/// inside Clarabel 0.11.1 (its timers; docs/performance.md), which `cargo bench --bench
+/// predictive_cueing` measures and reports, so it has no zero-allocation test, as
+/// MotionCueing's has none.
+#[test]
+fn cueing_chain_steps_allocate_nothing() {
+    type M = CueingChainFmu;
+    let cues = ["f_x", "f_y", "f_z", "omega_x", "omega_y", "omega_z"];
+    let inputs = value_references::<M>(&cues);
+    let outputs: Vec<u32> = (0..M::variables().len() as u32)
+        .filter(|&vr| {
+            M::variables()[vr as usize].causality == pneumatic_platform::fmi::Causality::Output
+        })
+        .collect();
+    let position = |name: &str| {
+        let vr = value_references::<M>(&[name])[0];
+        outputs.iter().position(|&o| o == vr).unwrap()
+    };
+    let (scale_at, pitch_at) = (position("guard_scale"), position("pitch_true"));
+    let references = [
+        position("roll_ref"),
+        position("pitch_ref"),
+        position("heave_ref"),
+    ];
+    let cueing_inputs = value_references::<CueingFmu>(&cues);
+    let cueing_references = value_references::<CueingFmu>(&["roll_ref", "pitch_ref", "heave_ref"]);
+    for samples in [1, 10] {
+        let h = samples as f64 * H;
+        let session = Session::<M>::started(0.0);
+        let mut y = vec![f64::NAN; outputs.len()];
+        let (mut guarded, mut pitched) = (0, 0);
+        let mut step = |k: usize, guarded: &mut usize, pitched: &mut usize| unsafe {
+            let t = k as f64 * h;
+            let cues = vehicle_cues(t);
+            let status = abi::fmi2_set_real::<M>(session.c, inputs.as_ptr(), 6, cues.as_ptr())
+                .max(abi::fmi2_do_step::<M>(session.c, t, h, FMI2_TRUE))
+                .max(abi::fmi2_get_real::<M>(
+                    session.c,
+                    outputs.as_ptr(),
+                    outputs.len(),
+                    y.as_mut_ptr(),
+                ));
+            *guarded += usize::from(y[scale_at] < 1.0);
+            *pitched += usize::from(y[pitch_at].abs() > 1e-3);
+            status
+        };
+        let steps = WARM_UP / samples;
+        for k in 0..steps {
+            let status = step(k, &mut guarded, &mut pitched);
+            assert_eq!(status, Fmi2Status::Ok, "warm-up step {k}");
+        }
+        let counted = 20_000 / samples;
+        let before = allocations();
+        let mut worst = Fmi2Status::Ok;
+        for k in steps..steps + counted {
+            worst = worst.max(step(k, &mut guarded, &mut pitched));
+        }
+        let allocated = allocations() - before;
+        assert_eq!(worst, Fmi2Status::Ok, "h = {h}");
+        assert_eq!(allocated, 0, "h = {h}: {allocated} allocations");
+        assert!(session.log.lines().is_empty(), "h = {h}: logged");
+        assert!(guarded > 0, "h = {h}: the guard never worked");
+        assert!(pitched > 0, "h = {h}: the platform never pitched");
+
+        // MotionCueing's FMU driven by the same cues gives the same references.
+        let cueing = Session::<CueingFmu>::started(0.0);
+        let mut r = [f64::NAN; 3];
+        for k in 0..steps + counted {
+            let t = k as f64 * h;
+            let cues = vehicle_cues(t);
+            let status = unsafe {
+                abi::fmi2_set_real::<CueingFmu>(cueing.c, cueing_inputs.as_ptr(), 6, cues.as_ptr())
+                    .max(abi::fmi2_do_step::<CueingFmu>(cueing.c, t, h, FMI2_TRUE))
+                    .max(abi::fmi2_get_real::<CueingFmu>(
+                        cueing.c,
+                        cueing_references.as_ptr(),
+                        3,
+                        r.as_mut_ptr(),
+                    ))
+            };
+            assert_eq!(status, Fmi2Status::Ok, "MotionCueing step {k}");
+        }
+        assert_eq!(references.map(|i| y[i]), r, "h = {h}: references");
     }
 }

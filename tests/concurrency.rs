@@ -2,13 +2,15 @@
 //! of the one loaded library, give results bit-identical to a single-threaded run: the FMUs
 //! share no state between instances. The same for eight threads each running its own
 //! MotionSystem instance (plant and controller inside one FMU) through one loaded library,
-//! and for eight threads each running its own MotionCueing instance.
+//! and for eight threads each running its own MotionCueing instance, or its own CueingChain
+//! (MotionCueing and MotionSystem inside one FMU), with either cueing algorithm.
 
 #[path = "support/fmi_host.rs"]
 mod fmi_host;
 
 use fmi_host::{
-    assert_cueing_worked, CoSimulation, CueingRow, CueingRun, Library, Row, SystemRun, ALGORITHMS,
+    assert_cueing_worked, ChainRow, CoSimulation, CueingRow, CueingRun, Library, Row, SystemRun,
+    ALGORITHMS, CUEING_OUTPUTS,
 };
 
 #[path = "support/threads.rs"]
@@ -70,6 +72,43 @@ fn eight_motion_cueing_threads_match_a_single_threaded_run_bit_for_bit() {
         );
         for (mode, rows) in (1..=3).zip(&solo) {
             assert_cueing_worked(algorithm, mode, rows);
+        }
+    }
+}
+
+/// The CueingChain as [`run_cueing`] runs MotionCueing.
+fn run_chain(chain: &Library, algorithm: i32, mode: i32, name: &str) -> Vec<ChainRow> {
+    let mut run = CueingRun::chain(chain, name, algorithm);
+    run.step_size = [0.001, 0.01, 0.0025][(mode - 1) as usize];
+    run.profile_start = 12.0;
+    (0..STEPS).map(|_| run.step()).collect()
+}
+
+#[test]
+fn eight_cueing_chain_threads_match_a_single_threaded_run_bit_for_bit() {
+    let chain = Library::cueing_chain();
+    let cueing = Library::motion_cueing();
+    for algorithm in ALGORITHMS {
+        let solo = threads_match_solo(
+            &format!("CueingChain, algorithm {algorithm}"),
+            |mode, name| run_chain(&chain, algorithm, mode, name),
+        );
+        for (mode, rows) in (1..=3).zip(&solo) {
+            assert_cueing_worked(algorithm, mode, rows);
+            // The chain's cueing is MotionCueing's step, its references fed at every sample:
+            // its outputs are the MotionCueing FMU's, so the threads did not all go wrong the
+            // same way.
+            let alone = run_cueing(&cueing, algorithm, mode, "alone");
+            let n = CUEING_OUTPUTS.len();
+            assert!(
+                rows.iter().zip(&alone).all(|(c, m)| c[..n] == m[..]),
+                "algorithm {algorithm}, mode {mode}: the chain's cueing differs from MotionCueing"
+            );
+            // And the platform followed the references.
+            assert!(
+                rows.iter().any(|r| r[n + 1].abs() > 1e-3),
+                "algorithm {algorithm}, mode {mode}: the platform never pitched"
+            );
         }
     }
 }

@@ -27,8 +27,8 @@ mod fmi_host;
 use counting_alloc::{allocations, live_bytes, Counting};
 use fmi3_host::fmi3_value_references;
 use fmi_host::{
-    value_references, vehicle_cues, CONTROLLER_INPUTS, CONTROL_OUTPUTS, CUEING_INPUTS,
-    CUEING_OUTPUTS, PLANT_OUTPUTS, REFERENCE_INPUTS,
+    value_references, vehicle_cues, CHAIN_PLATFORM_OUTPUTS, CONTROLLER_INPUTS, CONTROL_OUTPUTS,
+    CUEING_INPUTS, CUEING_OUTPUTS, PLANT_OUTPUTS, REFERENCE_INPUTS,
 };
 use pneumatic_platform::closed_loop::Run;
 use pneumatic_platform::control::ControlMode;
@@ -37,7 +37,9 @@ use pneumatic_platform::fmi::fmi2::types::{Fmi2Status, FMI2_TRUE};
 use pneumatic_platform::fmi::fmi3::abi;
 use pneumatic_platform::fmi::fmi3::types::{Fmi3Status, FMI3_TRUE};
 use pneumatic_platform::fmi::FmuModel;
-use pneumatic_platform::fmus::{ControllerFmu, CueingFmu, MotionSystemFmu, PlantFmu};
+use pneumatic_platform::fmus::{
+    ControllerFmu, CueingChainFmu, CueingFmu, MotionSystemFmu, PlantFmu,
+};
 
 #[global_allocator]
 static ALLOCATOR: Counting = Counting;
@@ -254,6 +256,45 @@ fn motion_cueing_fmi3_steps_allocate_nothing() {
         assert!(
             rows.iter().any(|r| r[scale] < 1.0),
             "{what}: the guard never worked"
+        );
+    }
+}
+
+/// The CueingChain (MotionCueing and MotionSystem in one FMU) as MotionCueing above, the
+/// platform's pose read too. With the default `algorithm` (1, the washout): predictive
+/// cueing allocates once per re-plan inside Clarabel 0.11.1 (its timers; docs/performance.md),
+/// which `cargo bench --bench predictive_cueing` measures and reports, so it has no
+/// zero-allocation test here, as MotionCueing's has none.
+#[test]
+fn cueing_chain_fmi3_steps_allocate_nothing() {
+    type M = CueingChainFmu;
+    let inputs = refs::<M>(&CUEING_INPUTS);
+    let mut names = CUEING_OUTPUTS.to_vec();
+    names.extend(CHAIN_PLATFORM_OUTPUTS);
+    let outputs = refs::<M>(&names);
+    let scale = names.iter().position(|n| *n == "guard_scale").unwrap();
+    let pitch = names.iter().position(|n| *n == "pitch_true").unwrap();
+    for samples in [1, 10] {
+        let h = samples as f64 * H;
+        let both = Both::<M>::new(None);
+        let what = format!("CueingChain, h = {h}");
+        let rows = run_counted(
+            &what,
+            &both,
+            &inputs,
+            &outputs,
+            h,
+            WARM_UP / samples,
+            20_000 / samples,
+            |t| vehicle_cues(t).to_vec(),
+        );
+        assert!(
+            rows.iter().any(|r| r[scale] < 1.0),
+            "{what}: the guard never worked"
+        );
+        assert!(
+            rows.iter().any(|r| r[pitch].abs() > 1e-3),
+            "{what}: the platform never pitched"
         );
     }
 }

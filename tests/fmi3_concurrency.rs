@@ -1,7 +1,7 @@
 //! FMI 3.0 counterpart of tests/concurrency.rs: eight threads, each running its own FMI 3.0
 //! instance(s) through the C functions of the one loaded `*_fmi3` library, give results
 //! bit-identical to a single-threaded run (the FMUs share no state between instances); for
-//! the plant and controller pair, MotionSystem and MotionCueing. And the single-threaded
+//! the plant and controller pair, MotionSystem, MotionCueing and CueingChain. And the single-threaded
 //! FMI 3.0 runs equal the FMI 2.0 libraries' runs of the same models bit for bit, so the
 //! threads did not all go wrong the same way, and both standards compute the same numbers.
 
@@ -14,7 +14,8 @@ mod threads;
 
 use fmi3_host::{CoSimulation3, CueingRun3, Library3, SystemRun3};
 use fmi_host::{
-    assert_cueing_worked, CoSimulation, CueingRow, CueingRun, Library, Row, SystemRun, ALGORITHMS,
+    assert_cueing_worked, ChainRow, CoSimulation, CueingRow, CueingRun, Library, Row, SystemRun,
+    ALGORITHMS,
 };
 use threads::{references, threads_match_solo, STEPS};
 
@@ -87,6 +88,36 @@ fn eight_fmi3_motion_cueing_threads_match_a_single_threaded_run_and_fmi2() {
             assert!(
                 rows == &fmi2,
                 "algorithm {algorithm}, mode {mode}: FMI 3 MotionCueing differs from FMI 2"
+            );
+        }
+    }
+}
+
+fn run_chain(chain: &Library3, algorithm: i32, mode: i32, name: &str) -> Vec<ChainRow> {
+    let mut run = CueingRun3::chain(chain, name, algorithm);
+    run.step_size = CUEING_STEPS[(mode - 1) as usize];
+    run.profile_start = 12.0;
+    (0..STEPS).map(|_| run.step()).collect()
+}
+
+#[test]
+fn eight_fmi3_cueing_chain_threads_match_a_single_threaded_run_and_fmi2() {
+    let chain = Library3::cueing_chain();
+    let chain2 = Library::cueing_chain();
+    for algorithm in ALGORITHMS {
+        let solo = threads_match_solo(
+            &format!("FMI 3 CueingChain, algorithm {algorithm}"),
+            |mode, name| run_chain(&chain, algorithm, mode, name),
+        );
+        for (mode, rows) in (1..=3).zip(&solo) {
+            assert_cueing_worked(algorithm, mode, rows);
+            let mut run = CueingRun::chain(&chain2, "fmi2", algorithm);
+            run.step_size = CUEING_STEPS[(mode - 1) as usize];
+            run.profile_start = 12.0;
+            let fmi2: Vec<ChainRow> = (0..STEPS).map(|_| run.step()).collect();
+            assert!(
+                rows == &fmi2,
+                "algorithm {algorithm}, mode {mode}: FMI 3 CueingChain differs from FMI 2"
             );
         }
     }

@@ -14,7 +14,8 @@ use fmi3_support::arrays::{vr, ArrayToy};
 use fmi3_support::Session;
 use pneumatic_platform::fmi::fmi3::abi;
 use pneumatic_platform::fmi::fmi3::types::*;
-use pneumatic_platform::fmus::MotionSystemFmu;
+use pneumatic_platform::fmi::FmuModel;
+use pneumatic_platform::fmus::{CueingChainFmu, MotionSystemFmu};
 
 struct Counting;
 
@@ -126,28 +127,52 @@ fn set_step_get_cycles_allocate_nothing() {
     assert_eq!(values[3].to_bits(), (9_999.0 * h + h).to_bits());
 }
 
-#[test]
-fn motion_system_steps_allocate_nothing() {
-    let s = Session::<MotionSystemFmu>::started(0.0);
+/// 500 steps of 10 ms of a fresh `M` at rest allocate nothing.
+fn steps_at_rest_allocate_nothing<M: FmuModel>() {
+    let s = Session::<M>::started(0.0);
     let h = 0.01;
     let before = allocations();
     for i in 0..500 {
         let report = s.step(i as f64 * h, h);
         assert_eq!(report.status, Fmi3Status::Ok, "{:?}", s.log.lines());
     }
-    assert_eq!(allocations() - before, 0);
+    assert_eq!(allocations() - before, 0, "{}", M::MODEL_IDENTIFIER);
 }
 
 #[test]
-fn freeing_an_instance_returns_all_its_memory() {
+fn motion_system_steps_allocate_nothing() {
+    steps_at_rest_allocate_nothing::<MotionSystemFmu>();
+}
+
+/// The chain's cueing and platform inside one FMU (driven by vehicle cues, with the guard at
+/// work: tests/fmi3_allocations.rs).
+#[test]
+fn cueing_chain_steps_allocate_nothing() {
+    steps_at_rest_allocate_nothing::<CueingChainFmu>();
+}
+
+/// 20 instances of `M`, each stepped once with an FMU state left to the instance, leave no
+/// byte behind.
+fn freeing_returns_all_memory<M: FmuModel>() {
     // Once first, so that what the process sets up lazily on first use is not counted.
-    drop(Session::<MotionSystemFmu>::started(0.0));
+    drop(Session::<M>::started(0.0));
     let before = live_bytes();
     for _ in 0..20 {
-        let s = Session::<MotionSystemFmu>::started(0.0);
+        let s = Session::<M>::started(0.0);
         let _state = s.get_state(); // freed with the instance
         assert_eq!(s.step(0.0, 0.01).status, Fmi3Status::Ok);
         drop(s);
     }
-    assert_eq!(live_bytes() - before, 0, "bytes left after 20 instances");
+    assert_eq!(
+        live_bytes() - before,
+        0,
+        "{}: bytes left after 20 instances",
+        M::MODEL_IDENTIFIER
+    );
+}
+
+#[test]
+fn freeing_an_instance_returns_all_its_memory() {
+    freeing_returns_all_memory::<MotionSystemFmu>();
+    freeing_returns_all_memory::<CueingChainFmu>();
 }

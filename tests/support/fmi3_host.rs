@@ -21,8 +21,8 @@ use pneumatic_platform::fmi::shapes::fmi3_variables;
 use pneumatic_platform::fmi::{FmuModel, Variable};
 
 use super::fmi_host::{
-    library_path, os, symbol, vehicle_cues, CueingRow, Row, CONTROLLER_INPUTS, CONTROL_OUTPUTS,
-    CUEING_INPUTS, CUEING_OUTPUTS, PLANT_OUTPUTS, REFERENCE_INPUTS,
+    library_path, os, symbol, vehicle_cues, Row, CHAIN_PLATFORM_OUTPUTS, CONTROLLER_INPUTS,
+    CONTROL_OUTPUTS, CUEING_INPUTS, CUEING_OUTPUTS, PLANT_OUTPUTS, REFERENCE_INPUTS,
 };
 
 /// What the FMU logged: `(status, category, message)`.
@@ -137,6 +137,10 @@ impl Library3 {
 
     pub fn motion_cueing() -> Self {
         Self::load("motion_cueing_fmi3")
+    }
+
+    pub fn cueing_chain() -> Self {
+        Self::load("cueing_chain_fmi3")
     }
 }
 
@@ -526,8 +530,8 @@ impl<'a> SystemRun3<'a> {
     }
 }
 
-/// The FMI 3.0 MotionCueing, as [`super::fmi_host::CueingRun`] (same rows).
-pub struct CueingRun3<'a> {
+/// The FMI 3.0 MotionCueing (or CueingChain), as [`super::fmi_host::CueingRun`] (same rows).
+pub struct CueingRun3<'a, const N: usize = 15> {
     pub cueing: Instance3<'a>,
     inputs: Vec<Vr>,
     outputs: Vec<Vr>,
@@ -535,6 +539,7 @@ pub struct CueingRun3<'a> {
     pub step_index: u64,
     /// Where in the vehicle profile the run starts, s (0 unless set).
     pub profile_start: f64,
+    model: &'static str,
 }
 
 impl<'a> CueingRun3<'a> {
@@ -545,22 +550,39 @@ impl<'a> CueingRun3<'a> {
     /// As [`CueingRun3::new`], with `algorithm` (1 the classical washout, the default; 2
     /// predictive cueing) set in initialization mode.
     pub fn with_algorithm(library: &'a Library3, name: &str, algorithm: i32) -> Self {
-        use pneumatic_platform::fmus::CueingFmu;
-        let vr = fmi3_value_references::<CueingFmu>(&["algorithm"]);
+        Self::of::<pneumatic_platform::fmus::CueingFmu>(library, name, algorithm)
+    }
+}
+
+impl<'a> CueingRun3<'a, 21> {
+    /// The FMI 3.0 CueingChain with `algorithm` set in initialization mode.
+    pub fn chain(library: &'a Library3, name: &str, algorithm: i32) -> Self {
+        Self::of::<pneumatic_platform::fmus::CueingChainFmu>(library, name, algorithm)
+    }
+}
+
+impl<'a, const N: usize> CueingRun3<'a, N> {
+    /// `M` with `algorithm`; rows of `CUEING_OUTPUTS`, then for `N` past them the
+    /// `CHAIN_PLATFORM_OUTPUTS`.
+    fn of<M: FmuModel>(library: &'a Library3, name: &str, algorithm: i32) -> Self {
+        let vr = fmi3_value_references::<M>(&["algorithm"]);
+        let mut outputs = CUEING_OUTPUTS.to_vec();
+        outputs.extend(&CHAIN_PLATFORM_OUTPUTS[..N - CUEING_OUTPUTS.len()]);
         Self {
-            cueing: Instance3::initialized::<CueingFmu>(library, name, |instance| {
+            cueing: Instance3::initialized::<M>(library, name, |instance| {
                 assert_eq!(instance.set_i32(&vr, &[algorithm]), Fmi3Status::Ok);
             }),
-            inputs: fmi3_value_references::<CueingFmu>(&CUEING_INPUTS),
-            outputs: fmi3_value_references::<CueingFmu>(&CUEING_OUTPUTS),
+            inputs: fmi3_value_references::<M>(&CUEING_INPUTS),
+            outputs: fmi3_value_references::<M>(&outputs),
             step_size: 0.001,
             step_index: 0,
             profile_start: 0.0,
+            model: M::MODEL_IDENTIFIER,
         }
     }
 
     /// One communication step with the vehicle cues of `profile_start + t_k`.
-    pub fn step(&mut self) -> CueingRow {
+    pub fn step(&mut self) -> [f64; N] {
         let t = self.step_index as f64 * self.step_size;
         let h = self.step_size;
         assert_eq!(
@@ -569,8 +591,8 @@ impl<'a> CueingRun3<'a> {
             Fmi3Status::Ok
         );
         let step = self.cueing.do_step(t, h);
-        assert_completed(step, t, h, "MotionCueing", &self.cueing.log_lines());
-        let mut row = [0.0; 15];
+        assert_completed(step, t, h, self.model, &self.cueing.log_lines());
+        let mut row = [0.0; N];
         assert_eq!(self.cueing.get_f64(&self.outputs, &mut row), Fmi3Status::Ok);
         self.step_index += 1;
         row

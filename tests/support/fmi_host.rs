@@ -841,9 +841,10 @@ pub fn vehicle_cues(t: f64) -> [f64; 6] {
     ]
 }
 
-/// The MotionCueing FMU driven at `t_k = k·h` by the [`vehicle_cues`] of
-/// `profile_start + t_k`.
-pub struct CueingRun<'a> {
+/// The MotionCueing FMU (or the CueingChain, whose rows add the platform's
+/// [`CHAIN_PLATFORM_OUTPUTS`]) driven at `t_k = k·h` by the [`vehicle_cues`] of
+/// `profile_start + t_k`; its rows hold `N` outputs.
+pub struct CueingRun<'a, const N: usize = 15> {
     pub cueing: Instance<'a>,
     inputs: Vec<c_uint>,
     outputs: Vec<c_uint>,
@@ -851,11 +852,27 @@ pub struct CueingRun<'a> {
     pub step_index: u64,
     /// Where in the vehicle profile the run starts, s (0 unless set).
     pub profile_start: f64,
+    model: &'static str,
 }
 
 /// MotionCueing's algorithms (`algorithm`: 1 the classical washout, the default; 2 predictive
 /// cueing), for the guarantees that must hold with either.
 pub const ALGORITHMS: [c_int; 2] = [1, 2];
+
+/// The CueingChain's outputs past MotionCueing's [`CUEING_OUTPUTS`]: the platform's true and
+/// measured pose.
+pub const CHAIN_PLATFORM_OUTPUTS: [&str; 6] = [
+    "roll_true",
+    "pitch_true",
+    "heave_true",
+    "roll",
+    "pitch",
+    "heave",
+];
+
+/// What one CueingChain communication step records: MotionCueing's outputs, then the
+/// [`CHAIN_PLATFORM_OUTPUTS`].
+pub type ChainRow = [f64; 21];
 
 impl<'a> CueingRun<'a> {
     pub fn new(library: &'a Library, name: &str) -> Self {
@@ -865,12 +882,7 @@ impl<'a> CueingRun<'a> {
     /// As [`CueingRun::new`], with `algorithm` set in initialization mode.
     pub fn with_algorithm(library: &'a Library, name: &str, algorithm: c_int) -> Self {
         use pneumatic_platform::fmus::CueingFmu;
-        let vr = value_references::<CueingFmu>(&["algorithm"]);
-        Self::with_setup(library, name, |instance, phase| {
-            if phase == InitPhase::InitializationMode {
-                assert_eq!(instance.set_integer(&vr, &[algorithm]), OK);
-            }
-        })
+        Self::of::<CueingFmu>(library, name, algorithm_setup::<CueingFmu>(algorithm))
     }
 
     /// As [`CueingRun::new`], with `setup` called in Instantiated and in initialization
@@ -880,24 +892,57 @@ impl<'a> CueingRun<'a> {
         name: &str,
         setup: impl FnMut(&Instance, InitPhase),
     ) -> Self {
-        use pneumatic_platform::fmus::CueingFmu;
+        Self::of::<pneumatic_platform::fmus::CueingFmu>(library, name, setup)
+    }
+}
+
+impl<'a> CueingRun<'a, 21> {
+    /// The CueingChain FMU with `algorithm` set in initialization mode.
+    pub fn chain(library: &'a Library, name: &str, algorithm: c_int) -> Self {
+        use pneumatic_platform::fmus::CueingChainFmu;
+        Self::of::<CueingChainFmu>(library, name, algorithm_setup::<CueingChainFmu>(algorithm))
+    }
+}
+
+/// A setup that sets `M`'s `algorithm` in initialization mode.
+fn algorithm_setup<M: FmuModel>(algorithm: c_int) -> impl FnMut(&Instance, InitPhase) {
+    let vr = value_references::<M>(&["algorithm"]);
+    move |instance, phase| {
+        if phase == InitPhase::InitializationMode {
+            assert_eq!(instance.set_integer(&vr, &[algorithm]), OK);
+        }
+    }
+}
+
+impl<'a, const N: usize> CueingRun<'a, N> {
+    /// `M` (MotionCueing, or a model with its inputs and outputs first), `setup` called in
+    /// Instantiated and in initialization mode; rows of [`CUEING_OUTPUTS`], then for `N` past
+    /// them the [`CHAIN_PLATFORM_OUTPUTS`].
+    fn of<M: FmuModel>(
+        library: &'a Library,
+        name: &str,
+        setup: impl FnMut(&Instance, InitPhase),
+    ) -> Self {
+        let mut outputs = CUEING_OUTPUTS.to_vec();
+        outputs.extend(&CHAIN_PLATFORM_OUTPUTS[..N - CUEING_OUTPUTS.len()]);
         Self {
-            cueing: Instance::initialized_with::<CueingFmu>(library, name, setup),
-            inputs: value_references::<CueingFmu>(&CUEING_INPUTS),
-            outputs: value_references::<CueingFmu>(&CUEING_OUTPUTS),
+            cueing: Instance::initialized_with::<M>(library, name, setup),
+            inputs: value_references::<M>(&CUEING_INPUTS),
+            outputs: value_references::<M>(&outputs),
             step_size: 0.001,
             step_index: 0,
             profile_start: 0.0,
+            model: M::MODEL_IDENTIFIER,
         }
     }
 
     /// One communication step with the [`vehicle_cues`] of `profile_start + t_k`.
-    pub fn step(&mut self) -> CueingRow {
+    pub fn step(&mut self) -> [f64; N] {
         self.step_with(|_| {})
     }
 
     /// [`CueingRun::step`], calling `hook` with the cues set, just before fmi2DoStep.
-    pub fn step_with(&mut self, hook: impl FnOnce(&Self)) -> CueingRow {
+    pub fn step_with(&mut self, hook: impl FnOnce(&Self)) -> [f64; N] {
         let t = self.step_index as f64 * self.step_size;
         assert_eq!(
             self.cueing
@@ -909,10 +954,11 @@ impl<'a> CueingRun<'a> {
         assert_eq!(
             status,
             OK,
-            "MotionCueing doStep at {t}: {:?}",
+            "{} doStep at {t}: {:?}",
+            self.model,
             self.cueing.log_lines().last()
         );
-        let mut row = [0.0; 15];
+        let mut row = [0.0; N];
         assert_eq!(self.cueing.get_real(&self.outputs, &mut row), OK);
         self.step_index += 1;
         row
@@ -920,8 +966,9 @@ impl<'a> CueingRun<'a> {
 }
 
 /// The runs did work: the washout's guard scaled the references back in each of them; the
-/// planner moved the platform in each.
-pub fn assert_cueing_worked(algorithm: i32, mode: i32, rows: &[CueingRow]) {
+/// planner moved the platform in each. (MotionCueing's rows or the CueingChain's, which
+/// begin with them.)
+pub fn assert_cueing_worked<const N: usize>(algorithm: i32, mode: i32, rows: &[[f64; N]]) {
     if algorithm == 1 {
         assert!(
             rows.iter().any(|r| r[8] < 1.0),
