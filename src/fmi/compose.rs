@@ -20,6 +20,17 @@
 //! compiler's message names the rule). The one rule a constant cannot check, equal defaults
 //! of a shared parameter (they come from the parts' `new_default`), is
 //! [`Composition::check_shared`] on the default model, which the composed model's tests run.
+//!
+//! The layer's hooks besides the step ([`FmuModel::set_resource_directory`],
+//! [`FmuModel::keep_instance_constants`], [`FmuModel::tunable_parameters_changed`],
+//! [`FmuModel::check_deserialized`], [`FmuModel::check_step_size`]) reach every part by
+//! default: [`Builder::part`] lifts each part's hooks onto the composed model ([`PartHooks`]),
+//! the composed model names its composition in [`FmuModel::parts`], and the trait's default
+//! of each hook then forwards it to every part, in the order of the builder, through the
+//! [`Composition`] method of the same name (whose documentation says how the parts' answers
+//! combine). A composed model overrides a hook only to add what is its own. A new hook gets
+//! a field in [`PartHooks`], a method here and a default in [`FmuModel`] that calls it: no
+//! composed model has to be told.
 
 use std::any::TypeId;
 
@@ -32,9 +43,30 @@ pub const MAX_PARTS: usize = 4;
 pub const MAX_ENUMERATION_TYPES: usize = 8;
 
 /// How a composed model reaches its part `P`. Each part type appears once in a model.
+/// [`part_of!`](crate::part_of) writes it.
 pub trait PartOf<P: FmuModel> {
     fn part(&self) -> &P;
     fn part_mut(&mut self) -> &mut P;
+}
+
+/// `part_of!(Model, field: Part, ...)`: `Model` reaches each `Part` as its `field`
+/// ([`PartOf`]).
+#[macro_export]
+macro_rules! part_of {
+    ($model:ty, $($field:ident: $part:ty),+ $(,)?) => {
+        $(
+            impl $crate::fmi::compose::PartOf<$part> for $model {
+                #[inline]
+                fn part(&self) -> &$part {
+                    &self.$field
+                }
+                #[inline]
+                fn part_mut(&mut self) -> &mut $part {
+                    &mut self.$field
+                }
+            }
+        )+
+    };
 }
 
 /// A composed model: its table, a constant (see the module's documentation).
@@ -53,6 +85,71 @@ pub struct Composition<M: 'static> {
     connections: &'static [Connection<M>],
     /// For each part, the range of `connections` that feeds it.
     receivers: &'static [Receiver],
+    /// Each part's hooks, in the order of the builder.
+    parts: &'static [PartHooks<M>],
+}
+
+/// The [`FmuModel`] hooks of one part, lifted onto the composed model `M` (see the module's
+/// documentation): what [`Composition`] forwards to every part.
+pub struct PartHooks<M> {
+    /// The part's model identifier, which prefixes its messages where the hook's own do not
+    /// name a variable of the composed model.
+    part: &'static str,
+    set_resource_directory: fn(&mut M, &str),
+    keep_instance_constants: fn(&mut M, &M) -> Result<(), String>,
+    tunable_parameters_changed: fn(&mut M) -> Result<(), String>,
+    check_deserialized: fn(&M) -> Result<(), String>,
+    check_step_size: fn(&M, f64) -> Result<(), String>,
+}
+
+impl<M> PartHooks<M> {
+    /// Part `P`'s hooks, reached through `M`'s [`PartOf`].
+    const fn of<P: FmuModel>() -> Self
+    where
+        M: PartOf<P>,
+    {
+        PartHooks {
+            part: P::MODEL_IDENTIFIER,
+            set_resource_directory: set_resource_directory_of::<M, P>,
+            keep_instance_constants: keep_instance_constants_of::<M, P>,
+            tunable_parameters_changed: tunable_parameters_changed_of::<M, P>,
+            check_deserialized: check_deserialized_of::<M, P>,
+            check_step_size: check_step_size_of::<M, P>,
+        }
+    }
+
+    const EMPTY: Self = PartHooks {
+        part: "",
+        set_resource_directory: |_, _| {},
+        keep_instance_constants: |_, _| Ok(()),
+        tunable_parameters_changed: |_| Ok(()),
+        check_deserialized: |_| Ok(()),
+        check_step_size: |_, _| Ok(()),
+    };
+}
+
+fn set_resource_directory_of<M: PartOf<P>, P: FmuModel>(model: &mut M, directory: &str) {
+    model.part_mut().set_resource_directory(directory);
+}
+
+fn keep_instance_constants_of<M: PartOf<P>, P: FmuModel>(
+    model: &mut M,
+    replaced: &M,
+) -> Result<(), String> {
+    model.part_mut().keep_instance_constants(replaced.part())
+}
+
+fn tunable_parameters_changed_of<M: PartOf<P>, P: FmuModel>(model: &mut M) -> Result<(), String> {
+    model.part_mut().tunable_parameters_changed()
+}
+
+fn check_deserialized_of<M: PartOf<P>, P: FmuModel>(model: &M) -> Result<(), String> {
+    model.part().check_deserialized()
+}
+
+#[inline]
+fn check_step_size_of<M: PartOf<P>, P: FmuModel>(model: &M, h: f64) -> Result<(), String> {
+    model.part().check_step_size(h)
 }
 
 /// The connections into one part: `connections[start..end]`.
@@ -158,6 +255,62 @@ impl<M> Composition<M> {
     pub fn connections(&self) -> impl Iterator<Item = &Connection<M>> {
         self.connections.iter()
     }
+
+    /// The parts' model identifiers, in the order of the builder.
+    pub fn part_names(&self) -> impl Iterator<Item = &'static str> + '_ {
+        self.parts.iter().map(|part| part.part)
+    }
+
+    /// [`FmuModel::set_resource_directory`]: every part gets the directory, and reads its
+    /// own resources there as in its own FMU.
+    pub fn set_resource_directory(&self, model: &mut M, directory: &str) {
+        for part in self.parts {
+            (part.set_resource_directory)(model, directory);
+        }
+    }
+
+    /// [`FmuModel::keep_instance_constants`]: every part takes over its constants from the
+    /// same part of `replaced`, in order; the first error wins, prefixed with its part's
+    /// name (the layer then refuses the call and keeps the instance it had, so what the
+    /// parts before took over is dropped with the new model).
+    pub fn keep_instance_constants(&self, model: &mut M, replaced: &M) -> Result<(), String> {
+        for part in self.parts {
+            (part.keep_instance_constants)(model, replaced)
+                .map_err(|e| format!("{}: {e}", part.part))?;
+        }
+        Ok(())
+    }
+
+    /// [`FmuModel::tunable_parameters_changed`]: every part checks and takes its tunable
+    /// parameters, in order; the first error wins, unprefixed (it names the variable, which
+    /// is the composed model's under the same name), and the layer then restores the
+    /// previous values of all the parts.
+    pub fn tunable_parameters_changed(&self, model: &mut M) -> Result<(), String> {
+        for part in self.parts {
+            (part.tunable_parameters_changed)(model)?;
+        }
+        Ok(())
+    }
+
+    /// [`FmuModel::check_deserialized`]: every part checks its own state, in order (the
+    /// first error wins, prefixed with its part's name), then the shared parameters must
+    /// hold one value in all parts ([`Composition::check_shared`]).
+    pub fn check_deserialized(&self, model: &M) -> Result<(), String> {
+        for part in self.parts {
+            (part.check_deserialized)(model).map_err(|e| format!("{}: {e}", part.part))?;
+        }
+        self.check_shared(model)
+    }
+
+    /// [`FmuModel::check_step_size`]: a step is allowed only if every part allows it; the
+    /// first refusal wins, unprefixed (it states the limit and the parameter that sets it).
+    #[inline]
+    pub fn check_step_size(&self, model: &M, h: f64) -> Result<(), String> {
+        for part in self.parts {
+            (part.check_step_size)(model, h)?;
+        }
+        Ok(())
+    }
 }
 
 /// Copies each connection's value from its output to its input.
@@ -196,6 +349,7 @@ pub struct Builder<M: 'static, const CAP: usize> {
     entries: [Entry<M>; CAP],
     len: usize,
     parts: [(&'static str, TypeId); MAX_PARTS],
+    hooks: [PartHooks<M>; MAX_PARTS],
     n_parts: usize,
     enumeration_types: [EnumerationType; MAX_ENUMERATION_TYPES],
     n_enumeration_types: usize,
@@ -213,6 +367,8 @@ pub struct Tables<M: 'static, const CAP: usize> {
     n_connections: usize,
     receivers: [Receiver; MAX_PARTS],
     n_receivers: usize,
+    hooks: [PartHooks<M>; MAX_PARTS],
+    n_parts: usize,
 }
 
 impl<M: Composed, const CAP: usize> Default for Builder<M, CAP> {
@@ -227,6 +383,7 @@ impl<M: Composed, const CAP: usize> Builder<M, CAP> {
             entries: [const { Entry::EMPTY }; CAP],
             len: 0,
             parts: [("", TypeId::of::<()>()); MAX_PARTS],
+            hooks: [const { PartHooks::EMPTY }; MAX_PARTS],
             n_parts: 0,
             enumeration_types: [NO_ENUMERATION_TYPE; MAX_ENUMERATION_TYPES],
             n_enumeration_types: 0,
@@ -245,6 +402,7 @@ impl<M: Composed, const CAP: usize> Builder<M, CAP> {
         );
         let part_index = self.n_parts;
         self.parts[part_index] = (P::MODEL_IDENTIFIER, TypeId::of::<P>());
+        self.hooks[part_index] = PartHooks::of::<P>();
         self.n_parts += 1;
         let variables = P::VARIABLES;
         let mut f = 0;
@@ -308,6 +466,8 @@ impl<M: Composed, const CAP: usize> Builder<M, CAP> {
             n_connections: 0,
             receivers: [Receiver::EMPTY; MAX_PARTS],
             n_receivers: 0,
+            hooks: self.hooks,
+            n_parts: self.n_parts,
         };
         self.connect(&mut tables);
         self.merge(&mut tables);
@@ -424,6 +584,7 @@ impl<M, const CAP: usize> Tables<M, CAP> {
             shared: self.shared.split_at(self.n_shared).0,
             connections: self.connections.split_at(self.n_connections).0,
             receivers: self.receivers.split_at(self.n_receivers).0,
+            parts: self.hooks.split_at(self.n_parts).0,
         }
     }
 }
@@ -769,6 +930,12 @@ impl<M> Clone for Member<M> {
     }
 }
 impl<M> Copy for Member<M> {}
+impl<M> Clone for PartHooks<M> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<M> Copy for PartHooks<M> {}
 
 #[inline]
 fn read_slot<M: PartOf<P>, P: FmuModel>(model: &M, slot: usize) -> f64 {

@@ -3,6 +3,7 @@
 use serde::{de::DeserializeOwned, Serialize};
 use std::fmt;
 
+use super::compose::Composition;
 use super::Variable;
 
 /// An FMI Enumeration type (a `SimpleType` in modelDescription.xml).
@@ -140,44 +141,66 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// were set since. So it must derive the whole starting state from the parameters alone.
     fn initialize(&mut self, start_time: f64) -> Result<(), String>;
 
+    /// A composed model's composition ([`crate::fmi::compose`]): the defaults of the hooks
+    /// below (resource directory, instance constants, tunable parameters, deserialized
+    /// states, step sizes) then forward each to every part, combined as the [`Composition`]
+    /// method of the same name says. Default: `None`, a model of its own, whose hooks'
+    /// defaults do nothing (or accept).
+    fn parts() -> Option<&'static Composition<Self>> {
+        None
+    }
+
     /// Hands the model the FMU's `resources` directory (ending in a path separator), once,
     /// at instantiation (fmi2Instantiate's `fmuResourceLocation`, fmi3InstantiateCoSimulation's
     /// `resourcePath`), when the master gave a usable one. What a model takes from its
     /// resources is a constant of the instance, never part of the FMU state: it keeps the
     /// directory and reads its files when it initializes (never on the hot path), and the
     /// layer carries both over whenever it replaces the model
-    /// ([`FmuModel::keep_instance_constants`]). Default: the model needs no resources.
-    fn set_resource_directory(&mut self, _directory: &str) {}
+    /// ([`FmuModel::keep_instance_constants`]). Default: the model needs no resources (a
+    /// composed model: every part gets the directory).
+    fn set_resource_directory(&mut self, directory: &str) {
+        if let Some(parts) = Self::parts() {
+            parts.set_resource_directory(self, directory);
+        }
+    }
 
     /// Called on the model the FMI layer puts in place of `replaced` (fmi2Reset, fmi3Reset,
     /// setting an FMU state): takes over the instance's constants `replaced` holds (what
     /// [`FmuModel::set_resource_directory`] gave and what was read from the resources), so
     /// a state restored, even one serialized by another instance, runs with this instance's
     /// resources. An error (a state that needs a resource this instance cannot read) refuses
-    /// the call and leaves the instance as it was. Default: nothing to keep.
-    fn keep_instance_constants(&mut self, _replaced: &Self) -> Result<(), String> {
-        Ok(())
+    /// the call and leaves the instance as it was. Default: nothing to keep (a composed
+    /// model: every part keeps its own).
+    fn keep_instance_constants(&mut self, replaced: &Self) -> Result<(), String> {
+        Self::parts().map_or(Ok(()), |parts| {
+            parts.keep_instance_constants(self, replaced)
+        })
     }
 
     /// Called after tunable parameters were set between steps. On error the FMI layer
-    /// restores the previous values. The error names the offending variable.
-    fn tunable_parameters_changed(&mut self) -> Result<(), String>;
+    /// restores the previous values. The error names the offending variable. Default:
+    /// nothing to check (a composed model: every part checks its own).
+    fn tunable_parameters_changed(&mut self) -> Result<(), String> {
+        Self::parts().map_or(Ok(()), |parts| parts.tunable_parameters_changed(self))
+    }
 
     /// Checks a model decoded by fmi2DeSerializeFMUstate before the state is accepted. The
     /// bytes passed the envelope's checksum, yet they may come from another build with the
     /// same `STATE_VERSION` or have been edited: the model refuses what its own computations
     /// cannot produce (derived constants that do not match its parameters, states outside
     /// their limits) wherever running it could panic, take unbounded time or output NaN.
-    /// The message says what is wrong.
+    /// The message says what is wrong. Default: nothing to check (a composed model: every
+    /// part checks its own, then the shared parameters must agree).
     fn check_deserialized(&self) -> Result<(), String> {
-        Ok(())
+        Self::parts().map_or(Ok(()), |parts| parts.check_deserialized(self))
     }
 
     /// Refuses a step the model cannot compute in bounded time (for example one that needs
     /// more controller samples than a step may run), before anything is computed. The
-    /// message says what the limit is.
-    fn check_step_size(&self, _h: f64) -> Result<(), String> {
-        Ok(())
+    /// message says what the limit is. Default: any step (a composed model: a step every
+    /// part allows).
+    fn check_step_size(&self, h: f64) -> Result<(), String> {
+        Self::parts().map_or(Ok(()), |parts| parts.check_step_size(self, h))
     }
 
     /// Advances the model from `t` over `h` (> 0, finite, already checked) with the inputs

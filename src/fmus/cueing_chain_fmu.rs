@@ -18,7 +18,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::{CueingFmu, MotionSystemFmu};
-use crate::fmi::compose::{feed, Builder, Composed, Composition, PartOf, Tables};
+use crate::fmi::compose::{feed, Builder, Composed, Composition, Tables};
 use crate::fmi::{DefaultExperiment, EnumerationType, FmuModel, StepLog, StepOutcome, Variable};
 use crate::sampling::first_index_at_or_after_with_inverse;
 
@@ -38,27 +38,7 @@ pub struct CueingChainFmu {
     start_time: Option<f64>,
 }
 
-impl PartOf<CueingFmu> for CueingChainFmu {
-    #[inline]
-    fn part(&self) -> &CueingFmu {
-        &self.cueing
-    }
-    #[inline]
-    fn part_mut(&mut self) -> &mut CueingFmu {
-        &mut self.cueing
-    }
-}
-
-impl PartOf<MotionSystemFmu> for CueingChainFmu {
-    #[inline]
-    fn part(&self) -> &MotionSystemFmu {
-        &self.motion
-    }
-    #[inline]
-    fn part_mut(&mut self) -> &mut MotionSystemFmu {
-        &mut self.motion
-    }
-}
+crate::part_of!(CueingChainFmu, cueing: CueingFmu, motion: MotionSystemFmu);
 
 /// Room for the parts' variables together.
 const CAPACITY: usize = CueingFmu::VARIABLES.len() + MotionSystemFmu::VARIABLES.len();
@@ -161,6 +141,14 @@ impl FmuModel for CueingChainFmu {
         }
     }
 
+    /// The hooks besides the step go to both parts, the layer's default
+    /// ([`crate::fmi::compose`]): the cueing reads its preview in the resource directory
+    /// (`preview`) and keeps it across restored states as in its own FMU, and each part
+    /// bounds the step by its own limit.
+    fn parts() -> Option<&'static Composition<Self>> {
+        Some(Self::composition())
+    }
+
     fn initialize(&mut self, start_time: f64) -> Result<(), String> {
         // The parts' own messages ("invalid parameter NAME = VALUE: ..."), unprefixed: the
         // parameters are the chain's under the same names.
@@ -175,40 +163,14 @@ impl FmuModel for CueingChainFmu {
         Ok(())
     }
 
-    /// Both parts get the directory: the cueing reads its preview there (`preview`), as in
-    /// its own FMU.
-    fn set_resource_directory(&mut self, directory: &str) {
-        self.cueing.set_resource_directory(directory);
-        self.motion.set_resource_directory(directory);
-    }
-
-    fn keep_instance_constants(&mut self, replaced: &Self) -> Result<(), String> {
-        self.cueing
-            .keep_instance_constants(&replaced.cueing)
-            .map_err(|e| format!("cueing: {e}"))?;
-        self.motion.keep_instance_constants(&replaced.motion)
-    }
-
-    fn tunable_parameters_changed(&mut self) -> Result<(), String> {
-        self.cueing.tunable_parameters_changed()?;
-        self.motion.tunable_parameters_changed()
-    }
-
+    /// The parts' checks and the shared parameters (the layer's), then the chain's own
+    /// clock.
     fn check_deserialized(&self) -> Result<(), String> {
-        self.cueing
-            .check_deserialized()
-            .map_err(|e| format!("cueing: {e}"))?;
-        self.motion.check_deserialized()?;
+        Self::composition().check_deserialized(self)?;
         match self.start_time {
-            Some(t) if !t.is_finite() => return Err("the start time is not finite".into()),
-            _ => {}
+            Some(t) if !t.is_finite() => Err("the start time is not finite".into()),
+            _ => Ok(()),
         }
-        Self::composition().check_shared(self)
-    }
-
-    fn check_step_size(&self, h: f64) -> Result<(), String> {
-        self.cueing.check_step_size(h)?;
-        self.motion.check_step_size(h)
     }
 
     /// The step cut at the cueing's sample instants (see the module's documentation), a
@@ -338,6 +300,29 @@ mod tests {
         apart.cueing = CueingFmu::new_default();
         let error = composition.check_shared(&apart).unwrap_err();
         assert!(error.contains("stroke"), "{error}");
+    }
+
+    /// The layer forwards every hook to both parts ([`crate::fmi::compose`]): a step only
+    /// predictive cueing's sample limit refuses, and one only MotionSystem's controller
+    /// refuses, are each refused by the chain as by that part.
+    #[test]
+    fn every_hook_reaches_both_parts() {
+        let composition = CueingChainFmu::composition();
+        let parts: Vec<_> = composition.part_names().collect();
+        assert_eq!(parts, ["MotionCueing", "MotionSystem"]);
+        let mut model = CueingChainFmu::new_default();
+        set_integer(&mut model, "algorithm", 2);
+        let h = 200.0; // 2e5 planner samples of 1 ms, 2e5 controller samples
+        let refusal = model.cueing.check_step_size(h);
+        assert!(refusal.is_err() && model.motion.check_step_size(h).is_ok());
+        assert_eq!(model.check_step_size(h), refusal);
+        let mut model = CueingChainFmu::new_default();
+        set_real(&mut model, "T_cueing", 0.01);
+        let h = 2e4; // 2e6 washout samples of 10 ms, 2e7 controller samples of 1 ms
+        let refusal = model.motion.check_step_size(h);
+        assert!(refusal.is_err() && model.cueing.check_step_size(h).is_ok());
+        assert_eq!(model.check_step_size(h), refusal);
+        assert_eq!(model.check_step_size(1.0), Ok(()));
     }
 
     /// A braking pulse and a road bump, sampled every 10 ms.

@@ -15,7 +15,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::{ControllerFmu, PlantFmu};
-use crate::fmi::compose::{feed, Builder, Composed, Composition, PartOf, Tables};
+use crate::fmi::compose::{feed, Builder, Composed, Composition, Tables};
 use crate::fmi::{DefaultExperiment, EnumerationType, FmuModel, StepLog, StepOutcome, Variable};
 
 /// How far (in inner samples) a master's communication point may drift off a sample instant
@@ -35,27 +35,7 @@ pub struct MotionSystemFmu {
     plant: PlantFmu,
 }
 
-impl PartOf<PlantFmu> for MotionSystemFmu {
-    #[inline]
-    fn part(&self) -> &PlantFmu {
-        &self.plant
-    }
-    #[inline]
-    fn part_mut(&mut self) -> &mut PlantFmu {
-        &mut self.plant
-    }
-}
-
-impl PartOf<ControllerFmu> for MotionSystemFmu {
-    #[inline]
-    fn part(&self) -> &ControllerFmu {
-        &self.controller
-    }
-    #[inline]
-    fn part_mut(&mut self) -> &mut ControllerFmu {
-        &mut self.controller
-    }
-}
+crate::part_of!(MotionSystemFmu, plant: PlantFmu, controller: ControllerFmu);
 
 /// Room for the parts' variables together.
 const CAPACITY: usize = ControllerFmu::VARIABLES.len() + PlantFmu::VARIABLES.len();
@@ -222,6 +202,14 @@ impl FmuModel for MotionSystemFmu {
         }
     }
 
+    /// The hooks besides the step (resource directory, instance constants, tunable
+    /// parameters, deserialized states, step sizes) go to both parts, the layer's default
+    /// ([`crate::fmi::compose`]): neither part needs resources today, and the controller
+    /// bounds the step.
+    fn parts() -> Option<&'static Composition<Self>> {
+        Some(Self::composition())
+    }
+
     fn initialize(&mut self, start_time: f64) -> Result<(), String> {
         self.plant.initialize(start_time)?;
         self.controller.initialize(start_time)?;
@@ -232,41 +220,6 @@ impl FmuModel for MotionSystemFmu {
             Self::composition().connections_into::<ControllerFmu>(),
         );
         Ok(())
-    }
-
-    /// Each part gets the directory (neither needs resources today; a part that did would
-    /// find them as in its own FMU).
-    fn set_resource_directory(&mut self, directory: &str) {
-        self.plant.set_resource_directory(directory);
-        self.controller.set_resource_directory(directory);
-    }
-
-    fn keep_instance_constants(&mut self, replaced: &Self) -> Result<(), String> {
-        self.plant
-            .keep_instance_constants(&replaced.plant)
-            .map_err(|e| format!("plant: {e}"))?;
-        self.controller
-            .keep_instance_constants(&replaced.controller)
-            .map_err(|e| format!("controller: {e}"))
-    }
-
-    fn tunable_parameters_changed(&mut self) -> Result<(), String> {
-        self.plant.tunable_parameters_changed()?;
-        self.controller.tunable_parameters_changed()
-    }
-
-    fn check_deserialized(&self) -> Result<(), String> {
-        self.plant
-            .check_deserialized()
-            .map_err(|e| format!("plant: {e}"))?;
-        self.controller
-            .check_deserialized()
-            .map_err(|e| format!("controller: {e}"))?;
-        Self::composition().check_shared(self)
-    }
-
-    fn check_step_size(&self, h: f64) -> Result<(), String> {
-        self.controller.check_step_size(h)
     }
 
     fn do_step(&mut self, t: f64, h: f64, log: &mut dyn StepLog) -> StepOutcome {
