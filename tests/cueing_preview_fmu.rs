@@ -98,12 +98,39 @@ impl Drop for Resources {
     }
 }
 
-/// What the tests do with an instance, in either standard.
-trait Host {
+/// One standard's session, as the tests drive it: the calls whose arguments or status types
+/// differ between FMI 2.0 and FMI 3.0, with nothing else in them. [`Host`] is written once
+/// over it.
+trait Session {
+    type Status: PartialEq + Copy + std::fmt::Debug;
+    const OK: Self::Status;
+    /// algorithm = 2, gravity, preview_start and `preview`, in initialization mode.
     fn set_parameters(&self, preview: bool) -> bool;
     fn enter(&self) -> bool;
-    /// fmi2/3ExitInitializationMode: Ok, or the Error's logged messages.
-    fn exit(&self) -> Result<(), String>;
+    fn exit_init(&self) -> Self::Status;
+    /// Sets the cues, steps from `t` over [`H`], reads the [`OUTPUTS`].
+    fn step_with(&self, t: f64, cues: [f64; 6]) -> (Self::Status, Vec<f64>);
+    fn get_state(&self) -> *mut std::ffi::c_void;
+    fn set_state(&self, state: *mut std::ffi::c_void) -> Self::Status;
+    fn serialize(&self, state: *mut std::ffi::c_void) -> Vec<u8>;
+    fn deserialize(&self, bytes: &[u8]) -> Option<*mut std::ffi::c_void>;
+    fn reset(&self) -> Self::Status;
+    /// The messages logged since the last call, one string.
+    fn messages(&self) -> String;
+
+    /// Ok, or the messages the call that gave `status` logged.
+    fn result(&self, status: Self::Status) -> Result<(), String> {
+        if status == Self::OK {
+            Ok(())
+        } else {
+            Err(self.messages())
+        }
+    }
+}
+
+/// What the tests do with an instance, in either standard.
+trait Host {
+    fn start(&self, preview: bool) -> Result<(), String>;
     fn step(&self, t: f64, cues: [f64; 6]) -> [f64; 4];
     fn state(&self) -> *mut std::ffi::c_void;
     fn restore(&self, state: *mut std::ffi::c_void) -> Result<(), String>;
@@ -112,28 +139,45 @@ trait Host {
     fn reset(&self) -> bool;
 }
 
+impl<S: Session> Host for S {
+    /// Initialization with `preview`: Ok, or the messages of fmi2/3ExitInitializationMode's
+    /// Error.
+    fn start(&self, preview: bool) -> Result<(), String> {
+        assert!(self.enter() && self.set_parameters(preview));
+        self.result(self.exit_init())
+    }
+    fn step(&self, t: f64, cues: [f64; 6]) -> [f64; 4] {
+        let (status, outputs) = self.step_with(t, cues);
+        assert_eq!(status, S::OK, "{}", self.messages());
+        outputs.try_into().unwrap()
+    }
+    fn state(&self) -> *mut std::ffi::c_void {
+        self.get_state()
+    }
+    fn restore(&self, state: *mut std::ffi::c_void) -> Result<(), String> {
+        self.result(self.set_state(state))
+    }
+    fn bytes(&self, state: *mut std::ffi::c_void) -> Vec<u8> {
+        self.serialize(state)
+    }
+    fn deserialized(&self, bytes: &[u8]) -> *mut std::ffi::c_void {
+        self.deserialize(bytes).expect("deserialize")
+    }
+    fn reset(&self) -> bool {
+        Session::reset(self) == S::OK
+    }
+}
+
 type Fmi2 = fmi2_support::Session<CueingFmu>;
 type Fmi3 = fmi3_support::Session<CueingFmu>;
 
-fn messages2(s: &Fmi2) -> String {
-    s.log
-        .take()
-        .into_iter()
-        .map(|l| l.message)
-        .collect::<Vec<_>>()
-        .join(" | ")
+fn joined(lines: impl IntoIterator<Item = String>) -> String {
+    lines.into_iter().collect::<Vec<_>>().join(" | ")
 }
 
-fn messages3(s: &Fmi3) -> String {
-    s.log
-        .take()
-        .into_iter()
-        .map(|l| l.message)
-        .collect::<Vec<_>>()
-        .join(" | ")
-}
-
-impl Host for Fmi2 {
+impl Session for Fmi2 {
+    type Status = Fmi2Status;
+    const OK: Fmi2Status = Fmi2Status::Ok;
     fn set_parameters(&self, preview: bool) -> bool {
         self.set_integer(vr("algorithm"), 2) == Fmi2Status::Ok
             && self.set_real(vr("gravity"), 9.81) == Fmi2Status::Ok
@@ -144,38 +188,37 @@ impl Host for Fmi2 {
     fn enter(&self) -> bool {
         self.setup(0.0, None) == Fmi2Status::Ok && self.enter_init() == Fmi2Status::Ok
     }
-    fn exit(&self) -> Result<(), String> {
-        match self.exit_init() {
-            Fmi2Status::Ok => Ok(()),
-            _ => Err(messages2(self)),
-        }
+    fn exit_init(&self) -> Fmi2Status {
+        Fmi2::exit_init(self)
     }
-    fn step(&self, t: f64, cues: [f64; 6]) -> [f64; 4] {
+    fn step_with(&self, t: f64, cues: [f64; 6]) -> (Fmi2Status, Vec<f64>) {
         assert_eq!(self.set_reals(&vrs(&CUES), &cues), Fmi2Status::Ok);
-        assert_eq!(self.step(t, H), Fmi2Status::Ok, "{}", messages2(self));
-        self.get_reals(&vrs(&OUTPUTS)).unwrap().try_into().unwrap()
+        let status = Fmi2::step(self, t, H);
+        (status, self.get_reals(&vrs(&OUTPUTS)).unwrap_or_default())
     }
-    fn state(&self) -> *mut std::ffi::c_void {
-        self.get_state()
+    fn get_state(&self) -> *mut std::ffi::c_void {
+        Fmi2::get_state(self)
     }
-    fn restore(&self, state: *mut std::ffi::c_void) -> Result<(), String> {
-        match self.set_state(state) {
-            Fmi2Status::Ok => Ok(()),
-            _ => Err(messages2(self)),
-        }
+    fn set_state(&self, state: *mut std::ffi::c_void) -> Fmi2Status {
+        Fmi2::set_state(self, state)
     }
-    fn bytes(&self, state: *mut std::ffi::c_void) -> Vec<u8> {
-        self.serialize(state)
+    fn serialize(&self, state: *mut std::ffi::c_void) -> Vec<u8> {
+        Fmi2::serialize(self, state)
     }
-    fn deserialized(&self, bytes: &[u8]) -> *mut std::ffi::c_void {
-        self.deserialize(bytes).expect("deserialize")
+    fn deserialize(&self, bytes: &[u8]) -> Option<*mut std::ffi::c_void> {
+        Fmi2::deserialize(self, bytes).ok()
     }
-    fn reset(&self) -> bool {
-        self.reset() == Fmi2Status::Ok
+    fn reset(&self) -> Fmi2Status {
+        Fmi2::reset(self)
+    }
+    fn messages(&self) -> String {
+        joined(self.log.take().into_iter().map(|l| l.message))
     }
 }
 
-impl Host for Fmi3 {
+impl Session for Fmi3 {
+    type Status = Fmi3Status;
+    const OK: Fmi3Status = Fmi3Status::Ok;
     fn set_parameters(&self, preview: bool) -> bool {
         self.set_i32(&[vr("algorithm")], &[2]) == Fmi3Status::Ok
             && self.set_f64(
@@ -188,37 +231,33 @@ impl Host for Fmi3 {
     fn enter(&self) -> bool {
         self.enter_init(0.0, None) == Fmi3Status::Ok
     }
-    fn exit(&self) -> Result<(), String> {
-        match self.exit_init() {
-            Fmi3Status::Ok => Ok(()),
-            _ => Err(messages3(self)),
-        }
+    fn exit_init(&self) -> Fmi3Status {
+        Fmi3::exit_init(self)
     }
-    fn step(&self, t: f64, cues: [f64; 6]) -> [f64; 4] {
+    fn step_with(&self, t: f64, cues: [f64; 6]) -> (Fmi3Status, Vec<f64>) {
         assert_eq!(self.set_f64(&vrs(&CUES), &cues), Fmi3Status::Ok);
         let step = Fmi3::step(self, t, H);
-        assert_eq!(step.status, Fmi3Status::Ok, "{}", messages3(self));
         let (status, values) = self.get_f64(&vrs(&OUTPUTS), OUTPUTS.len());
         assert_eq!(status, Fmi3Status::Ok);
-        values.try_into().unwrap()
+        (step.status, values)
     }
-    fn state(&self) -> *mut std::ffi::c_void {
-        self.get_state()
+    fn get_state(&self) -> *mut std::ffi::c_void {
+        Fmi3::get_state(self)
     }
-    fn restore(&self, state: *mut std::ffi::c_void) -> Result<(), String> {
-        match self.set_state(state) {
-            Fmi3Status::Ok => Ok(()),
-            _ => Err(messages3(self)),
-        }
+    fn set_state(&self, state: *mut std::ffi::c_void) -> Fmi3Status {
+        Fmi3::set_state(self, state)
     }
-    fn bytes(&self, state: *mut std::ffi::c_void) -> Vec<u8> {
-        self.serialize(state)
+    fn serialize(&self, state: *mut std::ffi::c_void) -> Vec<u8> {
+        Fmi3::serialize(self, state)
     }
-    fn deserialized(&self, bytes: &[u8]) -> *mut std::ffi::c_void {
-        self.deserialize(bytes).expect("deserialize")
+    fn deserialize(&self, bytes: &[u8]) -> Option<*mut std::ffi::c_void> {
+        Fmi3::deserialize(self, bytes).ok()
     }
-    fn reset(&self) -> bool {
-        Fmi3::reset(self) == Fmi3Status::Ok
+    fn reset(&self) -> Fmi3Status {
+        Fmi3::reset(self)
+    }
+    fn messages(&self) -> String {
+        joined(self.log.take().into_iter().map(|l| l.message))
     }
 }
 
@@ -234,8 +273,7 @@ fn fmi3(resources: Option<&Resources>) -> Fmi3 {
 }
 
 fn start(host: &impl Host, preview: bool) -> Result<(), String> {
-    assert!(host.enter() && host.set_parameters(preview));
-    host.exit()
+    host.start(preview)
 }
 
 /// Steps `n` from step `k0`, the bits of the outputs after each.
