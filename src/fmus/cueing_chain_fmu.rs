@@ -302,11 +302,14 @@ mod tests {
         assert!(error.contains("stroke"), "{error}");
     }
 
-    /// The layer forwards every hook to both parts ([`crate::fmi::compose`]): a step only
+    /// The layer forwards the hooks to both parts ([`crate::fmi::compose`]): a step only
     /// predictive cueing's sample limit refuses, and one only MotionSystem's controller
-    /// refuses, are each refused by the chain as by that part.
+    /// refuses, are each refused by the chain as by that part; a tunable gain of the
+    /// controller (inside MotionSystem) set out of its range is refused by the chain as by
+    /// MotionSystem. (The resource directory and the instance constants reaching the cueing:
+    /// `steps_of_ten_milliseconds_equal_the_in_process_chain` below, with its preview.)
     #[test]
-    fn every_hook_reaches_both_parts() {
+    fn a_hook_either_part_refuses_is_refused_by_the_chain() {
         let composition = CueingChainFmu::composition();
         let parts: Vec<_> = composition.part_names().collect();
         assert_eq!(parts, ["MotionCueing", "MotionSystem"]);
@@ -323,6 +326,16 @@ mod tests {
         assert!(refusal.is_err() && model.cueing.check_step_size(h).is_ok());
         assert_eq!(model.check_step_size(h), refusal);
         assert_eq!(model.check_step_size(1.0), Ok(()));
+        let mut model = CueingChainFmu::new_default();
+        model.initialize(0.0).unwrap();
+        assert_eq!(model.tunable_parameters_changed(), Ok(()));
+        set_real(&mut model, "K_I[2]", -1.0);
+        let refusal = model.motion.tunable_parameters_changed();
+        assert!(
+            refusal.as_ref().is_err_and(|e| e.contains("K_I")),
+            "{refusal:?}"
+        );
+        assert_eq!(model.tunable_parameters_changed(), refusal);
     }
 
     /// A braking pulse and a road bump, sampled every 10 ms.
