@@ -86,10 +86,10 @@ fn the_shipped_washout_cues_the_bump_and_no_manoeuvre_worse_than_issue_11s() {
         );
         assert!(summed_ratio(now) < 1.0);
         assert_eq!(now.end_stop_contacts, 0, "{}", now.name);
-        // Since issue 22 the guard also limits the references' stroke acceleration (2.5 m/s²,
-        // so the platform follows them inside the workspace): it shapes the washout's
-        // references part of the time by design, 19 % of the step steer (measured; it was
-        // under 5 % with the rate limit alone).
+        // Since issue 22 the guard also limits the references' stroke acceleration (2.5 m/s²
+        // at the rate limit, 4 at rest, so the platform follows them inside the workspace):
+        // it shapes the washout's references part of the time by design, 18 % of the step
+        // steer (measured; it was under 5 % with the rate limit alone).
         assert!(
             now.guard_active_fraction <= 0.25,
             "{}: guard active {}",
@@ -193,8 +193,10 @@ fn the_shipped_predictive_planner_with_preview_meets_issue_22s_targets() {
         );
     }
     // The bump's target (0.15) is not reached: what the shipped planner gives, no worse
-    // (0.347 measured with the guard's stroke-acceleration limit, 0.246 before it).
-    assert!(previewed[3] <= 0.36, "bump: {}", previewed[3]);
+    // (0.267 measured with the guard's stroke acceleration 4 m/s² at rest; 0.347 when it was
+    // 2.5 m/s² at any rate, the guard then active through the bump's peaks; 0.246 before the
+    // guard limited accelerations at all).
+    assert!(previewed[3] <= 0.28, "bump: {}", previewed[3]);
     let without = predictive_ratios(false, &manoeuvres);
     for ((name, with), without) in MANOEUVRES.iter().zip(&previewed).zip(&without) {
         assert!(

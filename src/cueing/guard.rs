@@ -16,14 +16,35 @@ use crate::kinematics::{forward_kinematics, Geometry, Pose};
 /// within the workspace the cueing promises (true strokes `stroke_margin` from the end stops,
 /// leg speeds within `rate_fraction · v_max`): the references keep `TRACKING_MARGIN` further
 /// in, their stroke rates within `TRACKING_RATE_SHARE` of the rate limit and their stroke
-/// accelerations within `STROKE_ACCELERATION`, m/s². Chosen from the true strokes through
+/// accelerations within [`STROKE_ACCELERATION`]. Chosen from the true strokes through
 /// the closed loop on the seeded random drive (docs/cueing.md, "Safe under anything"): the
 /// loop lags its references (true minus reference stroke up to 10 mm, RMS 4.9 mm, with
 /// references at 0.3 m/s and 1–2 m/s²), and overshoots them in speed where their rates
 /// change fast (at 5 m/s² and 0.8 of the rate, legs reach 0.57 m/s against 0.48 allowed).
 /// The predictive planner with its tuned weights still exceeded the leg speed 7–47 times in
 /// 3 minutes at 3 m/s² with 0.7–0.75 of the rate; at these values both algorithms give 0.
-pub const STROKE_ACCELERATION: f64 = 2.5;
+pub const STROKE_ACCELERATION: StrokeAcceleration = StrokeAcceleration {
+    at_rate_limit: 2.5,
+    at_rest: 4.0,
+};
+
+/// The stroke acceleration the references may have, m/s²: `at_rest` for a stroke at rest,
+/// falling linearly with the stroke's rate to `at_rate_limit` at the rate limit. Why it
+/// depends on the rate: the closed loop overshoots a leg's speed where its rate changes fast
+/// *near the rate limit*; a stroke far below it has the room. A road bump (±3 m/s² of heave
+/// over 0.4 s at under 0.2 m/s) needs about 3.5 m/s² of stroke acceleration: held to 2.5 it
+/// lost a third of its cue (the previewed bump 0.347 against 0.268, the guard active
+/// through its peaks). Measured on the 30-minute random drive (seed 1) through the closed
+/// loop: 4 m/s² at rest gives 0 violations for both algorithms; 5 m/s² gave the predictive
+/// planner 50 leg-speed violations in 3 minutes. Braking and stoppability use
+/// `at_rate_limit`, the smaller, so that the guard stays feasible by construction (see
+/// [`Guard::apply`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StrokeAcceleration {
+    pub at_rate_limit: f64,
+    pub at_rest: f64,
+}
+
 pub const TRACKING_MARGIN: f64 = 0.012;
 pub const TRACKING_RATE_SHARE: f64 = 0.7;
 
@@ -44,19 +65,21 @@ pub struct Guard {
     /// from one sample to the next (the stroke acceleration limit times the period²), m.
     max_stroke_step: f64,
     max_stroke_acceleration_step: f64,
+    /// How much larger that change may be at rest (falling linearly to 0 at the rate limit).
+    extra_acceleration_step_at_rest: f64,
     knee: f64,
 }
 
 impl Guard {
     /// The guard of `geometry` for a platform that must keep strokes `margin` from the ends
     /// and stroke rates within `rate`, m/s: the references keep `margin + TRACKING_MARGIN`,
-    /// `TRACKING_RATE_SHARE · rate` and stroke accelerations within `acceleration`, m/s², at
-    /// one reference every `period` s.
+    /// `TRACKING_RATE_SHARE · rate` and stroke accelerations within `acceleration`, at one
+    /// reference every `period` s.
     pub fn new(
         geometry: Geometry,
         margin: f64,
         rate: f64,
-        acceleration: f64,
+        acceleration: StrokeAcceleration,
         period: f64,
         knee: f64,
     ) -> Self {
@@ -83,7 +106,11 @@ impl Guard {
             clearance: 0.999 * clearance,
             radius,
             max_stroke_step: rate * period,
-            max_stroke_acceleration_step: acceleration * period * period,
+            max_stroke_acceleration_step: acceleration.at_rate_limit * period * period,
+            extra_acceleration_step_at_rest: (acceleration.at_rest - acceleration.at_rate_limit)
+                .max(0.0)
+                * period
+                * period,
             knee,
         }
     }
@@ -121,12 +148,14 @@ impl Guard {
     /// strokes' rate now): `(reference, its strokes, scale)`, `scale` < 1 where the guard
     /// pulled it in or held its rate or acceleration back.
     ///
-    /// Each stroke's step is kept within the acceleration limit of the last step, within the
-    /// rate limit, and stoppable: after the step, braking at the acceleration limit stops the
-    /// stroke before the margin (`s + Δ²/(2·b) ≤ high`, `b` the largest change of a step in
-    /// one sample, and alike below). Braking by `b` from a stoppable state is stoppable
-    /// again (`s + Δ + (Δ − b)²/(2b) = s + Δ²/(2b) − b/2`), so some step always satisfies all
-    /// three: the limits can never contradict each other (feasible by construction). The
+    /// Each stroke's step is kept within the acceleration band of the last step (wider for a
+    /// slow stroke, never narrower than `b`, see [`StrokeAcceleration`]), within the rate
+    /// limit, and stoppable: after the step, braking at the acceleration limit stops the
+    /// stroke before the margin (`s + Δ²/(2·b) ≤ high`, `b` the change of a step in one
+    /// sample at the rate limit's acceleration, and alike below). Braking by `b` from a
+    /// stoppable state is stoppable again (`s + Δ + (Δ − b)²/(2b) = s + Δ²/(2b) − b/2`) and
+    /// lies in the band, so some step always satisfies all three: the limits can never
+    /// contradict each other (feasible by construction). The
     /// step taken is the one of braking, moved as far toward the wanted one as the limits
     /// allow, in stroke space, then turned back into a pose (forward kinematics).
     pub fn apply(
@@ -170,8 +199,10 @@ impl Guard {
             brake[i] = rate - rate.signum() * rate.abs().min(b);
             let room_up = stoppable_step(self.high - s, b);
             let room_down = stoppable_step(s - self.low, b);
-            lowest[i] = (rate - b).max(-r).max(-room_down);
-            highest[i] = (rate + b).min(r).min(room_up);
+            // The band a step may take, wider at lower rates; it always holds `brake`.
+            let band = self.acceleration_band(rate);
+            lowest[i] = (rate - band).max(-r).max(-room_down);
+            highest[i] = (rate + band).min(r).min(room_up);
             if lowest[i] > brake[i] || highest[i] < brake[i] {
                 // Only a state that was not stoppable (decoded, or the first samples of a
                 // run started at the margin) gets here: brake, within the workspace.
@@ -218,6 +249,14 @@ impl Guard {
             return (*previous, *previous_strokes, 0.0);
         }
         (pose, strokes, scale)
+    }
+
+    /// The largest change of a stroke's step from one sample to the next at the step `rate`
+    /// (m per sample): [`StrokeAcceleration`] in samples, never below the braking one.
+    #[inline]
+    fn acceleration_band(&self, rate: f64) -> f64 {
+        let slow = (1.0 - rate.abs() / self.max_stroke_step).max(0.0);
+        self.max_stroke_acceleration_step + self.extra_acceleration_step_at_rest * slow
     }
 
     /// The factor that brings `wanted` inside (1 when it is well inside).
@@ -322,8 +361,9 @@ mod tests {
         );
         let (step, change) = (
             TRACKING_RATE_SHARE * rate * period,
-            STROKE_ACCELERATION * period * period,
+            STROKE_ACCELERATION.at_rate_limit * period * period,
         );
+        let change_at_rest = STROKE_ACCELERATION.at_rest * period * period;
         let mut numbers = Numbers(0x5afe);
         let mut last = Pose::HOME;
         let mut strokes = guard.strokes(&last);
@@ -331,6 +371,7 @@ mod tests {
         let mut wanted = Pose::HOME;
         let mut last_wanted = Pose::HOME;
         let mut limited = 0;
+        let mut faster = 0;
         for k in 0..200_000 {
             if k % 400 == 0 {
                 wanted = Pose::new(
@@ -354,11 +395,18 @@ mod tests {
             for i in 0..3 {
                 let (v, v_before) = (now[i] - strokes[i], strokes[i] - before[i]);
                 assert!(v.abs() <= step * (1.0 + 1e-6), "{k}: rate {}", v / period);
+                // The acceleration allowed falls linearly from rest to the rate limit.
+                let slow = (1.0 - v_before.abs() / step).max(0.0);
+                let allowed = change + (change_at_rest - change) * slow;
                 assert!(
-                    (v - v_before).abs() <= change * (1.0 + 1e-6) + 1e-15,
-                    "{k}: acceleration {}",
-                    (v - v_before) / (period * period)
+                    (v - v_before).abs() <= allowed * (1.0 + 1e-6) + 1e-15,
+                    "{k}: acceleration {} at rate {}",
+                    (v - v_before) / (period * period),
+                    v_before / period
                 );
+                if (v - v_before).abs() > change * (1.0 + 1e-6) {
+                    faster += 1;
+                }
                 let braking = v * v / (2.0 * change);
                 // Stopping takes `braking` further the way the stroke moves.
                 assert!(
@@ -374,7 +422,9 @@ mod tests {
             }
             (before, strokes, last) = (strokes, now, pose);
         }
-        // The test drives the limits: most samples are limited.
+        // The test drives the limits: most samples are limited, and some use the room the
+        // band gives slow strokes.
         assert!(limited > 100_000, "{limited}");
+        assert!(faster > 1000, "{faster}");
     }
 }

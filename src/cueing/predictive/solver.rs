@@ -16,11 +16,17 @@ use clarabel::solver::SupportedConeT;
 /// The interior-point iterations one update may take.
 pub const ITERATION_BUDGET: u32 = 40;
 
-/// Clarabel's defaults are 1e-8: a plan needs far less (1e-6 of a cost in threshold units,
-/// 1e-7 of a stroke's metre), and each iteration is a factorisation and two solves of the
-/// KKT system, most of the time of an update.
-const GAP_TOLERANCE: f64 = 1e-6;
-const FEASIBILITY_TOLERANCE: f64 = 1e-7;
+/// Clarabel's defaults are 1e-8: a plan needs far less, and each iteration is a
+/// factorisation and two solves of the KKT system, most of the time of an update. The duality
+/// gap to 1e-4 of the cost (in threshold units) and the residuals to 1e-6 (of a stroke's
+/// metre): measured on the four manoeuvres (`platform cueing --set algorithm=2`, with and
+/// without preview) against 1e-6 and 1e-7, no summed-error ratio moved by more than 0.004,
+/// and on a 5-minute random drive (`cargo bench --bench predictive_cueing -- --minutes 5`,
+/// side by side on the loaded machine) the update's CPU time fell 10 % (p50 1.52 → 1.38 ms,
+/// p99.9 2.81 → 2.61 ms) with at most 14 iterations instead of 16. The planner re-solves
+/// every 10 ms from the state then; an optimum 1e-4 closer would not be felt.
+const GAP_TOLERANCE: f64 = 1e-4;
+const FEASIBILITY_TOLERANCE: f64 = 1e-6;
 /// No iterative refinement of the KKT solves. Profiled on the random drive (perf, issue 22),
 /// the refinement steps (a product with the full KKT matrix and a solve each) were 40 % of
 /// an update; without them the update's p50 fell from 2.2 to 1.4 ms with the same

@@ -419,12 +419,14 @@ fn the_condensed_program_has_the_sparse_optimum() {
         tight_cost < 1e-7 && tight_u < 1e-2,
         "{tight_cost} {tight_u}"
     );
-    // At the planner's tolerances both forms stop where the cost is within 1e-6 of the
-    // optimum; along the flat directions (the tuned acceleration weights, `smoothing_tilt`
-    // 5e-4) that leaves the accelerations a few per cent of the largest apart: measured 3.5e-2
-    // for the condensed form against 1.1e-2 for the sparse one, with the tuned defaults.
+    // At the planner's tolerances (a duality gap of 1e-4, solver.rs) both forms stop where
+    // the cost is within about 1e-4 of the optimum (measured 1.11e-4: the gap is judged on
+    // the scaled program); along the flat directions (the tuned acceleration weights,
+    // `smoothing_tilt` 5e-4) that leaves the accelerations some per cent of the largest
+    // apart: measured 2.5e-1 for the condensed form against 1.2e-1 for the sparse one, with
+    // the tuned defaults (3.5e-2 and 1.1e-2 at a gap of 1e-6).
     assert!(planner_u <= 4.0 * sparse_u + 1e-4, "{planner_u} {sparse_u}");
-    assert!(planner_cost < 1e-5, "{planner_cost}");
+    assert!(planner_cost < 2e-4, "{planner_cost}");
 }
 
 /// Safe when the solver fails mid-drive: on the random drive, a solver whose budget is one
