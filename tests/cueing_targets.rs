@@ -193,10 +193,12 @@ fn the_shipped_predictive_planner_with_preview_meets_issue_22s_targets() {
         );
     }
     // The bump's target (0.15) is not reached: what the shipped planner gives, no worse
-    // (0.267 measured with the guard's stroke acceleration 4 m/s² at rest; 0.347 when it was
-    // 2.5 m/s² at any rate, the guard then active through the bump's peaks; 0.246 before the
-    // guard limited accelerations at all).
-    assert!(previewed[3] <= 0.28, "bump: {}", previewed[3]);
+    // (0.226 measured with the guard's stroke acceleration 4 m/s² at rest and the vertical
+    // preview faded beyond 0.4 s ahead; 0.267 unfaded; 0.347 when the guard held 2.5 m/s² at
+    // any rate; 0.246 before the guard limited accelerations at all). What is left: the
+    // stroke-rate limit through the bump's fastest part (the plan's 0.63 of the leg-speed
+    // limit) and f_x, which the planner leaves uncued (0.05 of the 0.226).
+    assert!(previewed[3] <= 0.24, "bump: {}", previewed[3]);
     let without = predictive_ratios(false, &manoeuvres);
     for ((name, with), without) in MANOEUVRES.iter().zip(&previewed).zip(&without) {
         assert!(

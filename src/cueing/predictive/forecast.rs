@@ -48,7 +48,21 @@ pub fn decaying(
 /// Points per block at which a preview is averaged.
 const PREVIEW_POINTS: usize = 5;
 
-/// The recorded cues from `t` on, averaged over each block (held past the recording's end).
+/// How far ahead, s, the previewed vertical specific force counts in full; beyond it, it
+/// fades linearly to nothing at the horizon's end. Why: the plan must be at rest at the
+/// horizon's end, so a road input that has just entered the horizon (the bump, 0.4 s long,
+/// first seen 1 s ahead) is planned as if it had to be ridden and stopped within the last
+/// blocks, and the planner moves the heave at once, abruptly (a false f_z cue of up to
+/// 1 m/s² at the drive's start, over half of the previewed bump's perceived f_z error). Faded,
+/// it is taken up gradually as it comes closer. Measured (`platform cueing --set
+/// gravity=9.81 --set algorithm=2 --preview`, summed ratio): the bump 0.267 with no fade,
+/// 0.245 fading from 0.8 s, 0.233 from 0.6 s, 0.226 from 0.4 s, 0.223 from 0.2 s; braking,
+/// lane change and step steer within 0.001 of their unfaded figures throughout. Fading the
+/// horizontal cues too costs those: from 0.4 s braking 0.288 → 0.355.
+pub const VERTICAL_PREVIEW_FULL: f64 = 0.4;
+
+/// The recorded cues from `t` on, averaged over each block (held past the recording's end),
+/// the vertical one faded beyond [`VERTICAL_PREVIEW_FULL`].
 pub fn previewed(
     preview: &Manoeuvre,
     t: f64,
@@ -58,6 +72,7 @@ pub fn previewed(
     out: &mut [[f64; NW]],
 ) {
     let mut start = t;
+    let horizon: f64 = lengths.iter().sum();
     // The cursor moves to `t`; the blocks' points, later, search on from there.
     preview.at(t, cursor);
     let mut local = *cursor;
@@ -70,14 +85,65 @@ pub fn previewed(
                 *s += c;
             }
         }
-        *w = sum.map(|s| s / PREVIEW_POINTS as f64);
+        let vertical = vertical_fade(start - t + 0.5 * length, horizon);
+        *w = std::array::from_fn(|i| {
+            let fade = if i == 2 { vertical } else { 1.0 };
+            fade * sum[i] / PREVIEW_POINTS as f64
+        });
         start += length;
+    }
+}
+
+/// The weight of the previewed vertical cue `ahead` s ahead in a horizon of `horizon` s: 1
+/// up to [`VERTICAL_PREVIEW_FULL`], falling linearly to 0 at the horizon's end.
+fn vertical_fade(ahead: f64, horizon: f64) -> f64 {
+    if ahead <= VERTICAL_PREVIEW_FULL || horizon <= VERTICAL_PREVIEW_FULL {
+        1.0
+    } else {
+        ((horizon - ahead) / (horizon - VERTICAL_PREVIEW_FULL)).clamp(0.0, 1.0)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A constant previewed drive: the horizontal cues and the rates are the drive's over the
+    /// whole horizon; the vertical one is the drive's up to VERTICAL_PREVIEW_FULL ahead, then
+    /// falls with the blocks' distance, to less than a fifth of it in the last block.
+    #[test]
+    fn the_preview_fades_only_the_vertical_cue_far_ahead() {
+        let cues = VehicleCues {
+            specific_force: [1.0, -2.0, 9.81 + 3.0],
+            angular_velocity: [0.1, -0.2, 0.0],
+        };
+        let drive = Manoeuvre {
+            name: "constant".into(),
+            samples: (0..2000).map(|k| (k as f64 * 1e-3, cues)).collect(),
+        };
+        let lengths = [
+            0.01, 0.01, 0.03, 0.03, 0.07, 0.07, 0.07, 0.16, 0.16, 0.16, 0.16, 0.16,
+        ];
+        let mut out = [[0.0; NW]; 12];
+        let mut cursor = 0;
+        previewed(&drive, 0.2, 9.81, &lengths, &mut cursor, &mut out);
+        let mut start = 0.0;
+        let mut last_vertical = f64::INFINITY;
+        for (w, length) in out.iter().zip(lengths) {
+            for (i, want) in [(0, 1.0), (1, -2.0), (3, 0.1), (4, -0.2)] {
+                assert!((w[i] - want).abs() < 1e-12, "{i}: {}", w[i]);
+            }
+            let middle = start + 0.5 * length;
+            if middle <= VERTICAL_PREVIEW_FULL {
+                assert!((w[2] - 3.0).abs() < 1e-12, "{middle}: {}", w[2]);
+            } else {
+                assert!(w[2] < 3.0 && w[2] <= last_vertical, "{middle}: {}", w[2]);
+            }
+            last_vertical = w[2];
+            start += length;
+        }
+        assert!(out[11][2] < 0.6, "{}", out[11][2]);
+    }
 
     #[test]
     fn the_decaying_forecast_averages_the_exponential() {
