@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MotionCueing" guid="{ae5c0b7d-8d21-7117-0e6a-43cd60c8170b}" description="Classical washout motion cueing (Reid &amp; Nahon) for the SIMPRO roll-pitch-heave platform: from the vehicle's specific force and angular velocity at the driver's head to platform references inside the workspace (docs/specification.md §9)" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MotionCueing" guid="{74dcfa87-faf0-4b35-0361-035b6817156f}" description="Motion cueing for the SIMPRO roll-pitch-heave platform: from the vehicle's specific force and angular velocity at the driver's head to platform references inside the workspace (docs/specification.md §9), by the classical washout (Reid &amp; Nahon; algorithm 1, the default) or a model-predictive planner against the driver's perceived error (algorithm 2, issue 22; with or without a preview of the drive)" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MotionCueing" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -28,6 +28,9 @@
     </Unit>
     <Unit name="1/s">
       <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="1/s2">
+      <BaseUnit s="-2"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -106,7 +109,7 @@
     <ScalarVariable name="omega_sim_z" valueReference="21" description="Angular velocity the references give, about z (up)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
-    <ScalarVariable name="algorithm" valueReference="22" description="The cueing algorithm: 1 the classical washout (Reid &amp; Nahon; the parameters k_* to omega_heave_break), 2 predictive (issue 22: every 10 ms a model-predictive planner chooses the references over the next 1.09 s against the driver's perceived error through the vestibular models, with strokes and stroke rates as hard constraints; without preview it expects the cue now to decay with forecast_decay (f_z: forecast_decay_heave); washout_tilt and washout_heave pull its plan home). Both keep the workspace guard as the last line" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="algorithm" valueReference="22" description="The cueing algorithm: 1 the classical washout (Reid &amp; Nahon; the parameters k_* to omega_heave_break), 2 predictive (issue 22: every 10 ms a model-predictive planner chooses the references over the next 1.09 s against the driver's perceived error through the vestibular models, with strokes and stroke rates as hard constraints; without preview it extrapolates the cues so far: each axis's cue decays, the longer the more it has kept its sign (forecast_decay*, forecast_growth*), and the plane forces' trend is carried forward (forecast_trend*); washout_tilt and washout_heave pull its plan home). Both keep the workspace guard as the last line" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="preview" valueReference="23" description="Predictive cueing: plan against the drive packed into the FMU as resources/preview.csv (a scripted or recorded drive, the vehicle-cue CSV time,f_x,f_y,f_z,omega_x,omega_y,omega_z of `platform cueing --vehicle`; `platform-cosim cueing preview-fmu` packs one), the future cues known over the horizon, instead of the decaying forecast. The file is read at initialization; a missing or bad file is an error there. The washout ignores the drive" causality="parameter" variability="fixed" initial="exact">
@@ -115,7 +118,7 @@
     <ScalarVariable name="preview_start" valueReference="24" description="Predictive cueing with preview: the simulation time of the drive's time 0 (before it the planner forecasts as without preview; past the drive's end its last cue is held)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="forecast_decay" valueReference="25" description="Predictive cueing: the time constant with which the planner expects the vehicle's cue now to decay to rest over its horizon (it has no preview of the drive)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="forecast_decay" valueReference="25" description="Predictive cueing without preview: the base time constant with which the planner expects the vehicle's longitudinal specific force f_x now to decay to rest over its horizon (f_y: forecast_decay_lateral; the rates: forecast_decay_rate)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.001" max="100" start="0.714"/>
     </ScalarVariable>
     <ScalarVariable name="forecast_decay_heave" valueReference="26" description="Predictive cueing: the same for the vertical specific force f_z (road inputs are short)" causality="parameter" variability="fixed" initial="exact">
@@ -128,7 +131,7 @@
       <Real min="0" max="1000000" start="1.95"/>
     </ScalarVariable>
     <ScalarVariable name="smoothing_tilt" valueReference="29" description="Predictive cueing: the weight on the planned roll and pitch accelerations: the cost of 1 (rad/s2)^2 held for 1 s, on the same scale (lower: the plan tilts harder for a cue it expects to pass)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="1e-6" max="1000000" start="0.0005"/>
+      <Real min="1e-6" max="1000000" start="0.003"/>
     </ScalarVariable>
     <ScalarVariable name="smoothing_heave" valueReference="30" description="Predictive cueing: the weight on the planned heave acceleration: the cost of 1 (m/s2)^2 held for 1 s, on the same scale" causality="parameter" variability="fixed" initial="exact">
       <Real min="1e-6" max="1000000" start="0.0032"/>
@@ -219,6 +222,24 @@
     </ScalarVariable>
     <ScalarVariable name="home_stroke" valueReference="59" description="Stroke of every leg at the home pose (heave = 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.25"/>
+    </ScalarVariable>
+    <ScalarVariable name="forecast_decay_lateral" valueReference="60" description="Predictive cueing without preview: the base time constant with which the planner expects the lateral specific force f_y now to decay to rest" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.001" max="100" start="0.35"/>
+    </ScalarVariable>
+    <ScalarVariable name="forecast_decay_rate" valueReference="61" description="Predictive cueing without preview: the same for the roll and pitch rates omega_x, omega_y" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.001" max="100" start="0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="forecast_growth" valueReference="62" description="Predictive cueing without preview: how f_x's decay grows with the time a the cue has kept its sign above its perception threshold, T = min(forecast_decay + forecast_growth * a^3, 3 s) (a cue held is expected to last)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" min="0" max="1000" start="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="forecast_growth_lateral" valueReference="63" description="Predictive cueing without preview: the same for f_y and the rates (from forecast_decay_lateral, forecast_decay_rate)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" min="0" max="1000" start="0.4"/>
+    </ScalarVariable>
+    <ScalarVariable name="forecast_trend" valueReference="64" description="Predictive cueing without preview: the share of the rate now of f_x and f_y (filtered, 50 ms) that the planner carries forward, fading with forecast_trend_decay, so that it sees a reversal coming (0: none)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" max="10" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="forecast_trend_decay" valueReference="65" description="Predictive cueing without preview: the time constant with which the carried-forward trend of f_x and f_y fades" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.001" max="100" start="0.2"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -158,22 +158,23 @@ fn the_shipped_predictive_planner_cues_every_manoeuvre_better_than_the_washout()
         .map(summed_ratio)
         .collect();
     let predictive = predictive_ratios(false, &manoeuvres);
-    // Better than the washout on braking, step steer and bump. Not on the lane change since
-    // the guard's tracking limits (issue 22 item 4: 0.987 against the washout's 0.913,
-    // measured; 0.906 before them): the issue's "never worse than classical" is unmet there
-    // until the planner is retuned under them; asserted: no more than 10 % worse.
+    // Issue 22's targets without preview, met since session 27's forecast
+    // (src/cueing/predictive/forecast.rs; docs/cueing-tuning.md, "The forecast"): measured
+    // 0.403 / 0.810 / 0.394 / 0.364 against the washout's 0.626 / 0.913 / 0.545 / 0.484,
+    // i.e. 0.643, 0.887 and 0.724 of the washout's on braking, lane change and step steer
+    // (targets 0.75, 0.9, 0.75). The bounds are just above the figures: the lane change
+    // (0.013 of the washout's ratio from its target) and the step steer (0.026) have little
+    // room; the lane change moves by several hundredths with small changes of the planner's
+    // weights, through the workspace guard (docs/cueing-tuning.md).
     for ((name, p), c) in MANOEUVRES.iter().zip(&predictive).zip(&classical) {
-        let most = if *name == "lane_change" { 1.1 * c } else { *c };
-        assert!(
-            p < &most,
-            "{name}: predictive {p} not below {most} (classical {c})"
-        );
+        assert!(p < c, "{name}: predictive {p} not below classical {c}");
     }
-    // Issue 22's bump target without preview.
-    assert!(predictive[3] <= 0.8, "bump: {}", predictive[3]);
-    // The tuning's gain on the sustained cues (docs/cueing-tuning.md: 0.83 and 0.88 of the
-    // washout's; the hand-set values gave 0.90 and 0.98). Issue 22's 0.75 is not reached.
-    for (index, most) in [(0, 0.85), (2, 0.9)] {
+    assert!(
+        predictive[3] <= 0.38,
+        "bump: {} (target 0.8)",
+        predictive[3]
+    );
+    for (index, most) in [(0, 0.66), (1, 0.90), (2, 0.74)] {
         let share = predictive[index] / classical[index];
         assert!(share <= most, "{}: {share} of classical", MANOEUVRES[index]);
     }
@@ -193,8 +194,9 @@ fn the_shipped_predictive_planner_with_preview_meets_issue_22s_targets() {
         );
     }
     // The bump's target (0.15) is not reached: what the shipped planner gives, no worse
-    // (0.347 measured with the guard's stroke-acceleration limit, 0.246 before it).
-    assert!(previewed[3] <= 0.36, "bump: {}", previewed[3]);
+    // (0.338 measured with the guard's stroke-acceleration limit and session 27's
+    // tilt-acceleration weight 0.003; 0.347 with 0.0005, 0.246 before the limit).
+    assert!(previewed[3] <= 0.35, "bump: {}", previewed[3]);
     let without = predictive_ratios(false, &manoeuvres);
     for ((name, with), without) in MANOEUVRES.iter().zip(&previewed).zip(&without) {
         assert!(

@@ -50,9 +50,11 @@ pub struct CueingParams {
     /// The algorithm (the washout's parameters below serve the classical one; the guard's,
     /// the period, head height and gravity both).
     pub algorithm: Algorithm,
-    /// Predictive: the time constant, s, with which the planner expects the vehicle's cue now
-    /// to decay to rest when it has no preview of the drive: for f_x, f_y and the rates, and
-    /// for f_z (road inputs are short: a bump's cue is over in a few tenths of a second).
+    /// Predictive: the base time constant, s, with which the planner expects the vehicle's
+    /// cue now to decay to rest when it has no preview of the drive: for f_x, and for f_z
+    /// (road inputs are short: a bump's cue is over in a few tenths of a second); f_y's and
+    /// the rates' are `forecast_decay_lateral` and `forecast_decay_rate` (see
+    /// src/cueing/predictive/forecast.rs).
     pub forecast_decay: f64,
     pub forecast_decay_heave: f64,
     /// Predictive: the weights that pull the plan home (washout), per rad² of roll and pitch
@@ -64,6 +66,19 @@ pub struct CueingParams {
     /// tilts for a cue it expects to pass (measured: issue 22's tuning, docs/cueing-tuning.md).
     pub smoothing_tilt: f64,
     pub smoothing_heave: f64,
+    /// Predictive, without preview: the base decay of f_y and of the rates, s.
+    pub forecast_decay_lateral: f64,
+    pub forecast_decay_rate: f64,
+    /// Predictive, without preview: how the decay grows with the time `a` the cue has kept
+    /// its sign above its perception threshold, `T = min(T₀ + γ·a³, 3 s)`, γ in s per s³ (1/s²):
+    /// for f_x, and for f_y and the rates (a cue held is expected to last).
+    pub forecast_growth: f64,
+    pub forecast_growth_lateral: f64,
+    /// Predictive, without preview: the share of f_x's and f_y's rate now that the planner
+    /// carries forward, and the time constant, s, with which that trend fades (a reversal
+    /// seen coming).
+    pub forecast_trend: f64,
+    pub forecast_trend_decay: f64,
     /// Scale of the longitudinal and lateral specific force.
     pub k_f: f64,
     /// Scale of the vertical specific force (heave channel).
@@ -141,15 +156,26 @@ impl Default for CueingParams {
             omega_heave_break: 0.5332,
             // Predictive cueing's, tuned by `campaigns/predictive_tuning.toml` (issue 22, item
             // 6; docs/cueing-tuning.md): the mean ratio over the four manoeuvres without
-            // preview, each held to the washout's. A longer decay than the hand-set 0.3 s and a
-            // light tilt-acceleration weight (its range's lower bound) cue braking and the
-            // step steer better and the lane change worse, up to about the washout's.
+            // preview, each held to the washout's. A longer decay than the hand-set 0.3 s cues
+            // braking and the step steer better and the lane change worse.
             forecast_decay: 0.714,
             forecast_decay_heave: 0.002,
             washout_tilt: 13.8,
             washout_heave: 1.95,
-            smoothing_tilt: 0.0005,
             smoothing_heave: 0.0032,
+            // The forecast of session 27 (docs/cueing-tuning.md, "The forecast"), scanned on
+            // the four manoeuvres: f_y and the rates decay fast unless held (a lane change's
+            // lobes reverse within 1.3 s, a steady turn lasts), f_x's cue held grows its decay
+            // faster (braking), the plane forces' trend half carried forward; with it a
+            // tilt-acceleration weight of 0.003 (0.0005, the campaign's, left the guard at
+            // work on the lane change 11 % of the time).
+            smoothing_tilt: 0.003,
+            forecast_decay_lateral: 0.35,
+            forecast_decay_rate: 0.05,
+            forecast_growth: 2.0,
+            forecast_growth_lateral: 0.4,
+            forecast_trend: 0.5,
+            forecast_trend_decay: 0.2,
             ..Self::issue_11()
         }
     }
@@ -173,6 +199,14 @@ impl CueingParams {
             washout_heave: 3.0,
             smoothing_tilt: 0.01,
             smoothing_heave: 0.01,
+            // The forecast of then: every axis but f_z decaying with forecast_decay, no
+            // growth, no trend.
+            forecast_decay_lateral: 0.3,
+            forecast_decay_rate: 0.3,
+            forecast_growth: 0.0,
+            forecast_growth_lateral: 0.0,
+            forecast_trend: 0.0,
+            forecast_trend_decay: 0.2,
             k_f: 0.62,
             k_z: 0.005,
             k_omega: 1.0,
@@ -231,8 +265,13 @@ impl CueingParams {
     pub const HEAD_HEIGHT: Range = Range::closed(-5.0, 5.0);
     /// `gravity`, m/s².
     pub const GRAVITY: Range = Range::closed(9.0, 10.5);
-    /// `forecast_decay`, s.
+    /// `forecast_decay`, `forecast_decay_heave`, `forecast_decay_lateral`,
+    /// `forecast_decay_rate`, `forecast_trend_decay`, s.
     pub const FORECAST_DECAY: Range = Range::closed(1e-3, 100.0);
+    /// `forecast_growth`, `forecast_growth_lateral`, s per s³.
+    pub const FORECAST_GROWTH: Range = Range::closed(0.0, 1e3);
+    /// `forecast_trend`.
+    pub const FORECAST_TREND: Range = Range::closed(0.0, 10.0);
     /// `washout_tilt`, `washout_heave`.
     pub const WASHOUT_WEIGHT: Range = Range::closed(0.0, 1e6);
     /// `smoothing_tilt`, `smoothing_heave`: above 0, which keeps the program strictly convex
@@ -243,7 +282,7 @@ impl CueingParams {
     /// washout a user means, narrow enough that no filter, limit or finite difference can
     /// overflow (a damping of 1e300 rounds a Tustin denominator to 0; a period of 1e-12 s
     /// makes a heave acceleration infinite). The FMU declares the same ranges as min/max.
-    pub fn ranges(&self) -> [(&'static str, f64, f64, f64); 27] {
+    pub fn ranges(&self) -> [(&'static str, f64, f64, f64); 33] {
         let nyquist_half = 0.5 * std::f64::consts::PI / self.period.max(RANGE_PERIOD.0);
         let fixed = |name, value, range: Range| {
             (
@@ -301,6 +340,32 @@ impl CueingParams {
                 "smoothing_heave",
                 self.smoothing_heave,
                 Self::SMOOTHING_WEIGHT,
+            ),
+            fixed(
+                "forecast_decay_lateral",
+                self.forecast_decay_lateral,
+                Self::FORECAST_DECAY,
+            ),
+            fixed(
+                "forecast_decay_rate",
+                self.forecast_decay_rate,
+                Self::FORECAST_DECAY,
+            ),
+            fixed(
+                "forecast_growth",
+                self.forecast_growth,
+                Self::FORECAST_GROWTH,
+            ),
+            fixed(
+                "forecast_growth_lateral",
+                self.forecast_growth_lateral,
+                Self::FORECAST_GROWTH,
+            ),
+            fixed("forecast_trend", self.forecast_trend, Self::FORECAST_TREND),
+            fixed(
+                "forecast_trend_decay",
+                self.forecast_trend_decay,
+                Self::FORECAST_DECAY,
             ),
         ]
     }

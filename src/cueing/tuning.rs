@@ -102,8 +102,8 @@ pub const KNOBS: &[Knob] = &[
 ];
 
 /// The predictive planner's parameters the search moves (issue 22, item 6), with their
-/// ranges: how it expects the unknown future without preview (the cue now decaying, in the
-/// plane and vertically), the weights that pull its plan home and those on its
+/// ranges: how it expects the unknown future without preview (the cue now decaying per
+/// axis, the decay growing with the cue's age, its trend), the weights that pull its plan home and those on its
 /// accelerations. The decays span a cue
 /// gone within a re-plan to one held past the horizon (1.09 s); the weights span no pull at
 /// all to one that dominates a perceived error of many thresholds.
@@ -143,6 +143,44 @@ pub const PREDICTIVE_KNOBS: &[Knob] = &[
         get: |p| p.smoothing_heave,
         set: |p, v| p.smoothing_heave = v,
         range: (0.0005, 0.05),
+    },
+    // The forecast of session 27 (src/cueing/predictive/forecast.rs): f_y's and the rates'
+    // base decays, the growth of the decay with a cue's age and the trend carried forward.
+    Knob {
+        name: "forecast_decay_lateral",
+        get: |p| p.forecast_decay_lateral,
+        set: |p, v| p.forecast_decay_lateral = v,
+        range: (0.02, 3.0),
+    },
+    Knob {
+        name: "forecast_decay_rate",
+        get: |p| p.forecast_decay_rate,
+        set: |p, v| p.forecast_decay_rate = v,
+        range: (0.02, 3.0),
+    },
+    Knob {
+        name: "forecast_growth",
+        get: |p| p.forecast_growth,
+        set: |p, v| p.forecast_growth = v,
+        range: (0.0, 10.0),
+    },
+    Knob {
+        name: "forecast_growth_lateral",
+        get: |p| p.forecast_growth_lateral,
+        set: |p, v| p.forecast_growth_lateral = v,
+        range: (0.0, 10.0),
+    },
+    Knob {
+        name: "forecast_trend",
+        get: |p| p.forecast_trend,
+        set: |p, v| p.forecast_trend = v,
+        range: (0.0, 1.5),
+    },
+    Knob {
+        name: "forecast_trend_decay",
+        get: |p| p.forecast_trend_decay,
+        set: |p, v| p.forecast_trend_decay = v,
+        range: (0.02, 1.0),
     },
 ];
 

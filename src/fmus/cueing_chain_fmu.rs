@@ -112,7 +112,8 @@ impl FmuModel for CueingChainFmu {
         with its controller (MotionSystem) closed inside one FMU: the cueing's references \
         reach the controller every T_cueing whatever the master's communication step \
         (docs/motion-cueing.md, issue 22)";
-    const STATE_VERSION: u32 = 1;
+    // 2: MotionCueing's state gained the forecast's cue history (its STATE_VERSION 4).
+    const STATE_VERSION: u32 = 2;
     const NO_DIRECT_FEEDTHROUGH: bool = true;
 
     /// Its own wiring and step, then the equations of its parts.

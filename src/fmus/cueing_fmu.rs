@@ -74,13 +74,17 @@ impl CueingFmu {
 
 impl FmuModel for CueingFmu {
     const MODEL_IDENTIFIER: &'static str = "MotionCueing";
-    const DESCRIPTION: &'static str = "Classical washout motion cueing (Reid & Nahon) for the \
-        SIMPRO roll-pitch-heave platform: from the vehicle's specific force and angular \
-        velocity at the driver's head to platform references inside the workspace (docs/specification.md §9)";
+    const DESCRIPTION: &'static str = "Motion cueing for the SIMPRO roll-pitch-heave platform: \
+        from the vehicle's specific force and angular velocity at the driver's head to platform \
+        references inside the workspace (docs/specification.md §9), by the classical washout \
+        (Reid & Nahon; algorithm 1, the default) or a model-predictive planner against the \
+        driver's perceived error (algorithm 2, issue 22; with or without a preview of the drive)";
     // 2: the algorithm (issue 22): the parameters gained `algorithm` and the predictive
     // planner's, the state holds either algorithm. 3: the planner's parameters gained
     // smoothing_tilt and smoothing_heave (issue 22's tuning), `preview` and `preview_start`.
-    const STATE_VERSION: u32 = 3;
+    // 4: the forecast's parameters (forecast_decay_lateral to forecast_trend_decay) and the
+    // planner's cue history (session 27).
+    const STATE_VERSION: u32 = 4;
     const NO_DIRECT_FEEDTHROUGH: bool = true;
 
     fn documentation() -> Vec<super::pages::Section> {
@@ -252,7 +256,7 @@ const CUEING_OWN: &[Variable<M>] = &[
     // An Integer, not an Enumeration: the OSP libcosim and ECOS masters drop FMI 2.0
     // Enumeration variables (as the controller's `mode`).
     bounded_integer_parameter("algorithm",
-        "The cueing algorithm: 1 the classical washout (Reid & Nahon; the parameters k_* to omega_heave_break), 2 predictive (issue 22: every 10 ms a model-predictive planner chooses the references over the next 1.09 s against the driver's perceived error through the vestibular models, with strokes and stroke rates as hard constraints; without preview it expects the cue now to decay with forecast_decay (f_z: forecast_decay_heave); washout_tilt and washout_heave pull its plan home). Both keep the workspace guard as the last line",
+        "The cueing algorithm: 1 the classical washout (Reid & Nahon; the parameters k_* to omega_heave_break), 2 predictive (issue 22: every 10 ms a model-predictive planner chooses the references over the next 1.09 s against the driver's perceived error through the vestibular models, with strokes and stroke rates as hard constraints; without preview it extrapolates the cues so far: each axis's cue decays, the longer the more it has kept its sign (forecast_decay*, forecast_growth*), and the plane forces' trend is carried forward (forecast_trend*); washout_tilt and washout_heave pull its plan home). Both keep the workspace guard as the last line",
         Algorithm::FMI_RANGE,
         |m: &M| m.params.algorithm.to_fmi(),
         |m: &mut M, v| m.params.algorithm = Algorithm::from_fmi(v).unwrap_or(m.params.algorithm)),
@@ -261,7 +265,7 @@ const CUEING_OWN: &[Variable<M>] = &[
         |m: &M| m.preview,
         |m: &mut M, v| m.preview = v),
     parameter("preview_start", "Predictive cueing with preview: the simulation time of the drive's time 0 (before it the planner forecasts as without preview; past the drive's end its last cue is held)", "s", |m: &M| m.preview_start, |m: &mut M, v| m.preview_start = v),
-    within(CueingParams::FORECAST_DECAY, parameter("forecast_decay", "Predictive cueing: the time constant with which the planner expects the vehicle's cue now to decay to rest over its horizon (it has no preview of the drive)", "s", |m: &M| m.params.forecast_decay, |m: &mut M, v| m.params.forecast_decay = v)),
+    within(CueingParams::FORECAST_DECAY, parameter("forecast_decay", "Predictive cueing without preview: the base time constant with which the planner expects the vehicle's longitudinal specific force f_x now to decay to rest over its horizon (f_y: forecast_decay_lateral; the rates: forecast_decay_rate)", "s", |m: &M| m.params.forecast_decay, |m: &mut M, v| m.params.forecast_decay = v)),
     within(CueingParams::FORECAST_DECAY, parameter("forecast_decay_heave", "Predictive cueing: the same for the vertical specific force f_z (road inputs are short)", "s", |m: &M| m.params.forecast_decay_heave, |m: &mut M, v| m.params.forecast_decay_heave = v)),
     within(CueingParams::WASHOUT_WEIGHT, parameter("washout_tilt", "Predictive cueing: the weight that pulls the planned roll and pitch home: the cost of 1 rad^2 held for 1 s, where a perceived error of one threshold (0.1 m/s2, 3 deg/s) held for 1 s costs 1", "", |m: &M| m.params.washout_tilt, |m: &mut M, v| m.params.washout_tilt = v)),
     within(CueingParams::WASHOUT_WEIGHT, parameter("washout_heave", "Predictive cueing: the weight that pulls the planned heave home: the cost of 1 m^2 held for 1 s, on the same scale", "", |m: &M| m.params.washout_heave, |m: &mut M, v| m.params.washout_heave = v)),
@@ -295,7 +299,22 @@ const CUEING_OWN: &[Variable<M>] = &[
     within(CueingParams::HEAD_HEIGHT, parameter("head_height", "Height of the driver's head above the platform centre, where the simulator cues are computed", "m", |m: &M| m.params.head_height, |m: &mut M, v| m.params.head_height = v)),
 ];
 
+/// The forecast's parameters of session 27, declared after the nominal geometry so that every
+/// earlier variable keeps its value reference.
+const CUEING_FORECAST: &[Variable<M>] = &[
+    within(CueingParams::FORECAST_DECAY, parameter("forecast_decay_lateral", "Predictive cueing without preview: the base time constant with which the planner expects the lateral specific force f_y now to decay to rest", "s", |m: &M| m.params.forecast_decay_lateral, |m: &mut M, v| m.params.forecast_decay_lateral = v)),
+    within(CueingParams::FORECAST_DECAY, parameter("forecast_decay_rate", "Predictive cueing without preview: the same for the roll and pitch rates omega_x, omega_y", "s", |m: &M| m.params.forecast_decay_rate, |m: &mut M, v| m.params.forecast_decay_rate = v)),
+    within(CueingParams::FORECAST_GROWTH, parameter("forecast_growth", "Predictive cueing without preview: how f_x's decay grows with the time a the cue has kept its sign above its perception threshold, T = min(forecast_decay + forecast_growth * a^3, 3 s) (a cue held is expected to last)", "1/s2", |m: &M| m.params.forecast_growth, |m: &mut M, v| m.params.forecast_growth = v)),
+    within(CueingParams::FORECAST_GROWTH, parameter("forecast_growth_lateral", "Predictive cueing without preview: the same for f_y and the rates (from forecast_decay_lateral, forecast_decay_rate)", "1/s2", |m: &M| m.params.forecast_growth_lateral, |m: &mut M, v| m.params.forecast_growth_lateral = v)),
+    within(CueingParams::FORECAST_TREND, parameter("forecast_trend", "Predictive cueing without preview: the share of the rate now of f_x and f_y (filtered, 50 ms) that the planner carries forward, fading with forecast_trend_decay, so that it sees a reversal coming (0: none)", "", |m: &M| m.params.forecast_trend, |m: &mut M, v| m.params.forecast_trend = v)),
+    within(CueingParams::FORECAST_DECAY, parameter("forecast_trend_decay", "Predictive cueing without preview: the time constant with which the carried-forward trend of f_x and f_y fades", "s", |m: &M| m.params.forecast_trend_decay, |m: &mut M, v| m.params.forecast_trend_decay = v)),
+];
+
 /// MotionCueing's table: its own variables, then the nominal geometry (declared as the
 /// controller declares it) for the workspace guard.
-static CUEING_VARIABLES: [Variable<M>; CUEING_OWN.len() + NOMINAL_GEOMETRY_LEN] =
-    concat(&[CUEING_OWN, &nominal_geometry::<M>("Piston stroke")]);
+static CUEING_VARIABLES: [Variable<M>;
+    CUEING_OWN.len() + NOMINAL_GEOMETRY_LEN + CUEING_FORECAST.len()] = concat(&[
+    CUEING_OWN,
+    &nominal_geometry::<M>("Piston stroke"),
+    CUEING_FORECAST,
+]);

@@ -9,7 +9,8 @@
 //! - [`condensed`]: the same program with the states eliminated, built once, of which each
 //!   update rewrites only the linear cost and the right-hand sides;
 //! - [`solver`]: Clarabel, built once, updated in place;
-//! - [`forecast`]: the cues expected over the horizon (preview, or the cue now decaying);
+//! - [`forecast`]: the cues expected over the horizon (preview, or extrapolated from the
+//!   cues so far);
 //! - [`fallback`]: the shifted previous plan, then a return home, when the solver gives none;
 //! - this module: the planner on its sample clock, between re-plans running the plan's
 //!   accelerations exactly, the model's state tracked with the cues that came, the existing
@@ -109,6 +110,8 @@ struct State {
     outputs: CueingOutputs,
     /// Where in the preview the last re-plan looked (samples are searched from there).
     preview_cursor: usize,
+    /// What the forecast without preview remembers of the cues so far.
+    cue_history: forecast::CueHistory,
 }
 
 /// Built from the parameters alone.
@@ -128,6 +131,7 @@ struct Derived {
     q: Vec<f64>,
     b: Vec<f64>,
     forecast: Vec<[f64; NW]>,
+    shape: forecast::Shape,
 }
 
 impl Derived {
@@ -157,6 +161,7 @@ impl Derived {
             q: vec![0.0; program.variables()],
             b: vec![0.0; program.constraints()],
             forecast: vec![[0.0; NW]; program.blocks()],
+            shape: forecast::Shape::of(params),
             program,
             solver,
             guard,
@@ -313,6 +318,7 @@ impl PredictiveCueing {
                 guard_scale: 1.0,
             },
             preview_cursor: 0,
+            cue_history: forecast::CueHistory::REST,
         };
         Ok(PredictiveCueing {
             state,
@@ -404,6 +410,9 @@ impl PredictiveCueing {
         {
             return Err("its plan is not one of its program".into());
         }
+        if !s.cue_history.is_plausible() {
+            return Err("its cue history is not one a run can hold".into());
+        }
         if let Mode::Returning(back) = &s.mode {
             if !back.is_finite() {
                 return Err("its return home is not finite".into());
@@ -471,6 +480,7 @@ fn sample(
 ) -> Option<String> {
     let p = s.params;
     let w = forecast::disturbance(cues, p.gravity);
+    let slope = s.cue_history.push(&w, p.period);
     let mut first_failure = None;
     if s.until_replan == 0 {
         s.until_replan = d.block_samples[0];
@@ -486,10 +496,11 @@ fn sample(
                 &mut s.preview_cursor,
                 &mut d.forecast,
             ),
-            None => forecast::decaying(
+            None => forecast::extrapolated(
                 &w,
-                p.forecast_decay,
-                p.forecast_decay_heave,
+                &slope,
+                &s.cue_history,
+                &d.shape,
                 &d.program.lengths,
                 &mut d.forecast,
             ),
