@@ -87,7 +87,7 @@ fn the_shipped_washout_cues_the_bump_and_no_manoeuvre_worse_than_issue_11s() {
         assert!(summed_ratio(now) < 1.0);
         assert_eq!(now.end_stop_contacts, 0, "{}", now.name);
         // Since issue 22 the guard also limits the references' stroke acceleration (2.5 m/s²
-        // at the rate limit, 4 at rest, so the platform follows them inside the workspace):
+        // at the rate limit, 3.5 at rest, so the platform follows them inside the workspace):
         // it shapes the washout's references part of the time by design, 18 % of the step
         // steer (measured; it was under 5 % with the rate limit alone).
         assert!(
@@ -194,7 +194,7 @@ fn the_shipped_predictive_planner_with_preview_meets_issue_22s_targets() {
         );
     }
     // The bump's target (0.15) is not reached: what the shipped planner gives, no worse
-    // (0.226 measured with the guard's stroke acceleration 4 m/s² at rest and the vertical
+    // (0.226 measured with the guard's stroke acceleration 3.5 m/s² at rest and the vertical
     // preview faded beyond 0.4 s ahead; 0.267 unfaded; 0.347 when the guard held 2.5 m/s² at
     // any rate; 0.246 before the guard limited accelerations at all). What is left: the
     // stroke-rate limit through the bump's fastest part (the plan's 0.63 of the leg-speed

@@ -25,7 +25,7 @@ use crate::kinematics::{forward_kinematics, Geometry, Pose};
 /// 3 minutes at 3 m/s² with 0.7–0.75 of the rate; at these values both algorithms give 0.
 pub const STROKE_ACCELERATION: StrokeAcceleration = StrokeAcceleration {
     at_rate_limit: 2.5,
-    at_rest: 4.0,
+    at_rest: 3.5,
 };
 
 /// The stroke acceleration the references may have, m/s²: `at_rest` for a stroke at rest,
@@ -35,8 +35,9 @@ pub const STROKE_ACCELERATION: StrokeAcceleration = StrokeAcceleration {
 /// over 0.4 s at under 0.2 m/s) needs about 3.5 m/s² of stroke acceleration: held to 2.5 it
 /// lost a third of its cue (the previewed bump 0.347 against 0.268, the guard active
 /// through its peaks). Measured on the 30-minute random drive (seed 1) through the closed
-/// loop: 4 m/s² at rest gives 0 violations for both algorithms; 5 m/s² gave the predictive
-/// planner 50 leg-speed violations in 3 minutes. Braking and stoppability use
+/// loop: 3.5 m/s² at rest gives 0 violations for both algorithms, and the bump all it got
+/// from 4; 4 m/s² gave the planner with its history forecast 11 leg-speed violations (0
+/// with the forecast before it), 5 m/s² 50 in 3 minutes. Braking and stoppability use
 /// `at_rate_limit`, the smaller, so that the guard stays feasible by construction (see
 /// [`Guard::apply`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
