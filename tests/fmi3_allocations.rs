@@ -230,24 +230,23 @@ fn motion_system_fmi3_steps_allocate_nothing_in_any_mode() {
     }
 }
 
-#[test]
-fn motion_cueing_fmi3_steps_allocate_nothing() {
-    type M = CueingFmu;
+/// The vehicle's cues through `M` (a cueing FMU) at 1 ms and at 10 ms, every output in
+/// `outputs` read after each step: no allocation while counted (in `run_counted`), the guard
+/// at work, and each output named in `moved` above its threshold at some step.
+fn cueing_steps_allocate_nothing<M: FmuModel>(name: &str, outputs: &[&str], moved: &[(&str, f64)]) {
     let inputs = refs::<M>(&CUEING_INPUTS);
-    let outputs = refs::<M>(&CUEING_OUTPUTS);
-    let scale = CUEING_OUTPUTS
-        .iter()
-        .position(|n| *n == "guard_scale")
-        .unwrap();
+    let output_refs = refs::<M>(outputs);
+    let at = |wanted: &str| outputs.iter().position(|n| *n == wanted).unwrap();
+    let scale = at("guard_scale");
     for samples in [1, 10] {
         let h = samples as f64 * H;
         let both = Both::<M>::new(None);
-        let what = format!("MotionCueing, h = {h}");
+        let what = format!("{name}, h = {h}");
         let rows = run_counted(
             &what,
             &both,
             &inputs,
-            &outputs,
+            &output_refs,
             h,
             WARM_UP / samples,
             20_000 / samples,
@@ -257,7 +256,19 @@ fn motion_cueing_fmi3_steps_allocate_nothing() {
             rows.iter().any(|r| r[scale] < 1.0),
             "{what}: the guard never worked"
         );
+        for &(output, threshold) in moved {
+            let i = at(output);
+            assert!(
+                rows.iter().any(|r| r[i].abs() > threshold),
+                "{what}: {output} never moved"
+            );
+        }
     }
+}
+
+#[test]
+fn motion_cueing_fmi3_steps_allocate_nothing() {
+    cueing_steps_allocate_nothing::<CueingFmu>("MotionCueing", &CUEING_OUTPUTS, &[]);
 }
 
 /// The CueingChain (MotionCueing and MotionSystem in one FMU) as MotionCueing above, the
@@ -267,36 +278,9 @@ fn motion_cueing_fmi3_steps_allocate_nothing() {
 /// zero-allocation test here, as MotionCueing's has none.
 #[test]
 fn cueing_chain_fmi3_steps_allocate_nothing() {
-    type M = CueingChainFmu;
-    let inputs = refs::<M>(&CUEING_INPUTS);
     let mut names = CUEING_OUTPUTS.to_vec();
     names.extend(CHAIN_PLATFORM_OUTPUTS);
-    let outputs = refs::<M>(&names);
-    let scale = names.iter().position(|n| *n == "guard_scale").unwrap();
-    let pitch = names.iter().position(|n| *n == "pitch_true").unwrap();
-    for samples in [1, 10] {
-        let h = samples as f64 * H;
-        let both = Both::<M>::new(None);
-        let what = format!("CueingChain, h = {h}");
-        let rows = run_counted(
-            &what,
-            &both,
-            &inputs,
-            &outputs,
-            h,
-            WARM_UP / samples,
-            20_000 / samples,
-            |t| vehicle_cues(t).to_vec(),
-        );
-        assert!(
-            rows.iter().any(|r| r[scale] < 1.0),
-            "{what}: the guard never worked"
-        );
-        assert!(
-            rows.iter().any(|r| r[pitch].abs() > 1e-3),
-            "{what}: the platform never pitched"
-        );
-    }
+    cueing_steps_allocate_nothing::<CueingChainFmu>("CueingChain", &names, &[("pitch_true", 1e-3)]);
 }
 
 /// The plant and the controller in the closed loop of SPEC §6 (plant outputs to the
