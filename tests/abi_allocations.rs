@@ -379,11 +379,9 @@ fn motion_cueing_steps_allocate_nothing() {
 
 /// The CueingChain's steps (SetReal of the six cues, DoStep, GetReal of every output: the
 /// cueing's and the platform's) allocate nothing either, at 1 ms and at 10 ms, with the
-/// guard at work; and its references are the MotionCueing FMU's driven alike. With the
-/// default `algorithm` (1, the washout): predictive cueing allocates once per re-plan
-/// inside Clarabel 0.11.1 (its timers; docs/performance.md), which `cargo bench --bench
-/// predictive_cueing` measures and reports, so it has no zero-allocation test, as
-/// MotionCueing's has none.
+/// guard at work; and its references are the MotionCueing FMU's driven alike. The predictive
+/// planner's steps (`algorithm` = 2) are counted through both standards in
+/// tests/fmi3_allocations.rs.
 #[test]
 fn cueing_chain_steps_allocate_nothing() {
     type M = CueingChainFmu;

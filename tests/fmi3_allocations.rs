@@ -8,8 +8,9 @@
 //! `pneumatic_platform::fmi::fmi3::abi` in process (a dlopened library allocates through its
 //! own allocator, which this binary cannot count); `export_fmi3!` makes each exported
 //! symbol a one-line call of them. Every step is also run through the FMI 2.0 functions of
-//! the same model, and the outputs must be equal bit for bit: the counted steps did the real
-//! work, the same work in both standards.
+//! the same model, counted alike, and the outputs must be equal bit for bit: the counted
+//! steps did the real work, the same work in both standards. MotionCueing and the CueingChain
+//! are counted with both cueing algorithms (the predictive planner's Clarabel solves too).
 
 #![cfg(not(all(target_vendor = "apple", target_arch = "aarch64")))]
 // Both standards' test sessions: each support module brings the toy along.
@@ -50,25 +51,26 @@ const H: f64 = 0.001;
 const WARM_UP: usize = 500;
 const COUNTED: usize = 10_000;
 
-/// One model in both standards, in Step Mode (StepComplete), `mode` set if given.
+/// One model in both standards, in Step Mode (StepComplete), the Integer parameters
+/// `integers` (name, value) set in Initialization Mode.
 struct Both<M: FmuModel> {
     fmi3: fmi3_support::Session<M>,
     fmi2: fmi2_support::Session<M>,
 }
 
 impl<M: FmuModel> Both<M> {
-    fn new(mode: Option<ControlMode>) -> Self {
+    fn new(integers: &[(&str, i32)]) -> Self {
         let fmi3 = fmi3_support::Session::<M>::new();
         assert_eq!(fmi3.enter_init(0.0, None), Fmi3Status::Ok);
         let fmi2 = fmi2_support::Session::<M>::new();
         assert_eq!(fmi2.setup(0.0, None), Fmi2Status::Ok);
         assert_eq!(fmi2.enter_init(), Fmi2Status::Ok);
-        if let Some(mode) = mode {
-            let vr3 = fmi3_value_references::<M>(&["mode"]);
+        for &(name, value) in integers {
+            let vr3 = fmi3_value_references::<M>(&[name]);
             // An FMI 2.0 Integer is an FMI 3.0 Int32.
-            assert_eq!(fmi3.set_i32(&vr3, &[mode.to_fmi()]), Fmi3Status::Ok);
-            let vr2 = value_references::<M>(&["mode"])[0];
-            assert_eq!(fmi2.set_integer(vr2, mode.to_fmi()), Fmi2Status::Ok);
+            assert_eq!(fmi3.set_i32(&vr3, &[value]), Fmi3Status::Ok, "{name}");
+            let vr2 = value_references::<M>(&[name])[0];
+            assert_eq!(fmi2.set_integer(vr2, value), Fmi2Status::Ok, "{name}");
         }
         assert_eq!(fmi3.exit_init(), Fmi3Status::Ok, "{:?}", fmi3.log.lines());
         assert_eq!(fmi2.exit_init(), Fmi2Status::Ok);
@@ -92,8 +94,8 @@ fn refs<M: FmuModel>(names: &[&str]) -> Refs {
 }
 
 /// fmi3SetFloat64 of `inputs`, fmi3DoStep, fmi3GetFloat64 of `outputs` into `y3`, counting
-/// the allocations of these three calls only; then the same through FMI 2.0 into `y2`.
-/// Returns the allocations and the worse status of each standard.
+/// the allocations of these three calls only; then the same through FMI 2.0 into `y2`,
+/// counted alike. Returns the allocations of both and the worse status of each standard.
 #[allow(clippy::too_many_arguments)]
 fn step_both<M: FmuModel>(
     both: &Both<M>,
@@ -139,9 +141,10 @@ fn step_both<M: FmuModel>(
             .max_by_key(|s| *s as i32)
             .unwrap_or(Fmi3Status::Ok)
     };
-    let allocated = allocations() - before;
+    let allocated3 = allocations() - before;
     assert_eq!((event, terminate, early), (0, 0, 0), "at {t}");
     assert_eq!(last, t + h, "lastSuccessfulTime at {t}");
+    let before = allocations();
     let status2 = unsafe {
         abi2::fmi2_set_real::<M>(i2, inputs.fmi2.as_ptr(), inputs.n, values.as_ptr())
             .max(abi2::fmi2_do_step::<M>(i2, t, h, FMI2_TRUE))
@@ -152,7 +155,7 @@ fn step_both<M: FmuModel>(
                 y2.as_mut_ptr(),
             ))
     };
-    (allocated, status3, status2)
+    (allocated3 + allocations() - before, status3, status2)
 }
 
 /// Runs `steps` warm-up and `counted` counted steps of `both` at `h` with `input(t)`, asserting
@@ -198,7 +201,7 @@ fn run_counted<M: FmuModel>(
     }
     assert_eq!(
         allocated, 0,
-        "{what}: {counted} FMI 3 communication steps allocated {allocated} times"
+        "{what}: {counted} communication steps in each standard allocated {allocated} times"
     );
     assert!(both.fmi3.log.lines().is_empty(), "{what}: logged");
     rows
@@ -214,7 +217,7 @@ fn motion_system_fmi3_steps_allocate_nothing_in_any_mode() {
     for mode in ControlMode::ALL {
         for samples in [1, 10] {
             let h = samples as f64 * H;
-            let both = Both::<M>::new(Some(mode));
+            let both = Both::<M>::new(&[("mode", mode.to_fmi())]);
             let what = format!("MotionSystem {mode}, h = {h}");
             run_counted(
                 &what,
@@ -230,18 +233,33 @@ fn motion_system_fmi3_steps_allocate_nothing_in_any_mode() {
     }
 }
 
-/// The vehicle's cues through `M` (a cueing FMU) at 1 ms and at 10 ms, every output in
-/// `outputs` read after each step: no allocation while counted (in `run_counted`), the guard
-/// at work, and each output named in `moved` above its threshold at some step.
-fn cueing_steps_allocate_nothing<M: FmuModel>(name: &str, outputs: &[&str], moved: &[(&str, f64)]) {
+/// MotionCueing's two algorithms, as its Integer parameter `algorithm` takes them.
+const WASHOUT: i32 = 1;
+const PREDICTIVE: i32 = 2;
+
+/// The vehicle's cues through `M` (a cueing FMU) with cueing `algorithm`, at 1 ms and at
+/// 10 ms, every output in `outputs` read after each step: no allocation while counted (in
+/// `run_counted`), the references moving, and each output named in `moved` above its
+/// threshold at some step. The washout's counted steps must see the guard at work; the
+/// planner's must re-plan (every 10 ms, so 2000 solves at 1 ms) with no solve falling back.
+fn cueing_steps_allocate_nothing<M: FmuModel>(
+    name: &str,
+    algorithm: i32,
+    outputs: &[&str],
+    moved: &[(&str, f64)],
+) {
+    let mut outputs = outputs.to_vec();
+    outputs.push("solver_fallbacks");
     let inputs = refs::<M>(&CUEING_INPUTS);
-    let output_refs = refs::<M>(outputs);
+    let output_refs = refs::<M>(&outputs);
     let at = |wanted: &str| outputs.iter().position(|n| *n == wanted).unwrap();
-    let scale = at("guard_scale");
+    let (scale, fallbacks) = (at("guard_scale"), at("solver_fallbacks"));
+    let mut moved = moved.to_vec();
+    moved.extend([("roll_ref", 1e-3), ("pitch_ref", 1e-3), ("heave_ref", 1e-3)]);
     for samples in [1, 10] {
         let h = samples as f64 * H;
-        let both = Both::<M>::new(None);
-        let what = format!("{name}, h = {h}");
+        let both = Both::<M>::new(&[("algorithm", algorithm)]);
+        let what = format!("{name}, algorithm {algorithm}, h = {h}");
         let rows = run_counted(
             &what,
             &both,
@@ -252,11 +270,18 @@ fn cueing_steps_allocate_nothing<M: FmuModel>(name: &str, outputs: &[&str], move
             20_000 / samples,
             |t| vehicle_cues(t).to_vec(),
         );
-        assert!(
-            rows.iter().any(|r| r[scale] < 1.0),
-            "{what}: the guard never worked"
+        if algorithm == WASHOUT {
+            assert!(
+                rows.iter().any(|r| r[scale] < 1.0),
+                "{what}: the guard never worked"
+            );
+        }
+        assert_eq!(
+            rows.last().unwrap()[fallbacks],
+            0.0,
+            "{what}: solves fell back"
         );
-        for &(output, threshold) in moved {
+        for &(output, threshold) in &moved {
             let i = at(output);
             assert!(
                 rows.iter().any(|r| r[i].abs() > threshold),
@@ -268,19 +293,31 @@ fn cueing_steps_allocate_nothing<M: FmuModel>(name: &str, outputs: &[&str], move
 
 #[test]
 fn motion_cueing_fmi3_steps_allocate_nothing() {
-    cueing_steps_allocate_nothing::<CueingFmu>("MotionCueing", &CUEING_OUTPUTS, &[]);
+    cueing_steps_allocate_nothing::<CueingFmu>("MotionCueing", WASHOUT, &CUEING_OUTPUTS, &[]);
 }
 
-/// The CueingChain (MotionCueing and MotionSystem in one FMU) as MotionCueing above, the
-/// platform's pose read too. With the default `algorithm` (1, the washout): predictive
-/// cueing allocates once per re-plan inside Clarabel 0.11.1 (its timers; docs/performance.md),
-/// which `cargo bench --bench predictive_cueing` measures and reports, so it has no
-/// zero-allocation test here, as MotionCueing's has none.
+/// The predictive planner's steps too: its Clarabel solver built once, its timers nested so
+/// that a solve keeps its tables (src/cueing/predictive/solver.rs), its forecast in fixed
+/// arrays.
+#[test]
+fn predictive_motion_cueing_fmi3_steps_allocate_nothing() {
+    cueing_steps_allocate_nothing::<CueingFmu>("MotionCueing", PREDICTIVE, &CUEING_OUTPUTS, &[]);
+}
+
+/// The CueingChain (MotionCueing and MotionSystem in one FMU) as MotionCueing above, with
+/// both algorithms, the platform's pose read too.
 #[test]
 fn cueing_chain_fmi3_steps_allocate_nothing() {
     let mut names = CUEING_OUTPUTS.to_vec();
     names.extend(CHAIN_PLATFORM_OUTPUTS);
-    cueing_steps_allocate_nothing::<CueingChainFmu>("CueingChain", &names, &[("pitch_true", 1e-3)]);
+    for algorithm in [WASHOUT, PREDICTIVE] {
+        cueing_steps_allocate_nothing::<CueingChainFmu>(
+            "CueingChain",
+            algorithm,
+            &names,
+            &[("pitch_true", 1e-3)],
+        );
+    }
 }
 
 /// The plant and the controller in the closed loop of SPEC §6 (plant outputs to the
@@ -292,8 +329,8 @@ fn plant_and_controller_fmi3_steps_allocate_nothing_in_any_mode() {
     let controller_inputs = refs::<ControllerFmu>(&CONTROLLER_INPUTS);
     let controller_outputs = refs::<ControllerFmu>(&CONTROL_OUTPUTS);
     for mode in ControlMode::ALL {
-        let plant = Both::<PlantFmu>::new(None);
-        let controller = Both::<ControllerFmu>::new(Some(mode));
+        let plant = Both::<PlantFmu>::new(&[]);
+        let controller = Both::<ControllerFmu>::new(&[("mode", mode.to_fmi())]);
         let (mut y3, mut y2) = ([f64::NAN; 9], [f64::NAN; 9]);
         assert_eq!(plant.fmi3.get_f64(&plant_outputs.fmi3, 9).0, Fmi3Status::Ok);
         y3.copy_from_slice(&plant.fmi3.get_f64(&plant_outputs.fmi3, 9).1);
@@ -344,7 +381,7 @@ fn plant_and_controller_fmi3_steps_allocate_nothing_in_any_mode() {
         }
         assert_eq!(
             allocated, 0,
-            "{mode}: {COUNTED} FMI 3 loop steps allocated {allocated} times"
+            "{mode}: {COUNTED} loop steps in each standard allocated {allocated} times"
         );
         assert!(plant.fmi3.log.lines().is_empty(), "{mode}: plant logged");
         assert!(

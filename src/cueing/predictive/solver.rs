@@ -12,6 +12,7 @@ use clarabel::solver::{
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::SupportedConeT;
+use clarabel::timers::Timers;
 
 /// The interior-point iterations one update may take.
 pub const ITERATION_BUDGET: u32 = 40;
@@ -74,6 +75,23 @@ fn settings(budget: u32) -> DefaultSettings<f64> {
         .unwrap_or_default()
 }
 
+/// Clarabel's timers, nested so that a solve allocates nothing.
+///
+/// Clarabel 0.11 times each solve under a "solve" timer at the root of its `Timers`, and resets
+/// that root timer first: the reset drops the sub-timers beneath it ("IP iteration" and its own
+/// "kkt update", "kkt solve", ...), and the next solve inserts them again, which allocates
+/// one hash table: one heap allocation per solve, with no setting to turn timing off. Started
+/// under an outer timer that is never stopped nor reset, the solve's timers become children of
+/// that one instead of the root: the root "solve" Clarabel resets stays empty, and the tables
+/// beneath the outer timer keep their capacity from the first solve on. Only Clarabel's
+/// reported `solve_time` changes meaning (the outer timer's running total), and the planner
+/// reads it nowhere (no time limit is set; see `settings`).
+fn timers_that_keep_their_maps() -> Timers {
+    let mut timers = Timers::default();
+    timers.start_as_current("predictive cueing");
+    timers
+}
+
 impl QpSolver {
     /// The solver of the program `½ zᵀ P z + qᵀ z` subject to `A z + s = b`, `s` in
     /// `cones` (its KKT buffers allocated here, once) with an iteration budget.
@@ -90,6 +108,12 @@ impl QpSolver {
         if !solver.is_data_update_allowed() {
             return Err("the QP solver would not take data updates".into());
         }
+        let mut solver = solver;
+        solver.timers = Some(timers_that_keep_their_maps());
+        // One solve here, on the program as built, creates the timers' tables, so the first
+        // update after initialisation allocates nothing either. Clarabel does not warm-start:
+        // the solves after this one give the same bits as without it.
+        solver.solve();
         Ok(QpSolver { solver })
     }
 
