@@ -19,7 +19,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
-use pneumatic_platform::cueing::predictive::PredictiveCueing;
+use pneumatic_platform::cueing::predictive::{PredictiveCueing, ITERATION_BUDGET};
 use pneumatic_platform::cueing::random_drive::RandomDrive;
 use pneumatic_platform::cueing::{Algorithm, CueingParams};
 
@@ -90,7 +90,9 @@ fn main() {
     let mut replan_cpu = Vec::with_capacity((steps / 10 + 1) as usize);
     let cpu_start = thread_cpu();
     let (mut step_allocations, mut replan_allocations, mut replans) = (0u64, 0u64, 0u64);
-    let mut max_iterations = 0;
+    // Solves per interior-point iteration count: deterministic, unlike the times, so a
+    // change of settings can be judged on a loaded machine by how its tail moves.
+    let mut by_iterations = [0u64; ITERATION_BUDGET as usize + 1];
     let started = Instant::now();
     let mut last_report = Instant::now();
     for k in 0..steps {
@@ -109,7 +111,7 @@ fn main() {
             replan_cpu.push(cpu);
             replan_allocations += allocated;
             replans += 1;
-            max_iterations = max_iterations.max(planner.iterations());
+            by_iterations[(planner.iterations() as usize).min(ITERATION_BUDGET as usize)] += 1;
         }
         if last_report.elapsed().as_secs_f64() > 10.0 {
             eprintln!(
@@ -149,10 +151,24 @@ fn main() {
         replan_allocations as f64 / replans.max(1) as f64,
         step_allocations
     );
+    let iterations_at = |share: f64| {
+        let wanted = (share * replans as f64).ceil() as u64;
+        let mut seen = 0;
+        by_iterations
+            .iter()
+            .position(|&n| {
+                seen += n;
+                seen >= wanted.max(1)
+            })
+            .unwrap_or(0)
+    };
+    let most = by_iterations.iter().rposition(|&n| n > 0).unwrap_or(0);
     println!(
-        "  solver fallbacks {} of {} solves; most interior-point iterations {}",
+        "  solver fallbacks {} of {} solves; interior-point iterations p50 {}, p99.9 {}, max {}",
         planner.fallbacks(),
         planner.solves(),
-        max_iterations
+        iterations_at(0.5),
+        iterations_at(0.999),
+        most
     );
 }

@@ -310,9 +310,10 @@ fn vehicle_cues(t: f64) -> [f64; 6] {
     ]
 }
 
-/// MotionCueing's steps (SetReal of the six cues, DoStep, GetReal of every output) allocate
-/// nothing, at 1 ms and at a 10 ms step that runs ten samples, with the guard at work in the
-/// counted steps; and they compute the in-process washout.
+/// MotionCueing's steps with the classical washout (`algorithm` = 1; SetReal of the six cues,
+/// DoStep, GetReal of every output) allocate nothing, at 1 ms and at a 10 ms step that runs
+/// ten samples, with the guard at work in the counted steps; and they compute the in-process
+/// washout.
 #[test]
 fn motion_cueing_steps_allocate_nothing() {
     use pneumatic_platform::cueing::{CueingParams, MotionCueing, VehicleCues};
@@ -327,7 +328,9 @@ fn motion_cueing_steps_allocate_nothing() {
     let scale_at = outputs.iter().position(|&vr| vr == scale_at).unwrap();
     for samples in [1, 10] {
         let h = samples as f64 * H;
-        let session = Session::<M>::started(0.0);
+        // The washout (the default is the planner, counted in tests/fmi3_allocations.rs).
+        let algorithm = value_references::<M>(&["algorithm"])[0];
+        let session = Session::<M>::started_with_integers(0.0, &[(algorithm, 1)]);
         let mut y = vec![f64::NAN; outputs.len()];
         let mut guarded = 0;
         let mut step = |k: usize, guarded: &mut usize| unsafe {

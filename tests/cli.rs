@@ -787,7 +787,7 @@ fn cueing_objective_is_the_in_process_objective() {
     use pneumatic_platform::control::{CascadeParams, ControlMode};
     use pneumatic_platform::cueing::evaluation::{evaluate, Chain, Manoeuvre, WARMUP};
     use pneumatic_platform::cueing::tuning::{objective, summed_ratio};
-    use pneumatic_platform::cueing::CueingParams;
+    use pneumatic_platform::cueing::{Algorithm, CueingParams};
     use pneumatic_platform::plant::PlantParams;
 
     let names = ["step_steer", "bump"];
@@ -800,8 +800,10 @@ fn cueing_objective_is_the_in_process_objective() {
         .zip(&paths)
         .map(|(n, p)| Manoeuvre::from_csv(n, &std::fs::read_to_string(p).unwrap()).unwrap())
         .collect();
+    // The washout's objective (its knob k_f; the default algorithm is the planner).
     let chain = |k_f: f64| Chain {
         cueing: CueingParams {
+            algorithm: Algorithm::Classical,
             gravity: 9.81,
             k_f,
             ..CueingParams::default()
@@ -826,6 +828,8 @@ fn cueing_objective_is_the_in_process_objective() {
         &paths[1],
         "--set",
         "gravity=9.81",
+        "--set",
+        "algorithm=1",
     ];
     let (status, free, err) = objective_lines(&vehicles, "\nk_f=0.45\n");
     assert_eq!(status, Some(0), "{err}");
@@ -871,7 +875,14 @@ fn cueing_objective_is_the_in_process_objective() {
 #[test]
 fn cueing_knobs_are_the_tunings_with_their_ranges() {
     use pneumatic_platform::cueing::tuning::KNOBS;
-    let value = json(&["cueing", "--knobs", "--set", "k_f=0.5"]);
+    let value = json(&[
+        "cueing",
+        "--knobs",
+        "--set",
+        "algorithm=1",
+        "--set",
+        "k_f=0.5",
+    ]);
     let knobs = value["knobs"].as_array().unwrap();
     assert_eq!(knobs.len(), KNOBS.len());
     for (json, knob) in knobs.iter().zip(KNOBS) {

@@ -38,6 +38,14 @@ fn manoeuvres() -> Vec<Manoeuvre> {
         .collect()
 }
 
+/// The shipped classical washout (`algorithm` = 1; the default is the planner).
+fn washout() -> CueingParams {
+    CueingParams {
+        algorithm: Algorithm::Classical,
+        ..CueingParams::default()
+    }
+}
+
 fn metrics(cueing: CueingParams, manoeuvres: &[Manoeuvre]) -> Vec<ManoeuvreMetrics> {
     let chain = Chain {
         cueing: CueingParams {
@@ -57,7 +65,7 @@ fn metrics(cueing: CueingParams, manoeuvres: &[Manoeuvre]) -> Vec<ManoeuvreMetri
 #[test]
 fn the_shipped_washout_cues_the_bump_and_no_manoeuvre_worse_than_issue_11s() {
     let manoeuvres = manoeuvres();
-    let shipped = metrics(CueingParams::default(), &manoeuvres);
+    let shipped = metrics(washout(), &manoeuvres);
     let issue_11 = metrics(CueingParams::issue_11(), &manoeuvres);
 
     let bump = &shipped[3];
@@ -153,7 +161,7 @@ fn predictive_ratios(preview: bool, manoeuvres: &[Manoeuvre]) -> Vec<f64> {
 #[test]
 fn the_shipped_predictive_planner_cues_every_manoeuvre_better_than_the_washout() {
     let manoeuvres = manoeuvres();
-    let classical: Vec<f64> = metrics(CueingParams::default(), &manoeuvres)
+    let classical: Vec<f64> = metrics(washout(), &manoeuvres)
         .iter()
         .map(summed_ratio)
         .collect();

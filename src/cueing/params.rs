@@ -16,11 +16,13 @@ pub const RANGE_FREQUENCY: f64 = 1e5;
 /// Which cueing algorithm turns the vehicle's cues into references (issue 22).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Algorithm {
-    /// The classical washout (Reid & Nahon), the default.
-    #[default]
+    /// The classical washout (Reid & Nahon).
     Classical,
     /// Predictive: a model-predictive planner against the driver's perception, with the
-    /// workspace as hard constraints (src/cueing/predictive/).
+    /// workspace as hard constraints (src/cueing/predictive/). The default since it cues
+    /// every manoeuvre better than the washout, with and without preview, and its steps
+    /// allocate nothing after initialisation (issue 22).
+    #[default]
     Predictive,
 }
 
@@ -140,6 +142,7 @@ pub struct CueingParams {
 impl Default for CueingParams {
     fn default() -> Self {
         Self {
+            algorithm: Algorithm::Predictive,
             k_f: 0.6175,
             k_z: 0.7792,
             k_omega: 1.0,

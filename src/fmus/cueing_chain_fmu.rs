@@ -321,6 +321,7 @@ mod tests {
         assert!(refusal.is_err() && model.motion.check_step_size(h).is_ok());
         assert_eq!(model.check_step_size(h), refusal);
         let mut model = CueingChainFmu::new_default();
+        set_integer(&mut model, "algorithm", 1);
         set_real(&mut model, "T_cueing", 0.01);
         let h = 2e4; // 2e6 washout samples of 10 ms, 2e7 controller samples of 1 ms
         let refusal = model.motion.check_step_size(h);

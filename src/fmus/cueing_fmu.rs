@@ -76,9 +76,9 @@ impl FmuModel for CueingFmu {
     const MODEL_IDENTIFIER: &'static str = "MotionCueing";
     const DESCRIPTION: &'static str = "Motion cueing for the SIMPRO roll-pitch-heave platform: \
         from the vehicle's specific force and angular velocity at the driver's head to platform \
-        references inside the workspace (docs/specification.md §9), by the classical washout \
-        (Reid & Nahon; algorithm 1, the default) or a model-predictive planner against the \
-        driver's perceived error (algorithm 2, issue 22; with or without a preview of the drive)";
+        references inside the workspace (docs/specification.md §9), by a model-predictive \
+        planner against the driver's perceived error (algorithm 2, the default, issue 22; with or \
+        without a preview of the drive) or the classical washout (Reid & Nahon; algorithm 1)";
     // 2: the algorithm (issue 22): the parameters gained `algorithm` and the predictive
     // planner's, the state holds either algorithm. 3: the planner's parameters gained
     // smoothing_tilt and smoothing_heave (issue 22's tuning), `preview` and `preview_start`.
@@ -256,7 +256,7 @@ const CUEING_OWN: &[Variable<M>] = &[
     // An Integer, not an Enumeration: the OSP libcosim and ECOS masters drop FMI 2.0
     // Enumeration variables (as the controller's `mode`).
     bounded_integer_parameter("algorithm",
-        "The cueing algorithm: 1 the classical washout (Reid & Nahon; the parameters k_* to omega_heave_break), 2 predictive (issue 22: every 10 ms a model-predictive planner chooses the references over the next 1.09 s against the driver's perceived error through the vestibular models, with strokes and stroke rates as hard constraints; without preview it extrapolates the cues so far: each axis's cue decays, the longer the more it has kept its sign (forecast_decay*, forecast_growth*), and the plane forces' trend is carried forward (forecast_trend*); washout_tilt and washout_heave pull its plan home). Both keep the workspace guard as the last line",
+        "The cueing algorithm: 1 the classical washout (Reid & Nahon; the parameters k_* to omega_heave_break), 2 (the default) predictive (issue 22: every 10 ms a model-predictive planner chooses the references over the next 1.09 s against the driver's perceived error through the vestibular models, with strokes and stroke rates as hard constraints; without preview it extrapolates the cues so far: each axis's cue decays, the longer the more it has kept its sign (forecast_decay*, forecast_growth*), and the plane forces' trend is carried forward (forecast_trend*); washout_tilt and washout_heave pull its plan home). Both keep the workspace guard as the last line",
         Algorithm::FMI_RANGE,
         |m: &M| m.params.algorithm.to_fmi(),
         |m: &mut M, v| m.params.algorithm = Algorithm::from_fmi(v).unwrap_or(m.params.algorithm)),

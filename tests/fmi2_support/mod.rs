@@ -198,9 +198,18 @@ impl<M: FmuModel> Session<M> {
 
     /// Instantiated → StepComplete at `start`.
     pub fn started(start: f64) -> Session<M> {
+        Self::started_with_integers(start, &[])
+    }
+
+    /// As [`Session::started`], the Integer parameters `integers` (value reference, value)
+    /// set in Initialization Mode.
+    pub fn started_with_integers(start: f64, integers: &[(u32, i32)]) -> Session<M> {
         let session = Session::new();
         assert_eq!(session.setup(start, None), Fmi2Status::Ok);
         assert_eq!(session.enter_init(), Fmi2Status::Ok);
+        for &(vr, value) in integers {
+            assert_eq!(session.set_integer(vr, value), Fmi2Status::Ok, "vr {vr}");
+        }
         assert_eq!(session.exit_init(), Fmi2Status::Ok);
         session
     }

@@ -547,8 +547,8 @@ impl<'a> CueingRun3<'a> {
         Self::with_algorithm(library, name, 1)
     }
 
-    /// As [`CueingRun3::new`], with `algorithm` (1 the classical washout, the default; 2
-    /// predictive cueing) set in initialization mode.
+    /// As [`CueingRun3::new`] (which sets the classical washout), with `algorithm` (1 the
+    /// classical washout; 2 predictive cueing, the default) set in initialization mode.
     pub fn with_algorithm(library: &'a Library3, name: &str, algorithm: i32) -> Self {
         Self::of::<pneumatic_platform::fmus::CueingFmu>(library, name, algorithm)
     }

@@ -855,8 +855,8 @@ pub struct CueingRun<'a, const N: usize = 15> {
     model: &'static str,
 }
 
-/// MotionCueing's algorithms (`algorithm`: 1 the classical washout, the default; 2 predictive
-/// cueing), for the guarantees that must hold with either.
+/// MotionCueing's algorithms (`algorithm`: 1 the classical washout; 2 predictive cueing, the
+/// default), for the guarantees that must hold with either.
 pub const ALGORITHMS: [c_int; 2] = [1, 2];
 
 /// The CueingChain's outputs past MotionCueing's [`CUEING_OUTPUTS`]: the platform's true and
@@ -875,6 +875,8 @@ pub const CHAIN_PLATFORM_OUTPUTS: [&str; 6] = [
 pub type ChainRow = [f64; 21];
 
 impl<'a> CueingRun<'a> {
+    /// MotionCueing with the classical washout (`algorithm` = 1, set: the default is the
+    /// predictive planner, which [`CueingRun::with_algorithm`] runs).
     pub fn new(library: &'a Library, name: &str) -> Self {
         Self::with_setup(library, name, |_, _| {})
     }
@@ -885,14 +887,19 @@ impl<'a> CueingRun<'a> {
         Self::of::<CueingFmu>(library, name, algorithm_setup::<CueingFmu>(algorithm))
     }
 
-    /// As [`CueingRun::new`], with `setup` called in Instantiated and in initialization
-    /// mode.
+    /// As [`CueingRun::new`] (the classical washout), with `setup` called in Instantiated
+    /// and in initialization mode, after the algorithm is set (so `setup` may set another).
     pub fn with_setup(
         library: &'a Library,
         name: &str,
-        setup: impl FnMut(&Instance, InitPhase),
+        mut setup: impl FnMut(&Instance, InitPhase),
     ) -> Self {
-        Self::of::<pneumatic_platform::fmus::CueingFmu>(library, name, setup)
+        use pneumatic_platform::fmus::CueingFmu;
+        let mut washout = algorithm_setup::<CueingFmu>(1);
+        Self::of::<CueingFmu>(library, name, move |instance, phase| {
+            washout(instance, phase);
+            setup(instance, phase);
+        })
     }
 }
 

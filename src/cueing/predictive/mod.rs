@@ -31,7 +31,7 @@ use self::condensed::Condensed;
 use self::fallback::ReturnHome;
 use self::model::{Continuous, Discrete, HEAVE, NU, NW, NX, PITCH, ROLL};
 use self::qp::{blocks_of, Weights, Workspace};
-use self::solver::{QpSolver, ITERATION_BUDGET};
+use self::solver::QpSolver;
 use super::evaluation::{Manoeuvre, THRESHOLDS};
 use super::guard::{Guard, STROKE_ACCELERATION};
 use super::head::HeadKinematics;
@@ -41,7 +41,7 @@ use crate::control::SampleClock;
 use crate::kinematics::{Geometry, Pose};
 use crate::params::{require_finite, ParamError};
 
-pub use self::solver::SolveFailure;
+pub use self::solver::{SolveFailure, ITERATION_BUDGET};
 
 /// The plan keeps every stroke this much further from its limits than the guard's margin:
 /// the strokes are linear in the pose only at home. On the linearised boundary the
