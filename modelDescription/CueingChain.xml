@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CueingChain" guid="{7f801de8-1960-afc8-06f1-b4423b37d4dc}" description="Motion cueing (MotionCueing) and the SIMPRO platform with its controller (MotionSystem) closed inside one FMU: the cueing's references reach the controller every T_cueing whatever the master's communication step (docs/motion-cueing.md, issue 22)" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CueingChain" guid="{06bbadbd-278a-2da0-5e54-3a64fb5e5d63}" description="Motion cueing (MotionCueing) and the SIMPRO platform with its controller (MotionSystem) closed inside one FMU: the cueing's references reach the controller every T_cueing whatever the master's communication step (docs/motion-cueing.md, issue 22)" generationTool="pneumatic-platform 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="CueingChain" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -143,64 +143,64 @@
       <Real unit="s" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="forecast_decay" valueReference="25" description="Predictive cueing without preview: the base time constant with which the planner expects the vehicle's longitudinal specific force f_x now to decay to rest over its horizon (f_y: forecast_decay_lateral; the rates: forecast_decay_rate)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.001" max="100" start="0.714"/>
+      <Real unit="s" min="0.001" max="100" start="0.8374"/>
     </ScalarVariable>
     <ScalarVariable name="forecast_decay_heave" valueReference="26" description="Predictive cueing: the same for the vertical specific force f_z (road inputs are short)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.001" max="100" start="0.002"/>
+      <Real unit="s" min="0.001" max="100" start="0.006334"/>
     </ScalarVariable>
     <ScalarVariable name="washout_tilt" valueReference="27" description="Predictive cueing: the weight that pulls the planned roll and pitch home: the cost of 1 rad^2 held for 1 s, where a perceived error of one threshold (0.1 m/s2, 3 deg/s) held for 1 s costs 1" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" max="1000000" start="13.8"/>
+      <Real min="0" max="1000000" start="13.66"/>
     </ScalarVariable>
     <ScalarVariable name="washout_heave" valueReference="28" description="Predictive cueing: the weight that pulls the planned heave home: the cost of 1 m^2 held for 1 s, on the same scale" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" max="1000000" start="1.95"/>
+      <Real min="0" max="1000000" start="2.361"/>
     </ScalarVariable>
     <ScalarVariable name="smoothing_tilt" valueReference="29" description="Predictive cueing: the weight on the planned roll and pitch accelerations: the cost of 1 (rad/s2)^2 held for 1 s, on the same scale (lower: the plan tilts harder for a cue it expects to pass)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="1e-6" max="1000000" start="0.003"/>
+      <Real min="1e-6" max="1000000" start="0.006464"/>
     </ScalarVariable>
     <ScalarVariable name="smoothing_heave" valueReference="30" description="Predictive cueing: the weight on the planned heave acceleration: the cost of 1 (m/s2)^2 held for 1 s, on the same scale" causality="parameter" variability="fixed" initial="exact">
-      <Real min="1e-6" max="1000000" start="0.0032"/>
+      <Real min="1e-6" max="1000000" start="0.002666"/>
     </ScalarVariable>
     <ScalarVariable name="k_f" valueReference="31" description="Scale of the longitudinal and lateral specific force" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" max="10" start="0.6175"/>
+      <Real min="0" max="10" start="0.6204"/>
     </ScalarVariable>
     <ScalarVariable name="k_z" valueReference="32" description="Scale of the vertical specific force (heave channel)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" max="10" start="0.7792"/>
+      <Real min="0" max="10" start="0.7632"/>
     </ScalarVariable>
     <ScalarVariable name="k_omega" valueReference="33" description="Scale of the roll and pitch rates" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="10" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="omega_tilt" valueReference="34" description="Natural frequency of the tilt-coordination low-pass w^2/(s^2 + 2 zeta w s + w^2)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.001" max="100000" start="7.96"/>
+      <Real unit="1/s" min="0.001" max="100000" start="7.978"/>
     </ScalarVariable>
     <ScalarVariable name="zeta_tilt" valueReference="35" description="Damping of the tilt-coordination low-pass" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.001" max="10" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="tilt_rate_max" valueReference="36" description="Tilt rate limit (below the perception threshold of rotation)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" displayUnit="deg/s" min="1e-6" max="10" start="0.09356"/>
+      <Real unit="rad/s" displayUnit="deg/s" min="1e-6" max="10" start="0.09316"/>
     </ScalarVariable>
     <ScalarVariable name="tilt_acceleration_max" valueReference="37" description="Tilt acceleration limit, so that the rate limit does not jerk" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s2" displayUnit="deg/s2" min="1e-6" max="1000" start="0.6977"/>
+      <Real unit="rad/s2" displayUnit="deg/s2" min="1e-6" max="1000" start="0.6976"/>
     </ScalarVariable>
     <ScalarVariable name="tilt_max" valueReference="38" description="Tilt angle limit" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="1e-6" max="0.99" start="0.3442"/>
+      <Real unit="rad" displayUnit="deg" min="1e-6" max="0.99" start="0.3473"/>
     </ScalarVariable>
     <ScalarVariable name="omega_roll" valueReference="39" description="Natural frequency of the roll-rate high-pass s^2/(s^2 + 2 zeta w s + w^2)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" min="0.001" max="100000" start="0.2"/>
     </ScalarVariable>
     <ScalarVariable name="omega_pitch" valueReference="40" description="Natural frequency of the pitch-rate high-pass" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.001" max="100000" start="0.9133"/>
+      <Real unit="1/s" min="0.001" max="100000" start="0.8366"/>
     </ScalarVariable>
     <ScalarVariable name="zeta_rotation" valueReference="41" description="Damping of the rotation high-passes" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.001" max="10" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="omega_heave" valueReference="42" description="Natural frequency of the heave high-pass s^2/(s^2 + 2 zeta w s + w^2) * s/(s + w_b)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.001" max="100000" start="1.424"/>
+      <Real unit="1/s" min="0.001" max="100000" start="1.435"/>
     </ScalarVariable>
     <ScalarVariable name="zeta_heave" valueReference="43" description="Damping of the heave high-pass" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.001" max="10" start="0.5002"/>
+      <Real min="0.001" max="10" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="omega_heave_break" valueReference="44" description="Break frequency w_b of the heave high-pass's first-order part (returns the heave home)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.001" max="100000" start="0.5332"/>
+      <Real unit="1/s" min="0.001" max="100000" start="0.612"/>
     </ScalarVariable>
     <ScalarVariable name="T_cueing" valueReference="45" description="Sample period of the washout's own clock (Tustin with pre-warping)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.00001" max="0.1" start="0.001"/>
@@ -248,22 +248,22 @@
       <Real unit="m" min="0" start="0.25"/>
     </ScalarVariable>
     <ScalarVariable name="forecast_decay_lateral" valueReference="60" description="Predictive cueing without preview: the base time constant with which the planner expects the lateral specific force f_y now to decay to rest" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.001" max="100" start="0.35"/>
+      <Real unit="s" min="0.001" max="100" start="0.2786"/>
     </ScalarVariable>
     <ScalarVariable name="forecast_decay_rate" valueReference="61" description="Predictive cueing without preview: the same for the roll and pitch rates omega_x, omega_y" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.001" max="100" start="0.05"/>
+      <Real unit="s" min="0.001" max="100" start="0.02"/>
     </ScalarVariable>
     <ScalarVariable name="forecast_growth" valueReference="62" description="Predictive cueing without preview: how f_x's decay grows with the time a the cue has kept its sign above its perception threshold, T = min(forecast_decay + forecast_growth * a^3, 3 s) (a cue held is expected to last)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" min="0" max="1000" start="2"/>
+      <Real unit="1/s2" min="0" max="1000" start="3.435"/>
     </ScalarVariable>
     <ScalarVariable name="forecast_growth_lateral" valueReference="63" description="Predictive cueing without preview: the same for f_y and the rates (from forecast_decay_lateral, forecast_decay_rate)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" min="0" max="1000" start="0.4"/>
+      <Real unit="1/s2" min="0" max="1000" start="0.1948"/>
     </ScalarVariable>
     <ScalarVariable name="forecast_trend" valueReference="64" description="Predictive cueing without preview: the share of the rate now of f_x and f_y (filtered, 50 ms) that the planner carries forward, fading with forecast_trend_decay, so that it sees a reversal coming (0: none)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" max="10" start="0.5"/>
+      <Real min="0" max="10" start="0.6724"/>
     </ScalarVariable>
     <ScalarVariable name="forecast_trend_decay" valueReference="65" description="Predictive cueing without preview: the time constant with which the carried-forward trend of f_x and f_y fades" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.001" max="100" start="0.2"/>
+      <Real unit="s" min="0.001" max="100" start="0.2761"/>
     </ScalarVariable>
     <ScalarVariable name="u[1]" valueReference="66" description="Valve command of actuator 1, relative to the valve's neutral point" causality="output" variability="continuous" initial="calculated">
       <Real unit="V"/>

@@ -88,10 +88,11 @@ fn the_shipped_washout_cues_the_bump_and_no_manoeuvre_worse_than_issue_11s() {
         assert_eq!(now.end_stop_contacts, 0, "{}", now.name);
         // Since issue 22 the guard also limits the references' stroke acceleration (2.5 m/s²
         // at the rate limit, 3.5 at rest, so the platform follows them inside the workspace):
-        // it shapes the washout's references part of the time by design, 18 % of the step
-        // steer (measured; it was under 5 % with the rate limit alone).
+        // with issue 18's washout it shaped 18 % of the step steer; the washout re-tuned under
+        // those limits (session 28, docs/cueing-tuning.md) keeps it within the tuning's 5 %
+        // budget (4.8 % of the step steer measured, 1.0 % of the lane change).
         assert!(
-            now.guard_active_fraction <= 0.25,
+            now.guard_active_fraction <= 0.05,
             "{}: guard active {}",
             now.name,
             now.guard_active_fraction
@@ -159,22 +160,23 @@ fn the_shipped_predictive_planner_cues_every_manoeuvre_better_than_the_washout()
         .collect();
     let predictive = predictive_ratios(false, &manoeuvres);
     // Issue 22's targets without preview, met since session 27's forecast
-    // (src/cueing/predictive/forecast.rs; docs/cueing-tuning.md, "The forecast"): measured
-    // 0.403 / 0.810 / 0.394 / 0.364 against the washout's 0.626 / 0.913 / 0.545 / 0.484,
-    // i.e. 0.643, 0.887 and 0.724 of the washout's on braking, lane change and step steer
-    // (targets 0.75, 0.9, 0.75). The bounds are just above the figures: the lane change
-    // (0.013 of the washout's ratio from its target) and the step steer (0.026) have little
-    // room; the lane change moves by several hundredths with small changes of the planner's
-    // weights, through the workspace guard (docs/cueing-tuning.md).
+    // (src/cueing/predictive/forecast.rs; docs/cueing-tuning.md, "The forecast"), with both
+    // algorithms re-tuned by their campaigns in session 28 (docs/cueing-tuning.md,
+    // "Session 28"): measured 0.387 / 0.742 / 0.400 / 0.341 against the washout's 0.626 /
+    // 0.913 / 0.546 / 0.497, i.e. 0.618, 0.813 and 0.733 of the washout's on braking, lane
+    // change and step steer (targets 0.75, 0.9, 0.75). The bounds are just above the figures:
+    // the step steer has little room (0.009 of the washout's ratio from its target, the price
+    // of the lane change's 0.079); the lane change moves by several hundredths with small
+    // changes of the planner's weights, through the workspace guard (docs/cueing-tuning.md).
     for ((name, p), c) in MANOEUVRES.iter().zip(&predictive).zip(&classical) {
         assert!(p < c, "{name}: predictive {p} not below classical {c}");
     }
     assert!(
-        predictive[3] <= 0.38,
+        predictive[3] <= 0.35,
         "bump: {} (target 0.8)",
         predictive[3]
     );
-    for (index, most) in [(0, 0.66), (1, 0.90), (2, 0.74)] {
+    for (index, most) in [(0, 0.63), (1, 0.83), (2, 0.74)] {
         let share = predictive[index] / classical[index];
         assert!(share <= most, "{}: {share} of classical", MANOEUVRES[index]);
     }
@@ -194,12 +196,13 @@ fn the_shipped_predictive_planner_with_preview_meets_issue_22s_targets() {
         );
     }
     // The bump's target (0.15) is not reached: what the shipped planner gives, no worse
-    // (0.226 measured with the guard's stroke acceleration 3.5 m/s² at rest and the vertical
+    // (0.208 with session 28's tuning, docs/cueing-tuning.md; 0.217 with session 27's values;
+    // 0.226 measured with the guard's stroke acceleration 3.5 m/s² at rest and the vertical
     // preview faded beyond 0.4 s ahead; 0.267 unfaded; 0.347 when the guard held 2.5 m/s² at
     // any rate; 0.246 before the guard limited accelerations at all). What is left: the
     // stroke-rate limit through the bump's fastest part (the plan's 0.63 of the leg-speed
     // limit) and f_x, which the planner leaves uncued (0.05 of the 0.226).
-    assert!(previewed[3] <= 0.24, "bump: {}", previewed[3]);
+    assert!(previewed[3] <= 0.22, "bump: {}", previewed[3]);
     let without = predictive_ratios(false, &manoeuvres);
     for ((name, with), without) in MANOEUVRES.iter().zip(&previewed).zip(&without) {
         assert!(

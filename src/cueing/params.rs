@@ -132,50 +132,60 @@ pub struct CueingParams {
 /// independently (a heave no longer pitches it), starting from issue 11's values
 /// ([`CueingParams::issue_11`]) and rounded to four significant digits: 1600 evaluations from
 /// issue 11's values on the four manoeuvres. A faster and larger tilt than the literature's 3°/s and
-/// 10° (5.4°/s, 19.7°: the canal model charges for the rotation it lets the driver feel, and
+/// 10° (5.3°/s, 19.9°: the canal model charges for the rotation it lets the driver feel, and
 /// still prefers it), full rotation with a slow roll washout (0.2 rad/s, the bound: the
 /// vehicle body's own roll in a turn, 3.6° in the step steer, is on the side of the tilt, so
-/// the driver is given it), and a heave channel that cues the bump (`k_z` 0.78, 1.42 rad/s,
-/// ζ 0.5, break 0.53 rad/s).
+/// the driver is given it), and a heave channel that cues the bump (`k_z` 0.76, 1.44 rad/s,
+/// ζ 0.5, break 0.61 rad/s). Re-tuned in session 28 (issue 22, item 6) by the same campaign
+/// from the values of issue 18, once the workspace guard limited the references' stroke
+/// acceleration: with issue 18's values the guard shaped 18 % of the step steer against the
+/// objective's 5 % budget (objective 1.3108); these (1607 evaluations, σ 0.01, rounded to four
+/// digits) bring it to 4.8 % (objective 0.8178) for a bump cued slightly worse (summed ratio
+/// 0.484 → 0.497, step steer 0.5450 → 0.5461, braking and lane change unchanged; the
+/// knobs that moved most: `omega_heave_break` 0.533 → 0.612, `omega_pitch` 0.913 → 0.837).
 impl Default for CueingParams {
     fn default() -> Self {
         Self {
-            k_f: 0.6175,
-            k_z: 0.7792,
+            k_f: 0.6204,
+            k_z: 0.7632,
             k_omega: 1.0,
-            omega_tilt: 7.960,
+            omega_tilt: 7.978,
             zeta_tilt: 1.0,
-            tilt_rate_max: 0.09356,
-            tilt_acceleration_max: 0.6977,
-            tilt_max: 0.3442,
+            tilt_rate_max: 0.09316,
+            tilt_acceleration_max: 0.6976,
+            tilt_max: 0.3473,
             omega_roll: 0.2,
-            omega_pitch: 0.9133,
+            omega_pitch: 0.8366,
             zeta_rotation: 1.0,
-            omega_heave: 1.424,
-            zeta_heave: 0.5002,
-            omega_heave_break: 0.5332,
-            // Predictive cueing's, tuned by `campaigns/predictive_tuning.toml` (issue 22, item
-            // 6; docs/cueing-tuning.md): the mean ratio over the four manoeuvres without
-            // preview, each held to the washout's. A longer decay than the hand-set 0.3 s cues
-            // braking and the step steer better and the lane change worse.
-            forecast_decay: 0.714,
-            forecast_decay_heave: 0.002,
-            washout_tilt: 13.8,
-            washout_heave: 1.95,
-            smoothing_heave: 0.0032,
-            // The forecast of session 27 (docs/cueing-tuning.md, "The forecast"), scanned on
-            // the four manoeuvres: f_y and the rates decay fast unless held (a lane change's
-            // lobes reverse within 1.3 s, a steady turn lasts), f_x's cue held grows its decay
-            // faster (braking), the plane forces' trend half carried forward; with it a
-            // tilt-acceleration weight of 0.003 (0.0005, the campaign's, left the guard at
-            // work on the lane change 11 % of the time).
-            smoothing_tilt: 0.003,
-            forecast_decay_lateral: 0.35,
-            forecast_decay_rate: 0.05,
-            forecast_growth: 2.0,
-            forecast_growth_lateral: 0.4,
-            forecast_trend: 0.5,
-            forecast_trend_decay: 0.2,
+            omega_heave: 1.435,
+            zeta_heave: 0.5,
+            omega_heave_break: 0.6120,
+            // Predictive cueing's, tuned by `campaigns/predictive_tuning.toml` over all twelve
+            // knobs (issue 22, item 6; session 28, docs/cueing-tuning.md): the mean ratio over
+            // the four manoeuvres without preview, each held to the washout's, 100 evaluations
+            // from session 27's values (a scan for the forecast's, the earlier campaign for the
+            // rest); shipped is the best evaluated point that meets every no-preview target of
+            // issue 22 (the campaign's own best gave up the step steer's, 0.427 > 0.4096),
+            // rounded to four digits. Against session 27's values without preview: braking
+            // 0.403 → 0.387, lane change 0.794 → 0.742, step steer 0.391 → 0.400, bump 0.364 →
+            // 0.341; with preview no manoeuvre worse (the bump 0.217 → 0.208). What moved: a
+            // longer f_x decay growing faster with the cue's age, a shorter f_y decay growing
+            // more slowly, more of the trend carried forward, a tilt-acceleration weight twice
+            // session 27's.
+            forecast_decay: 0.8374,
+            forecast_decay_heave: 0.006334,
+            washout_tilt: 13.66,
+            washout_heave: 2.361,
+            smoothing_heave: 0.002666,
+            smoothing_tilt: 0.006464,
+            forecast_decay_lateral: 0.2786,
+            // At its lower bound (0.02 s), as in the five best points that meet the targets: the
+            // roll and pitch rates are expected to be gone within two re-plans.
+            forecast_decay_rate: 0.02,
+            forecast_growth: 3.435,
+            forecast_growth_lateral: 0.1948,
+            forecast_trend: 0.6724,
+            forecast_trend_decay: 0.2761,
             ..Self::issue_11()
         }
     }

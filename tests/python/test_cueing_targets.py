@@ -73,8 +73,10 @@ def test_no_manoeuvre_touches_an_end_stop_or_overuses_the_guard(results):
         # Issue 22 item 4: the true strokes keep the margin and the leg speeds their limit.
         assert m["stroke_margin_violations"] == 0 and m["leg_speed_violations"] == 0, name
         # The guard limits the references' stroke acceleration since issue 22 (so the platform
-        # follows them inside the workspace): it shapes 19 % of the step steer by design.
-        assert m["guard_active_fraction"] <= 0.25, (name, m["guard_active_fraction"])
+        # follows them inside the workspace): it shaped 19 % of the step steer with issue 18's
+        # washout; the washout re-tuned under those limits (session 28, docs/cueing-tuning.md)
+        # keeps it within the tuning's 5 % budget (4.8 % of the step steer measured).
+        assert m["guard_active_fraction"] <= 0.05, (name, m["guard_active_fraction"])
         assert 0.0 < m["peak_stroke_fraction"] < 1.0, name
 
 
