@@ -53,19 +53,41 @@ def test_the_objective_of_the_defaults_matches_the_clis_own_evaluation(cli_path)
         assert row[f"dominant.{name}"] == pytest.approx(m["dominant_ratio"], rel=1e-12)
         assert row[f"guard.{name}"] == m["guard_active_fraction"]
         assert row[f"contacts.{name}"] == m["end_stop_contacts"]
-    # At the defaults the one target missed is the guard's budget (5 %) on the step steer:
-    # since issue 22 the guard limits the references' stroke acceleration and shapes 19 % of
-    # it. So each cost is its ratio plus that penalty (20 per unit over the budget, 0 where
-    # the guard stays within it), the objective their mean.
+    # At the defaults (re-tuned in session 28 under the guard's present limits) every
+    # manoeuvre keeps the guard within its budget (5 %), so each cost is its ratio (no penalty
+    # charged: the targets are met) and the objective their mean.
     for n in plain:
-        penalty = 20.0 * max(row[f"guard.{n}"] - 0.05, 0.0)
-        assert row[f"cost.{n}"] == pytest.approx(row[f"ratio.{n}"] + penalty, rel=1e-12), n
-    assert any(row[f"guard.{n}"] > 0.05 for n in plain) and row["cost.braking"] == row["ratio.braking"]
+        assert row[f"guard.{n}"] <= 0.05, n
+        assert row[f"cost.{n}"] == pytest.approx(row[f"ratio.{n}"], rel=1e-12), n
     assert row["objective"] == pytest.approx(np.mean([row[f"cost.{n}"] for n in plain]), rel=1e-12)
     knobs = read_knobs(cli_path, GRAVITY)
     assert len(knobs) == 12 and {k.name for k in knobs} <= set(row)
     for k in knobs:
         assert row[k.name] == k.value and k.low <= k.value <= k.high
+
+
+#: Issue 18's washout, the defaults before session 28: with the guard's present limits it
+#: shapes 18 % of the step steer, so the budget's penalty is charged there.
+ISSUE_18_WASHOUT = {"k_f": 0.6175, "k_z": 0.7792, "omega_tilt": 7.960, "tilt_rate_max": 0.09356,
+                    "tilt_acceleration_max": 0.6977, "tilt_max": 0.3442, "omega_pitch": 0.9133,
+                    "omega_heave": 1.424, "zeta_heave": 0.5002, "omega_heave_break": 0.5332}
+
+
+def test_the_guards_budget_is_charged_where_the_guard_works_too_often(cli_path):
+    task = ObjectiveTask(ObjectiveSetup(cli_path, FOUR, GRAVITY))
+    try:
+        row = task({"generation": 0, "index": 0, "params": ISSUE_18_WASHOUT})
+    finally:
+        task.close()
+    plain = _plain_metrics(cli_path, FOUR, GRAVITY + tuple(ISSUE_18_WASHOUT.items()))
+    for name, m in plain.items():
+        assert row[f"guard.{name}"] == m["guard_active_fraction"]
+        # 20 per unit of guard share over the budget, 0 where the guard stays within it.
+        penalty = 20.0 * max(m["guard_active_fraction"] - 0.05, 0.0)
+        assert row[f"cost.{name}"] == pytest.approx(row[f"ratio.{name}"] + penalty, rel=1e-12), name
+    assert row["guard.step_steer"] > 0.05 and row["cost.step_steer"] > row["ratio.step_steer"] + 1.0
+    assert row["cost.braking"] == row["ratio.braking"]
+    assert row["objective"] == pytest.approx(np.mean([row[f"cost.{n}"] for n in plain]), rel=1e-12)
 
 
 def test_a_persistent_process_answers_like_a_fresh_one_and_holds_to_its_baseline(cli_path):
