@@ -160,8 +160,9 @@ fn the_shipped_predictive_planner_cues_every_manoeuvre_better_than_the_washout()
     let predictive = predictive_ratios(false, &manoeuvres);
     // Issue 22's targets without preview, met since session 27's forecast
     // (src/cueing/predictive/forecast.rs; docs/cueing-tuning.md, "The forecast"): measured
-    // 0.403 / 0.810 / 0.394 / 0.364 against the washout's 0.626 / 0.913 / 0.545 / 0.484,
-    // i.e. 0.643, 0.887 and 0.724 of the washout's on braking, lane change and step steer
+    // 0.403 / 0.801 / 0.385 / 0.318 (session 28, the otoliths' terminal weight) against the
+    // washout's 0.626 / 0.913 / 0.545 / 0.484,
+    // i.e. 0.644, 0.877 and 0.706 of the washout's on braking, lane change and step steer
     // (targets 0.75, 0.9, 0.75). The bounds are just above the figures: the lane change
     // (0.013 of the washout's ratio from its target) and the step steer (0.026) have little
     // room; the lane change moves by several hundredths with small changes of the planner's
@@ -170,7 +171,7 @@ fn the_shipped_predictive_planner_cues_every_manoeuvre_better_than_the_washout()
         assert!(p < c, "{name}: predictive {p} not below classical {c}");
     }
     assert!(
-        predictive[3] <= 0.38,
+        predictive[3] <= 0.33,
         "bump: {} (target 0.8)",
         predictive[3]
     );
@@ -194,12 +195,13 @@ fn the_shipped_predictive_planner_with_preview_meets_issue_22s_targets() {
         );
     }
     // The bump's target (0.15) is not reached: what the shipped planner gives, no worse
-    // (0.226 measured with the guard's stroke acceleration 3.5 m/s² at rest and the vertical
-    // preview faded beyond 0.4 s ahead; 0.267 unfaded; 0.347 when the guard held 2.5 m/s² at
-    // any rate; 0.246 before the guard limited accelerations at all). What is left: the
-    // stroke-rate limit through the bump's fastest part (the plan's 0.63 of the leg-speed
-    // limit) and f_x, which the planner leaves uncued (0.05 of the 0.226).
-    assert!(previewed[3] <= 0.24, "bump: {}", previewed[3]);
+    // (0.170 measured since session 28's terminal weight on the otoliths and preview lead,
+    // src/cueing/predictive/; 0.217 before them, 0.267 with the vertical preview unfaded,
+    // 0.347 when the guard held 2.5 m/s² at any rate). What is left is f_z (0.140 of the
+    // 0.147 summed error): the stroke-rate limit through the bump's fastest part (the plan's
+    // 0.63 of the leg-speed limit, where the bump wants 0.8) and the pre-motion the plan
+    // makes for it (docs/motion-cueing.md, "The previewed bump").
+    assert!(previewed[3] <= 0.18, "bump: {}", previewed[3]);
     let without = predictive_ratios(false, &manoeuvres);
     for ((name, with), without) in MANOEUVRES.iter().zip(&previewed).zip(&without) {
         assert!(

@@ -193,8 +193,8 @@ def test_the_packed_preview_gives_the_in_process_preview_figures(standard, drive
     with_preview = in_process_ratio(cli_path, drive, "algorithm=2", preview=True)
     without = in_process_ratio(cli_path, drive, "algorithm=2")
     assert ours == pytest.approx(with_preview, rel=METRIC_TOLERANCE), (ours, with_preview)
-    # The preview helps (the bump: 0.217 against 0.364 without, measured with session 27's
-    # forecast and smoothing_tilt; braking 0.29 against 0.40).
+    # The preview helps (the bump: 0.170 against 0.318 without, measured with session 28's
+    # terminal weight on the otoliths and preview lead; braking 0.29 against 0.40).
     assert ours < without, f"{drive}: the preview ({ours:.3f}) does not beat no preview ({without:.3f})"
     assert run["fallbacks"] == 0
 

@@ -15,14 +15,17 @@
 //! `the_condensed_program_has_the_sparse_optimum` solves both), so nothing about the plan
 //! changes but its cost.
 //!
-//! Each update rewrites the linear cost `q = Σ_k 2 l_k M_kᵀ Q c_k` and the rows' right-hand
+//! Each update rewrites the linear cost `q = Σ_k 2 M_kᵀ Q_k c_k` (`Q_k = l_k Q`, the last
+//! block's with the terminal weight too, [`super::qp::block_weights`]) and the rows' right-hand
 //! sides `b` in place (no allocation); the Hessian and the rows' coefficients are built once.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::SupportedConeT;
 
 use super::model::{Continuous, Discrete, HEAVE, NU, NW, NX, PITCH, ROLL};
-use super::qp::{input_weight, state_weight, Weights, Workspace};
+use super::qp::{
+    block_weights, input_weight, scaled_terminal_weight, state_weight, Weights, Workspace,
+};
 
 /// The poses in the workspace's axis order (roll, pitch, heave), and their rates.
 const POSE: [usize; 3] = [ROLL, PITCH, HEAVE];
@@ -44,7 +47,7 @@ pub struct Condensed {
     /// The discrete model of each block, and the blocks' lengths.
     pub holds: Vec<Discrete>,
     pub lengths: Vec<f64>,
-    /// Per block `k` and variable `j`, the row `j` of `2 l_k M_kᵀ Q` (zero for the variables
+    /// Per block `k` and variable `j`, the row `j` of `2 M_kᵀ Q_k` (zero for the variables
     /// of later blocks, which are not stored: `gradient[k]` has `(k + 1) · NU` rows).
     gradient: Vec<Vec<[f64; NX]>>,
     rows: Vec<Row>,
@@ -82,7 +85,11 @@ impl Condensed {
         // The slack's index, after the accelerations.
         let slack = n;
         let holds: Vec<Discrete> = lengths.iter().map(|&l| model.hold(l)).collect();
-        let q = state_weight(model, weights);
+        let ends = block_weights(
+            &state_weight(model, weights),
+            &scaled_terminal_weight(model, weights),
+            &lengths,
+        );
         let r = input_weight(weights);
         // effect[k][j]: ∂x_k/∂u_j, the column j of M_k (zero for j in later blocks).
         let mut effect: Vec<Vec<[f64; NX]>> = Vec::with_capacity(blocks);
@@ -102,19 +109,17 @@ impl Condensed {
         }
         let gradient: Vec<Vec<[f64; NX]>> = effect
             .iter()
-            .zip(&lengths)
-            .map(|(columns, &length)| {
+            .zip(&ends)
+            .map(|(columns, q)| {
                 columns
                     .iter()
                     .map(|m| {
-                        std::array::from_fn(|i| {
-                            2.0 * length * (0..NX).map(|l| m[l] * q[l][i]).sum::<f64>()
-                        })
+                        std::array::from_fn(|i| 2.0 * (0..NX).map(|l| m[l] * q[l][i]).sum::<f64>())
                     })
                     .collect()
             })
             .collect();
-        // P: upper triangle of H = Σ_k 2 l_k M_kᵀ Q M_k + 2 l_k R on block k's variables.
+        // P: upper triangle of H = Σ_k 2 M_kᵀ Q_k M_k + 2 l_k R on block k's variables.
         let (mut pi, mut pj, mut pv) = (Vec::new(), Vec::new(), Vec::new());
         for j in 0..n {
             for i in 0..=j {

@@ -189,8 +189,21 @@ const PREVIEW_POINTS: usize = 5;
 /// horizontal cues too costs those: from 0.4 s braking 0.288 → 0.355.
 pub const VERTICAL_PREVIEW_FULL: f64 = 0.4;
 
-/// The recorded cues from `t` on, averaged over each block (held past the recording's end),
-/// the vertical one faded beyond [`VERTICAL_PREVIEW_FULL`].
+/// How far ahead of the planner's clock the preview is read, s: the platform follows its
+/// references `ω³/(s + ω)³` (ω = 400 rad/s, src/analysis/response_model.rs), 3/ω = 7.5 ms
+/// late, and the planner's model takes it as the identity (src/cueing/predictive/model.rs),
+/// so a plan against the cues now reaches the driver 7.5 ms after them. Against the cues
+/// 7.5 ms ahead it reaches them on time. Measured (`platform cueing --set gravity=9.81
+/// --set algorithm=2 --preview`, with the planner's rate share 1 and the tilt channels'
+/// cost after the horizon): the bump 0.152 → 0.147 (f_z's RMS perceived error 0.0124 →
+/// 0.0119; on time, the bump's ±3 m/s² at 2.5 Hz were cued about 14 ms late, an error of
+/// ±0.04 m/s² perceived); 14 ms gave 0.145 but braking 0.290 (0.288 without the lead);
+/// braking, lane change and step steer move by at most 0.003. Without preview the future
+/// is not known, so there is no lead.
+pub const PREVIEW_LEAD: f64 = 0.0075;
+
+/// The recorded cues from `t` + [`PREVIEW_LEAD`] on, averaged over each block (held past the
+/// recording's end), the vertical one faded beyond [`VERTICAL_PREVIEW_FULL`].
 pub fn previewed(
     preview: &Manoeuvre,
     t: f64,
@@ -199,6 +212,7 @@ pub fn previewed(
     cursor: &mut usize,
     out: &mut [[f64; NW]],
 ) {
+    let t = t + PREVIEW_LEAD;
     let mut start = t;
     let horizon: f64 = lengths.iter().sum();
     // The cursor moves to `t`; the blocks' points, later, search on from there.

@@ -50,8 +50,33 @@ pub use self::solver::SolveFailure;
 /// tolerance.
 pub const LINEARISATION_MARGIN: f64 = 0.005;
 /// The plan's stroke rates stay within this fraction of the guard's rate limit (the
-/// Jacobian at home is not the Jacobian away from it).
+/// Jacobian at home is not the Jacobian away from it). The previewed bump runs at this limit
+/// through its fastest part (0.30 m/s; ±3 m/s² over 0.4 s want 0.38), and 0.95 cued it
+/// 0.170 → 0.154, 1 → 0.147 (with the canals' terminal weight too), but the plans then rode
+/// the guard's rate limit, whose abrupt stops of the stroke acceleration the closed loop
+/// overshoots: 42 and 45 leg-speed violations in 3 minutes of the random drive (`platform
+/// cueing --random-drive 1 --duration 180 --set gravity=9.81 --set algorithm=2`), 252 in 30
+/// minutes with 1 (0 with 0.9).
 pub const RATE_SHARE: f64 = 0.9;
+/// How much of the otoliths' perceived error after the horizon the plan counts
+/// ([`qp::terminal_weight`]; 1 is all of it, were the cue difference zero after the
+/// horizon), for the tilt channels and for heave. Measured (`platform cueing --set
+/// gravity=9.81 --set algorithm=2 --preview`, the previewed bump's summed ratio, with the
+/// canals' part too, a rate share of 1 and no preview lead): tilt 0 → 0.192, 1 → 0.177, 2 →
+/// 0.163, 3 → 0.152, 5 → 0.162, 10 → 0.184. What it cues is the drive's constant f_x
+/// (−0.012 m/s², rolling resistance; perceived f_x error 0.0040 → 0.0004 m/s²): with the
+/// error after the horizon in sight the plan holds the tilt that gives it from the drive's
+/// start on; before, it changed the tilt when the preview began, and the metric's organs,
+/// which start settled on the drive's first sample, kept that first millisecond's pitch
+/// acceleration (r·θ̈ ≈ 0.01 m/s²) as an error for seconds. That part is a property of
+/// the drive's first samples and may not carry to other drives. Braking, lane change and step
+/// steer move by at most 0.003 with preview; without, 0.403 / 0.794 / 0.391 → 0.403 / 0.801 /
+/// 0.385 (the lane change 0.007 worse, within its target) and the bump 0.364 → 0.318. Heave
+/// gets none: within a bump the vertical cue goes on beyond the horizon, so the error there
+/// is no free decay (heave 1 with tilt 1: the bump 0.222, f_z 0.0124 → 0.0163; 0.1 with
+/// tilt 3: 0.158 against 0.152).
+pub const TERMINAL_TILT: f64 = 3.0;
+pub const TERMINAL_HEAVE: f64 = 0.0;
 /// The guard's knee for predictive cueing: the plan is inside already, so the guard is the
 /// last line only and should not reshape it (the classical washout's knee, 0.7, would pull
 /// in every plan that uses the outer 30 % of the workspace).
@@ -70,6 +95,8 @@ fn weights(params: &CueingParams) -> Weights {
         heave_rate: 10.0,
         tilt_acceleration: params.smoothing_tilt,
         heave_acceleration: params.smoothing_heave,
+        terminal: TERMINAL_TILT,
+        terminal_heave: TERMINAL_HEAVE,
     }
 }
 

@@ -12,11 +12,17 @@
 //!   the plan's tail a safe fallback (the shifted plan ends at rest, inside);
 //! - per block end and leg, the stroke within `[low, high]` and the stroke rate within
 //!   `±v_limit`, both through the strokes' Jacobian at home, nonnegative cone.
+//!
+//! The cost: per block, its length times the weighted perceived errors, washout and rates
+//! at its end and its accelerations; at the horizon's end the otoliths' error still to come
+//! ([`terminal_weight`]).
 
 #[cfg(test)]
 use clarabel::algebra::CscMatrix;
 #[cfg(test)]
 use clarabel::solver::SupportedConeT;
+
+use nalgebra::{DMatrix, DVector};
 
 use super::model::{Continuous, HEAVE, NU, NX, NY, PITCH, ROLL};
 #[cfg(test)]
@@ -41,6 +47,10 @@ pub struct Weights {
     /// Accelerations, per (rad/s²)² and (m/s²)².
     pub tilt_acceleration: f64,
     pub heave_acceleration: f64,
+    /// The share of the otoliths' cost after the horizon counted ([`terminal_weight`]): of
+    /// the tilt channels' and of the heave's.
+    pub terminal: f64,
+    pub terminal_heave: f64,
 }
 
 /// The workspace, linearised at home: per leg the stroke's change per (roll, pitch, heave),
@@ -72,6 +82,98 @@ pub fn state_weight(model: &Continuous, weights: &Weights) -> [[f64; NX]; NX] {
     q[ROLL + 1][ROLL + 1] += weights.tilt_rate;
     q[HEAVE + 1][HEAVE + 1] += weights.heave_rate;
     q
+}
+
+/// The otoliths' states (two per channel).
+pub const OTOLITHS: [usize; 6] = [
+    PITCH + 2,
+    PITCH + 3,
+    ROLL + 2,
+    ROLL + 3,
+    HEAVE + 2,
+    HEAVE + 3,
+];
+
+/// The cost of the perceived errors the otoliths still carry at the horizon's end,
+/// `x_Nᵀ P x_N`: `P = ∫₀^∞ e^{Aᵀt} Cᵀ W C e^{At} dt` over the otoliths' states, the platform
+/// at rest and the cue difference zero after the horizon (the plan ends at rest; a
+/// sustained cue is held by the tilt it has, so its difference is about zero). Why: the
+/// otoliths keep an error for seconds (their 5.33 s pole) and the plan, which sees 1.09 s,
+/// saw nothing of it once its horizon had passed. On the previewed bump the constant f_x of
+/// the drive (−0.012 m/s²) was left a perceived error of 0.004 m/s² RMS, 0.046 of its summed
+/// ratio (src/cueing/predictive/mod.rs, [`super::TERMINAL_TILT`]). The canals are left out:
+/// with them the plans met their rows only to 9e-6 (the test
+/// `the_plans_respect_the_constraints_on_random_cues`), their 30 s adaptation making the
+/// weight large, and they cued no manoeuvre better (the bump 0.171 against 0.170 without).
+/// Solved once, at initialisation: `Aᵀ P + P A + Cᵀ W C = 0` by its Kronecker form (36
+/// unknowns; the otoliths are stable, so it has one solution). `None` if it had none.
+pub fn terminal_weight(model: &Continuous, weights: &Weights) -> Option<[[f64; NX]; NX]> {
+    let n = OTOLITHS.len();
+    let a = DMatrix::from_fn(n, n, |i, j| model.a[(OTOLITHS[i], OTOLITHS[j])]);
+    let mut cwc = DMatrix::<f64>::zeros(n, n);
+    for (axis, &w) in weights.error.iter().enumerate() {
+        for i in 0..n {
+            for j in 0..n {
+                cwc[(i, j)] += w * model.c[(axis, OTOLITHS[i])] * model.c[(axis, OTOLITHS[j])];
+            }
+        }
+    }
+    // vec(Aᵀ P + P A) = (I ⊗ Aᵀ + Aᵀ ⊗ I) vec(P), column-major vec.
+    let identity = DMatrix::<f64>::identity(n, n);
+    let at = a.transpose();
+    let lyapunov = identity.kronecker(&at) + at.kronecker(&identity);
+    let rhs = DVector::from_iterator(n * n, cwc.iter().map(|v| -v));
+    let solution = lyapunov.lu().solve(&rhs)?;
+    let mut p = [[0.0; NX]; NX];
+    for i in 0..n {
+        for j in 0..n {
+            // Symmetrised (the solve's rounding).
+            p[OTOLITHS[i]][OTOLITHS[j]] = 0.5 * (solution[i + j * n] + solution[j + i * n]);
+        }
+    }
+    p.iter().flatten().all(|v| v.is_finite()).then_some(p)
+}
+
+/// [`terminal_weight`] times `weights.terminal` (the heave's part times
+/// `weights.terminal_heave`); none if it had no solution, which the otoliths' fixed, stable
+/// dynamics rule out (the test `the_terminal_weight_is_the_otoliths_cost_to_go`).
+pub fn scaled_terminal_weight(model: &Continuous, weights: &Weights) -> [[f64; NX]; NX] {
+    terminal_weight(model, weights)
+        .map(|p| {
+            std::array::from_fn(|i| {
+                std::array::from_fn(|j| {
+                    let share = if i >= HEAVE && j >= HEAVE {
+                        weights.terminal_heave
+                    } else {
+                        weights.terminal
+                    };
+                    share * p[i][j]
+                })
+            })
+        })
+        .unwrap_or([[0.0; NX]; NX])
+}
+
+/// Each block's weight on its end state: `l_k Q`, and for the last block the
+/// [`terminal_weight`] `P` too (scaled by `terminal`, 0 leaves it out).
+pub fn block_weights(
+    state: &[[f64; NX]; NX],
+    terminal: &[[f64; NX]; NX],
+    lengths: &[f64],
+) -> Vec<[[f64; NX]; NX]> {
+    let last = lengths.len().saturating_sub(1);
+    lengths
+        .iter()
+        .enumerate()
+        .map(|(k, &length)| {
+            std::array::from_fn(|i| {
+                std::array::from_fn(|j| {
+                    let end = if k == last { terminal[i][j] } else { 0.0 };
+                    length * state[i][j] + end
+                })
+            })
+        })
+        .collect()
 }
 
 /// The cost's weight on a block's accelerations per second (diagonal).
@@ -142,17 +244,19 @@ impl Program {
         let n = n_blocks * (NX + NU);
         // P: the cost's Hessian, upper triangle (½ zᵀ P z).
         let state = state_weight(model, weights);
+        let terminal = scaled_terminal_weight(model, weights);
+        let ends = block_weights(&state, &terminal, &lengths);
         let diagonal_input = input_weight(weights);
         let (mut pi, mut pj, mut pv) = (Vec::new(), Vec::new(), Vec::new());
         for (k, &length) in lengths.iter().enumerate() {
             let base = x_index(k);
             for i in 0..NX {
                 for j in i..NX {
-                    let value = state[i][j];
+                    let value = ends[k][i][j];
                     if value != 0.0 {
                         pi.push(base + i);
                         pj.push(base + j);
-                        pv.push(2.0 * length * value);
+                        pv.push(2.0 * value);
                     }
                 }
             }
