@@ -71,7 +71,10 @@ pub const RATE_SHARE: f64 = 0.9;
 /// acceleration (r·θ̈ ≈ 0.01 m/s²) as an error for seconds. That part is a property of
 /// the drive's first samples and may not carry to other drives. Braking, lane change and step
 /// steer move by at most 0.003 with preview; without, 0.403 / 0.794 / 0.391 → 0.403 / 0.801 /
-/// 0.385 (the lane change 0.007 worse, within its target) and the bump 0.364 → 0.318. Heave
+/// 0.385 (the lane change 0.007 worse, within its target) and the bump 0.364 → 0.318. The
+/// cost: the seeded 30-minute random drive (no preview) 0.858 → 0.871 (f_x RMS perceived
+/// error 2.18 → 2.24 m/s²; there the cue difference after the horizon is not zero), 0
+/// contacts, margin or leg-speed violations and 0 fallbacks either way. Heave
 /// gets none: within a bump the vertical cue goes on beyond the horizon, so the error there
 /// is no free decay (heave 1 with tilt 1: the bump 0.222, f_z 0.0124 → 0.0163; 0.1 with
 /// tilt 3: 0.158 against 0.152).
