@@ -170,17 +170,18 @@ fn the_shipped_predictive_planner_cues_every_manoeuvre_better_than_the_washout()
     // Issue 22's targets without preview, met since session 27's forecast
     // (src/cueing/predictive/forecast.rs; docs/cueing-tuning.md, "The forecast"), with both
     // algorithms re-tuned by their campaigns in session 28 (docs/cueing-tuning.md,
-    // "Session 28"): measured 0.387 / 0.742 / 0.400 / 0.341 against the washout's 0.626 /
-    // 0.913 / 0.546 / 0.497, i.e. 0.618, 0.813 and 0.733 of the washout's on braking, lane
-    // change and step steer (targets 0.75, 0.9, 0.75). The bounds are just above the figures:
-    // the step steer has little room (0.009 of the washout's ratio from its target, the price
-    // of the lane change's 0.079); the lane change moves by several hundredths with small
-    // changes of the planner's weights, through the workspace guard (docs/cueing-tuning.md).
+    // "Session 28") and the planner's terminal weight on the otoliths and preview lead
+    // (docs/motion-cueing.md, "The previewed bump"): measured 0.386 / 0.746 / 0.399 / 0.305
+    // against the washout's 0.626 / 0.913 / 0.546 / 0.497, i.e. 0.617, 0.818 and 0.731 of the
+    // washout's on braking, lane change and step steer (targets 0.75, 0.9, 0.75). The bounds
+    // are just above the figures: the step steer has little room (0.010 of the washout's
+    // ratio from its target); the lane change moves by several hundredths with small changes
+    // of the planner's weights, through the workspace guard (docs/cueing-tuning.md).
     for ((name, p), c) in MANOEUVRES.iter().zip(&predictive).zip(&classical) {
         assert!(p < c, "{name}: predictive {p} not below classical {c}");
     }
     assert!(
-        predictive[3] <= 0.35,
+        predictive[3] <= 0.32,
         "bump: {} (target 0.8)",
         predictive[3]
     );
@@ -204,13 +205,13 @@ fn the_shipped_predictive_planner_with_preview_meets_issue_22s_targets() {
         );
     }
     // The bump's target (0.15) is not reached: what the shipped planner gives, no worse
-    // (0.208 with session 28's tuning, docs/cueing-tuning.md; 0.217 with session 27's values;
-    // 0.226 measured with the guard's stroke acceleration 3.5 m/s² at rest and the vertical
-    // preview faded beyond 0.4 s ahead; 0.267 unfaded; 0.347 when the guard held 2.5 m/s² at
-    // any rate; 0.246 before the guard limited accelerations at all). What is left: the
-    // stroke-rate limit through the bump's fastest part (the plan's 0.63 of the leg-speed
-    // limit) and f_x, which the planner leaves uncued (0.05 of the 0.226).
-    assert!(previewed[3] <= 0.22, "bump: {}", previewed[3]);
+    // (0.170 since session 28's re-tuning and the planner's terminal weight on the otoliths
+    // and preview lead, src/cueing/predictive/; 0.217 before them, 0.267 with the vertical
+    // preview unfaded, 0.347 when the guard held 2.5 m/s² at any rate). What is left is f_z:
+    // the stroke-rate limit through the bump's fastest part (the plan's 0.63 of the
+    // leg-speed limit, where the bump wants 0.8) and the pre-motion the plan makes for it
+    // (docs/motion-cueing.md, "The previewed bump").
+    assert!(previewed[3] <= 0.18, "bump: {}", previewed[3]);
     let without = predictive_ratios(false, &manoeuvres);
     for ((name, with), without) in MANOEUVRES.iter().zip(&previewed).zip(&without) {
         assert!(

@@ -43,6 +43,7 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from ..fmu_files import FMU_DIR_HELP, runner_fmu_dir
+from .metrics import G_VEHICLE
 
 VEHICLE_FILE = "VehicleDynamics.fmu"
 CUEING_FILE = "MotionCueing.fmu"
@@ -138,7 +139,9 @@ def simulate_chain(
     vehicle_parameters["manoeuvre_start"] = float(vehicle_parameters.get("manoeuvre_start", VEHICLE_MANOEUVRE_START)) + n_w * h
     params = {
         "vehicle": {"manoeuvre": manoeuvre_id(manoeuvre), **vehicle_parameters},
-        "cueing": dict(cueing_parameters or {}),
+        # The vehicle model's g unless told otherwise: the predictive planner (the default)
+        # cues even 9.81 − 9.80665 m/s² as a sustained vertical force (7 mm off home).
+        "cueing": {"gravity": G_VEHICLE, **dict(cueing_parameters or {})},
         "motion": {"mode": MOTION_MODE, **(motion_parameters or {})},
     }
     instances = {}

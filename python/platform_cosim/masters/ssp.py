@@ -217,6 +217,10 @@ CUEING_CHAIN_STEP = 10e-3  # s
 CUEING_CHAIN_MANOEUVRE = 1
 CUEING_CHAIN_STOP_TIME = 12.0  # s
 CUEING_CHAIN_MODE = 3  # cascade_ff
+#: The vehicle model's g (commonroad's mb: 9.81), which the cueing's ``gravity`` must be: the
+#: predictive planner (the default) cues a difference as small as 9.81 − 9.80665 as a
+#: sustained vertical force, holding the platform 7 mm off home.
+VEHICLE_GRAVITY = 9.81
 VEHICLE_CUES = ("f_x", "f_y", "f_z", "omega_x", "omega_y", "omega_z")
 PLATFORM_REFERENCES = ("roll_ref", "pitch_ref", "heave_ref")
 
@@ -238,7 +242,8 @@ def cueing_chain_parts(vehicle_fmu: str | Path, cueing_fmu: str | Path, motion_f
         raise ValueError(f"MotionSystem inputs {motion_inputs} are not {PLATFORM_REFERENCES}")
     vehicle = Part("vehicle", vehicle_fmu, [(n, "output") for n in _outputs(vehicle_fmu)],
                    {"manoeuvre": int(manoeuvre), **dict(vehicle_parameters or {})})
-    cueing = Part("cueing", cueing_fmu, [(n, "input") for n in cueing_inputs] + [(n, "output") for n in _outputs(cueing_fmu)])
+    cueing = Part("cueing", cueing_fmu, [(n, "input") for n in cueing_inputs] + [(n, "output") for n in _outputs(cueing_fmu)],
+                  {"gravity": VEHICLE_GRAVITY})
     motion = Part("motion", motion_fmu, [(n, "input") for n in motion_inputs] + [(n, "output") for n in _outputs(motion_fmu)],
                   {"mode": int(mode)})
     connections = [("vehicle", n, "cueing", n) for n in VEHICLE_CUES]
@@ -259,7 +264,7 @@ def composed_chain_parts(vehicle_fmu: str | Path, chain_fmu: str | Path,
     vehicle = Part("vehicle", vehicle_fmu, [(n, "output") for n in _outputs(vehicle_fmu)],
                    {"manoeuvre": int(manoeuvre), **dict(vehicle_parameters or {})})
     chain = Part("chain", chain_fmu, [(n, "input") for n in chain_inputs] + [(n, "output") for n in _outputs(chain_fmu)],
-                 {"mode": int(mode)})
+                 {"mode": int(mode), "gravity": VEHICLE_GRAVITY})
     return [vehicle, chain], [("vehicle", n, "chain", n) for n in VEHICLE_CUES]
 
 
