@@ -421,6 +421,10 @@ fmu_dir = "{dist}"
 [run]
 references = ["{data}/bump.csv", "{bad}"]
 
+[parameters]
+# the classical washout, whose heave gain k_z varies (the default algorithm is the planner)
+algorithm = 1
+
 [random]
 k_z = {{ scale = 0.2 }}
 """

@@ -44,6 +44,12 @@ BUILD = {
 }
 
 
+#: The signs and shapes here are the classical washout's channels (SPEC §9): its chains run it
+#: (the default algorithm is the predictive planner, whose FMU chains test_cueing_chains.py and
+#: test_cueing_preview_fmu.py run).
+WASHOUT = {"algorithm": 1}
+
+
 @pytest.fixture(scope="session")
 def chain_fmus() -> Path:
     for name, how in BUILD.items():
@@ -56,7 +62,8 @@ def chain_fmus() -> Path:
 def chains(chain_fmus):
     """Every manoeuvre through the chain, two child processes at a time."""
     with ThreadPoolExecutor(max_workers=2) as pool:
-        futures = {m: pool.submit(cc.run_chain_isolated, m, DIST, DURATION[m], cc.STEP, 240.0) for m in DURATION}
+        futures = {m: pool.submit(cc.run_chain_isolated, m, DIST, DURATION[m], cc.STEP, 240.0, WASHOUT)
+                   for m in DURATION}
         return {m: f.result() for m, f in futures.items()}
 
 
@@ -119,7 +126,7 @@ def test_a_left_turn_lowers_the_platform_right_side(chains):
 
 #: The literature's heave channel, faster than the defaults' (whose slow return home outlasts
 #: the run), so that the return home shows within the run.
-LITERATURE_HEAVE = {"k_z": 0.5, "omega_heave": 4.0}
+LITERATURE_HEAVE = {**WASHOUT, "k_z": 0.5, "omega_heave": 4.0}
 
 
 def test_the_bump_lifts_the_platform_which_returns_home(chains, chain_fmus):
@@ -303,7 +310,9 @@ def test_cueing_chain_ssp_embeds_the_current_fmus_and_is_wired_as_documented(cha
     assert conns == {("vehicle", n, "chain", n) for n in cc.CUES}
     assert {c.name for c in ssd.system.elements} == {"vehicle", "chain"}
     pset = ssp.read_parameter_set(CHAIN_SSP)
-    assert pset == {"vehicle.manoeuvre": 1, "chain.mode": 3}
+    # The chain's gravity is the vehicle model's g (the planner would cue the 0.00335 m/s²
+    # between it and standard gravity as a sustained vertical force).
+    assert pset == {"vehicle.manoeuvre": 1, "chain.mode": 3, "chain.gravity": 9.81}
     assert ssp.read_experiment(CHAIN_SSP) == (0.0, 12.0, 0.01)
 
 
@@ -331,14 +340,14 @@ def test_cueing_chain_runs_in_each_master_as_our_jacobi_master(master_runs, mast
     worst = max(diff, key=diff.get)
     print(f"\n{master}: {len(rec.time)} steps, max |difference| from our Jacobi master {diff[worst]:.3g} ({worst})")
     assert diff[worst] <= 1e-12, {c: d for c, d in diff.items() if d > 1e-12}
-    # the parameter set reached the FMUs: the vehicle brakes (manoeuvre 1), the washout tilts
+    # the parameter set reached the FMUs: the vehicle brakes (manoeuvre 1), the cueing (the
+    # predictive planner, the default) tilts
     assert rec["vehicle.f_x"][-1] < -2.0
     assert rec["chain.pitch_tilt"][-1] < -1 * DEG
     if master == "fmpy":
         # fmpy.ssp feeds 0.0 to every input on the first step: the cueing settles on f_z = 0,
-        # then sees a +9.81 m/s² vertical step, whose heave the guard holds at the workspace's
-        # edge (strokes within the margins), scaling the tilt back with it along the ray from home
-        assert rec["chain.guard_scale"][-1] < 1.0
+        # then sees a +9.81 m/s² vertical step, which the planner cues within the workspace
+        # (strokes within the margins), the tilt for the braking still on its side
         assert rec["chain.pitch_ref"][-1] < 0.0 and rec["chain.pitch_true"][-1] < 0.0
         strokes = np.column_stack([rec[f"chain.q[{i}]"] for i in (1, 2, 3)])
         assert strokes.min() > 0.01 and strokes.max() < 0.49

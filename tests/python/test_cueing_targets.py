@@ -45,6 +45,8 @@ def vehicle_csvs(tmp_path_factory, plant_path):
 
 
 def cueing(csvs: dict, names=MANOEUVRES, **parameters) -> dict:
+    # The washout's targets: algorithm 1 unless told otherwise (the default is the planner).
+    parameters = {"algorithm": 1, **parameters}
     cli = _require(PLATFORM_CLI)
     cmd = [str(cli), "cueing", "--json", "--set", f"gravity={VEHICLE_GRAVITY}"]
     for name, value in parameters.items():

@@ -30,7 +30,9 @@ from platform_cosim.campaign.tuning_spec import parse_tuning
 CUES = REPO_ROOT / "tests" / "data" / "vehicle_cues"
 FOUR = tuple(CUES / f"{m}.csv" for m in ("braking", "lane_change", "step_steer", "bump"))
 BUMP = (CUES / "bump.csv",)
-GRAVITY = (("gravity", 9.81),)
+#: The vehicle model's g, and the classical washout, whose tuning most of these tests run
+#: (the default algorithm is the predictive planner).
+GRAVITY = (("gravity", 9.81), ("algorithm", 1))
 
 
 def _plain_metrics(cli, manoeuvres, sets) -> dict:
@@ -150,7 +152,8 @@ def test_the_search_is_deterministic_for_a_seed_and_improves_on_its_start(cli_pa
 
 def _tiny(tmp_path, cli_path, **tuning):
     spec = {"campaign": {"name": "tiny", "kind": "tuning", "seed": 5},
-            "tuning": {"cli": str(cli_path), "manoeuvres": [str(p) for p in BUMP], "set": {"gravity": 9.81},
+            "tuning": {"cli": str(cli_path), "manoeuvres": [str(p) for p in BUMP],
+                       "set": {"gravity": 9.81, "algorithm": 1},
                        "knobs": ["k_z", "omega_heave", "omega_heave_break"], "explore": 0.5, "sigma_explore": 0.2,
                        "sigma": 0.05, "population": 4,
                        "stop": {"generations": 3}, **tuning}}
@@ -261,7 +264,7 @@ def test_a_predictive_campaign_is_held_to_the_classical_washouts_ratios(tmp_path
                        "stop": {"generations": 1}}}
     assert run_tuning_campaign(spec, None, tmp_path, progress=False) == 0
     rows = _rows(tmp_path / "tiny_predictive.parquet")
-    washout = _plain_metrics(cli_path, BUMP, GRAVITY + (("algorithm", 1),))["bump"]
+    washout = _plain_metrics(cli_path, BUMP, GRAVITY)["bump"]
     classical = washout["summed_perceived_error"] / washout["summed_no_motion"]
     previewed = subprocess.run([str(cli_path), "cueing", "--json", "--set", "gravity=9.81", "--set", "algorithm=2",
                                 "--preview", "--vehicle", str(BUMP[0])], capture_output=True, text=True, check=True)

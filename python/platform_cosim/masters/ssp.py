@@ -28,7 +28,8 @@ FMU) and ``chain`` (CueingChain: MotionCueing and MotionSystem composed in one F
 references fed every 1 ms inside, the variant that scores best with the master at 10 ms,
 ``platform-cosim cueing --chains``, issue 22); the six vehicle cues connected to the chain's
 inputs of the same name; parameter sets with the vehicle's ``manoeuvre`` (Integer, default 1
-braking) and the chain's ``mode`` (Integer 3, cascade_ff); 10 ms, 12 s. With
+braking), the chain's ``mode`` (Integer 3, cascade_ff) and its ``gravity`` (the vehicle model's
+9.81 m/s²); 10 ms, 12 s. With
 ``composed=False`` the older three-component layout (``cueing`` MotionCueing, ``motion``
 MotionSystem, the references connected by the master). It is written separately
 (``--cueing-chain``) because VehicleDynamics.fmu is built by another step

@@ -8,9 +8,10 @@
 //! (fixed: the blocks' models) and `c_k` the free response of the state now and the forecast
 //! cues (computed each update by running the block models with `u = 0`). The program left
 //! has 36 variables (3 accelerations × 12 blocks), a dense 36 × 36 Hessian, 3 equality rows
-//! (at rest at the end) and 144 inequality rows (strokes and stroke rates per block end and
-//! leg), whose coefficients depend on the accelerations of the blocks up to theirs only:
-//! a KKT system of 183, and about a third of the work per iteration. The optimum is the
+//! (at rest at the end) and 138 inequality rows (strokes and stroke rates per block end and
+//! leg, but no rates at the last block's end, where they are zero), whose coefficients depend
+//! on the accelerations of the blocks up to theirs only: a KKT system of 179 (with the
+//! slack), and about a third of the work per iteration. The optimum is the
 //! same (the same cost and constraints, the states substituted; the test
 //! `the_condensed_program_has_the_sparse_optimum` solves both), so nothing about the plan
 //! changes but its cost.
@@ -166,6 +167,12 @@ impl Condensed {
                         coefficient: j.map(|c| sign * c),
                         limit,
                     });
+                }
+                // At the last block's end the rates are zero (the equalities above), so its
+                // rate rows could never bind; they were the densest rows of the program (a
+                // coefficient for every acceleration), so leaving them out saves most.
+                if block == last {
+                    continue;
                 }
                 for sign in [1.0, -1.0] {
                     rows.push(Row {
