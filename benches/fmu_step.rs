@@ -377,7 +377,11 @@ impl CueProfile {
 /// washout sample per step; the three references read back.
 fn bench_cueing(harness: &Harness, library: &Library) -> Figure {
     type M = CueingFmu;
-    let cueing = Instance::initialized::<M>(library, "bench-cueing", |_| {});
+    // The classical washout (the default is the planner, benched in benches/predictive_cueing.rs).
+    let algorithm = value_references::<M>(&["algorithm"]);
+    let cueing = Instance::initialized::<M>(library, "bench-cueing", |c| {
+        assert_eq!(c.set_integer(&algorithm, &[1]), OK);
+    });
     let inputs = value_references::<M>(&fmi_host::CUEING_INPUTS);
     let outputs = value_references::<M>(&["roll_ref", "pitch_ref", "heave_ref"]);
     let mut profile = CueProfile::new();
@@ -527,7 +531,11 @@ fn bench_motion_system3(harness: &Harness, library: &Library3) -> Figure {
 /// [`bench_cueing`] through the FMI 3.0 library: the same cues, the same three references.
 fn bench_cueing3(harness: &Harness, library: &Library3) -> Figure {
     type M = CueingFmu;
-    let cueing = Instance3::initialized::<M>(library, "bench-cueing-3", |_| {});
+    // The classical washout, as in [`bench_cueing`].
+    let algorithm = fmi3_value_references::<M>(&["algorithm"]);
+    let cueing = Instance3::initialized::<M>(library, "bench-cueing-3", |c| {
+        assert_eq!(c.set_i32(&algorithm, &[1]), Fmi3Status::Ok);
+    });
     let inputs = fmi3_value_references::<M>(&fmi_host::CUEING_INPUTS);
     let outputs = fmi3_value_references::<M>(&["roll_ref", "pitch_ref", "heave_ref"]);
     let mut profile = CueProfile::new();

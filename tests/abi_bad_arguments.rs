@@ -1286,7 +1286,8 @@ fn assert_readable_reals_finite<M: FmuModel>(i: &Instance, context: &str) {
 
 /// Huge and tiny, but finite, values on one Real parameter or input at a time: whatever
 /// initialization and stepping then say, no Real variable ever reads NaN or infinity.
-fn extreme_finite_values<M: FmuModel>(library: &Library) {
+/// `integers` (name, value) are set first in initialization mode (the cueing's `algorithm`).
+fn extreme_finite_values<M: FmuModel>(library: &Library, integers: &[(&str, c_int)]) {
     let extremes = [f64::MAX, -f64::MAX, 1e300, -1e300, 1e-300, -1e-300, 1e12];
     for (vr, name, _, _) in settable_reals::<M>() {
         for value in extremes {
@@ -1298,6 +1299,10 @@ fn extreme_finite_values<M: FmuModel>(library: &Library) {
                     OK
                 );
                 assert_eq!((library.enter_initialization_mode)(i.component), OK);
+            }
+            for &(integer, set) in integers {
+                let vr = value_references::<M>(&[integer]);
+                assert_eq!(i.set_integer(&vr, &[set]), OK, "{context}: {integer}");
             }
             if !within_declared::<M>(vr, value) {
                 // Refused against the declared range, naming the variable; nothing changed.
@@ -1330,9 +1335,9 @@ fn extreme_finite_values<M: FmuModel>(library: &Library) {
 
 #[test]
 fn extreme_finite_parameters_never_make_a_variable_read_nan_or_infinity() {
-    extreme_finite_values::<PlantFmu>(&Library::plant());
-    extreme_finite_values::<ControllerFmu>(&Library::controller());
-    extreme_finite_values::<MotionSystemFmu>(&Library::motion_system());
+    extreme_finite_values::<PlantFmu>(&Library::plant(), &[]);
+    extreme_finite_values::<ControllerFmu>(&Library::controller(), &[]);
+    extreme_finite_values::<MotionSystemFmu>(&Library::motion_system(), &[]);
 }
 
 // ----- steps -----------------------------------------------------------------------------
@@ -2302,14 +2307,21 @@ fn invalid_motion_cueing_parameters_are_refused_at_initialization_by_name() {
 
 /// An input of f64::MAX (finite, so fmi2SetReal accepts it) once overflowed the washout's
 /// filters to infinities whose difference is NaN, for good; the washout now holds its cues
-/// within 1e3 m/s² and 1e2 rad/s.
+/// within 1e3 m/s² and 1e2 rad/s. Both algorithms: the washout, and the planner (the default).
 #[test]
 fn extreme_finite_motion_cueing_values_never_make_a_variable_read_nan_or_infinity() {
-    extreme_finite_values::<CueingFmu>(&Library::motion_cueing());
+    for algorithm in [1, 2] {
+        extreme_finite_values::<CueingFmu>(&Library::motion_cueing(), &[("algorithm", algorithm)]);
+    }
 }
 
 /// The same for the cueing chain: every settable Real at its extremes, through both parts.
 #[test]
 fn extreme_finite_cueing_chain_values_never_make_a_variable_read_nan_or_infinity() {
-    extreme_finite_values::<CueingChainFmu>(&Library::cueing_chain());
+    for algorithm in [1, 2] {
+        extreme_finite_values::<CueingChainFmu>(
+            &Library::cueing_chain(),
+            &[("algorithm", algorithm)],
+        );
+    }
 }

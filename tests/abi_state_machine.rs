@@ -1081,8 +1081,9 @@ fn controller_steps_never_fail() {
 #[test]
 fn motion_cueing_follows_the_state_table_in_every_reachable_state() {
     // StepFailed is out of reach for MotionCueing (see the module documentation and
-    // `motion_cueing_steps_never_fail`).
-    let checked = check_every_cell::<CueingFmu>(&motion_cueing(None));
+    // `motion_cueing_steps_never_fail`). The classical washout, set (the default is the
+    // planner, below).
+    let checked = check_every_cell::<CueingFmu>(&motion_cueing(Some(1)));
     assert_eq!(checked, 34 * 5);
 }
 

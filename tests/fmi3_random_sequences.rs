@@ -460,10 +460,21 @@ fn random_fmi3_sequences_keep_the_motion_system_consistent() {
     (0..count()).for_each(run_sequence::<MotionSystemFmu>);
 }
 
+/// `M`'s `algorithm` parameter set to 1, the classical washout (the default is the planner,
+/// whose sequences are fewer: below).
+fn washout<M: FmuModel>() -> [(u32, i32); 1] {
+    let algorithm = M::variables()
+        .iter()
+        .position(|v| v.name == "algorithm")
+        .expect("algorithm") as u32;
+    [(algorithm, 1)]
+}
+
 #[test]
 fn random_fmi3_sequences_keep_motion_cueing_consistent() {
-    (0..count()).for_each(run_sequence::<CueingFmu>);
-    (0..count()).for_each(run_sequence::<CueingChainFmu>);
+    let (cueing, chain) = (washout::<CueingFmu>(), washout::<CueingChainFmu>());
+    (0..count()).for_each(|number| run_sequence_with::<CueingFmu>(number, &cueing));
+    (0..count()).for_each(|number| run_sequence_with::<CueingChainFmu>(number, &chain));
 }
 
 /// The same with predictive cueing (`algorithm` = 2) in the sequences that start from Step

@@ -49,7 +49,7 @@ struct Fixtures {
     own: Vec<u8>,
     other: Vec<u8>,
     /// Integer parameters the sequences that start from step mode set in initialization
-    /// mode, and so the instance of `own` (MotionCueing's `algorithm` = 2); usually none.
+    /// mode, and so the instance of `own` (MotionCueing's `algorithm`); usually none.
     initial: Vec<(c_uint, c_int)>,
 }
 
@@ -577,6 +577,12 @@ fn random_call_sequences_never_crash_panic_or_hang_the_motion_system() {
     }
 }
 
+/// `algorithm` = 1 (the classical washout) for `M`'s sessions and state bytes: the default
+/// is the predictive planner, whose sequences are fewer (each step re-plans).
+fn washout<M: FmuModel>() -> Vec<(c_uint, c_int)> {
+    vec![(fmi_host::value_references::<M>(&["algorithm"])[0], 1)]
+}
+
 /// MotionCueing's random sequences. They found three model bugs, now fixed: finite extreme
 /// parameters (`zeta_heave = 1e300` rounded a Tustin denominator to 0), crafted states with
 /// edited filter coefficients or histories that read NaN or infinity after the next step.
@@ -584,11 +590,13 @@ fn random_call_sequences_never_crash_panic_or_hang_the_motion_system() {
 fn random_call_sequences_never_crash_panic_or_hang_motion_cueing() {
     let total = sequence_count("RANDOM_CUEING_SEQUENCES", 30_000);
     let cueing = Library::motion_cueing();
-    // The other model's bytes are the MotionSystem's, its partner in the cueing chain.
+    // The classical washout (`algorithm` = 1, set: the default is the planner, below). The
+    // other model's bytes are the MotionSystem's, its partner in the cueing chain.
+    let initial = washout::<CueingFmu>();
     let fixtures = Fixtures {
-        own: stepped_state_bytes::<CueingFmu>(&cueing),
+        own: stepped_state_bytes_with::<CueingFmu>(&cueing, &initial),
         other: stepped_state_bytes::<MotionSystemFmu>(&Library::motion_system()),
-        initial: Vec::new(),
+        initial,
     };
     for number in CUEING_REGRESSIONS.iter().copied().chain(0..total) {
         run_sequence::<CueingFmu>(&cueing, &fixtures, number);
@@ -608,7 +616,7 @@ fn random_call_sequences_never_crash_panic_or_hang_predictive_motion_cueing() {
     )];
     let fixtures = Fixtures {
         own: stepped_state_bytes_with::<CueingFmu>(&cueing, &initial),
-        other: stepped_state_bytes::<CueingFmu>(&cueing),
+        other: stepped_state_bytes_with::<CueingFmu>(&cueing, &washout::<CueingFmu>()),
         initial,
     };
     for number in CUEING_REGRESSIONS.iter().copied().chain(0..total) {
@@ -622,11 +630,13 @@ fn random_call_sequences_never_crash_panic_or_hang_predictive_motion_cueing() {
 fn random_call_sequences_never_crash_panic_or_hang_the_cueing_chain() {
     let total = sequence_count("RANDOM_CHAIN_SEQUENCES", 10_000);
     let chain = Library::cueing_chain();
-    // The other model's bytes are the MotionSystem's, one of its parts.
+    // With the classical washout, as MotionCueing's above. The other model's bytes are the
+    // MotionSystem's, one of its parts.
+    let initial = washout::<CueingChainFmu>();
     let fixtures = Fixtures {
-        own: stepped_state_bytes::<CueingChainFmu>(&chain),
+        own: stepped_state_bytes_with::<CueingChainFmu>(&chain, &initial),
         other: stepped_state_bytes::<MotionSystemFmu>(&Library::motion_system()),
-        initial: Vec::new(),
+        initial,
     };
     for number in 0..total {
         run_sequence::<CueingChainFmu>(&chain, &fixtures, number);

@@ -198,8 +198,8 @@ def test_the_chain_cues_no_manoeuvre_worse_than_issue_11s_washout(chain_fmus, he
     """Issue 18, item 4, through the FMU chain: the retuned defaults against issue 11's
     washout, on the four manoeuvres at their full length (as :mod:`platform_cosim.cueing.manoeuvres`)."""
     names = ["braking", "lane_change", "step_steer", "bump"]
-    now = cc.run_chains_isolated(names, DIST, jobs=2)
-    before = cc.run_chains_isolated(names, DIST, jobs=2, cueing_parameters=ISSUE_11_WASHOUT)
+    now = cc.run_chains_isolated(names, DIST, jobs=2, cueing_parameters=WASHOUT)
+    before = cc.run_chains_isolated(names, DIST, jobs=2, cueing_parameters={**WASHOUT, **ISSUE_11_WASHOUT})
     for name in names:
         r_now, r_before = evaluate(now[name], head_height), evaluate(before[name], head_height)
         s_now, s_before = _summed(r_now, "platform"), _summed(r_before, "platform")

@@ -245,7 +245,11 @@ def main(argv=None) -> int:
             return 2
     head_height = cueing_parameter(dist / CUEING_FILE, "head_height")
     t0 = time.perf_counter()
-    runs = run_chains_isolated(args.manoeuvres, dist, args.step, jobs=args.jobs)
+    # The classical washout, as this report labels it beside the bound (the FMU's default is
+    # the predictive planner, which `platform cueing --set algorithm=2` and
+    # `platform-cosim cueing --chains` report).
+    runs = run_chains_isolated(args.manoeuvres, dist, args.step, jobs=args.jobs,
+                               cueing_parameters={"algorithm": 1})
     results = {name: evaluate(runs[name], head_height) for name in args.manoeuvres}
     meta = {
         "step": args.step, "warmup": runs[args.manoeuvres[0]].meta["warmup"], "head_height": head_height,

@@ -1,8 +1,9 @@
-//! `platform cueing`: a vehicle's recorded cues through the whole chain in process (washout,
-//! plant and controller at 1 ms), the perceived-cue metrics of SPEC §9, and the objective
-//! the tuning of the washout's gains minimises on those manoeuvres (`--objective`, one line of
-//! candidate parameters in, one JSON line out; the search is the campaign
-//! `campaigns/cueing_tuning.toml`, issue 20).
+//! `platform cueing`: a vehicle's recorded cues through the whole chain in process (the cueing,
+//! by default the predictive planner or with `--set algorithm=1` the classical washout, plant
+//! and controller at 1 ms), the perceived-cue metrics of SPEC §9, and the objective the tuning
+//! of either algorithm minimises on those manoeuvres (`--objective`, one line of candidate
+//! parameters in, one JSON line out; the search is the campaign `campaigns/cueing_tuning.toml`
+//! or `campaigns/predictive_tuning.toml`, issues 20 and 22).
 
 use std::fmt::Write as _;
 use std::io::{BufRead, Write as _};
@@ -69,7 +70,7 @@ knobs' values, in MotionCueing's units}} (every other number dimensionless), or 
 order; a ratio above it is charged), as the search holds the ratios it starts from.
 --objective with --preview: the predictive planner is given each manoeuvre's cues ahead.
 --knobs (and the \"parameters\" --objective answers with): those of the algorithm --set
-selects, the washout's or, with algorithm=2, the predictive planner's.
+selects, the predictive planner's (the default) or, with algorithm=1, the washout's.
 --knobs: the parameters the tuning searches, their ranges and their values with the --set
 ones, as JSON, without running anything.
 
@@ -81,8 +82,9 @@ command to run).";
 
 #[derive(Args, Debug)]
 #[command(
-    about = "A vehicle's recorded cues through washout, plant and controller in process: the \
-             perceived-cue metrics, and the objective the washout's tuning minimises",
+    about = "A vehicle's recorded cues through the cueing (the predictive planner, or the washout \
+             with --set algorithm=1), plant and controller in process: the perceived-cue \
+             metrics, and the objective the tuning minimises",
     after_long_help = AFTER_HELP
 )]
 pub struct CueingArgs {
@@ -143,7 +145,7 @@ pub struct CueingArgs {
     #[arg(long)]
     json: bool,
 
-    /// Predictive cueing (--set algorithm=2): give the planner each manoeuvre's cues ahead
+    /// Predictive cueing (the default algorithm): give the planner each manoeuvre's cues ahead
     /// (a scripted or recorded drive); without it the planner forecasts them (with
     /// --objective too: the planner's tuning with preview)
     #[arg(long)]

@@ -84,8 +84,10 @@ fn settings(budget: u32) -> DefaultSettings<f64> {
 /// under an outer timer that is never stopped nor reset, the solve's timers become children of
 /// that one instead of the root: the root "solve" Clarabel resets stays empty, and the tables
 /// beneath the outer timer keep their capacity from the first solve on. Only Clarabel's
-/// reported `solve_time` changes meaning (the outer timer's running total), and the planner
-/// reads it nowhere (no time limit is set; see `settings`).
+/// reported `solve_time` changes meaning (the outer timer's running total since the solver
+/// was built), and the planner reads it nowhere. So the time limit must stay infinite (see
+/// `settings`): a finite one would end every solve after that much running time. The
+/// benchmark counts from the first step: 0 allocations in the 30-minute drive.
 fn timers_that_keep_their_maps() -> Timers {
     let mut timers = Timers::default();
     timers.start_as_current("predictive cueing");

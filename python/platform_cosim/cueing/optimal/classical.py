@@ -26,7 +26,7 @@ def classical(vehicle: dict, cueing_fmu: str | Path, motion_fmu: str | Path, hea
     cue = archives[0].instantiate("cueing")
     mot = archives[1].instantiate("motion")
     try:
-        cue.initialize({})
+        cue.initialize({"algorithm": 1})  # the classical washout (the default is the planner)
         mot.initialize({"mode": MOTION_MODE})
         to_cueing = cue.real_writer(CUES)
         refs = cue.real_reader(REFERENCES)
