@@ -460,19 +460,19 @@ fn random_fmi3_sequences_keep_the_motion_system_consistent() {
     (0..count()).for_each(run_sequence::<MotionSystemFmu>);
 }
 
-/// `M`'s `algorithm` parameter set to 1, the classical washout (the default is the planner,
-/// whose sequences are fewer: below).
-fn washout<M: FmuModel>() -> [(u32, i32); 1] {
+/// `M`'s `algorithm` parameter set to `value` (1 the classical washout, 2 the planner, the
+/// default, whose sequences are fewer: below).
+fn algorithm<M: FmuModel>(value: i32) -> [(u32, i32); 1] {
     let algorithm = M::variables()
         .iter()
         .position(|v| v.name == "algorithm")
         .expect("algorithm") as u32;
-    [(algorithm, 1)]
+    [(algorithm, value)]
 }
 
 #[test]
 fn random_fmi3_sequences_keep_motion_cueing_consistent() {
-    let (cueing, chain) = (washout::<CueingFmu>(), washout::<CueingChainFmu>());
+    let (cueing, chain) = (algorithm::<CueingFmu>(1), algorithm::<CueingChainFmu>(1));
     (0..count()).for_each(|number| run_sequence_with::<CueingFmu>(number, &cueing));
     (0..count()).for_each(|number| run_sequence_with::<CueingChainFmu>(number, &chain));
 }
@@ -481,9 +481,6 @@ fn random_fmi3_sequences_keep_motion_cueing_consistent() {
 /// Mode: a fifth as many (`FMI3_RANDOM_SEQUENCES` / 5), each step re-planning every 10 ms.
 #[test]
 fn random_fmi3_sequences_keep_predictive_motion_cueing_consistent() {
-    let algorithm = CueingFmu::VARIABLES
-        .iter()
-        .position(|v| v.name == "algorithm")
-        .expect("algorithm") as u32;
-    (0..count() / 5).for_each(|number| run_sequence_with::<CueingFmu>(number, &[(algorithm, 2)]));
+    let predictive = algorithm::<CueingFmu>(2);
+    (0..count() / 5).for_each(|number| run_sequence_with::<CueingFmu>(number, &predictive));
 }

@@ -577,10 +577,10 @@ fn random_call_sequences_never_crash_panic_or_hang_the_motion_system() {
     }
 }
 
-/// `algorithm` = 1 (the classical washout) for `M`'s sessions and state bytes: the default
-/// is the predictive planner, whose sequences are fewer (each step re-plans).
-fn washout<M: FmuModel>() -> Vec<(c_uint, c_int)> {
-    vec![(fmi_host::value_references::<M>(&["algorithm"])[0], 1)]
+/// `algorithm` = `value` for `M`'s sessions and state bytes (1 the classical washout; 2 the
+/// predictive planner, the default, whose sequences are fewer: each step re-plans).
+fn algorithm<M: FmuModel>(value: c_int) -> Vec<(c_uint, c_int)> {
+    vec![(fmi_host::value_references::<M>(&["algorithm"])[0], value)]
 }
 
 /// MotionCueing's random sequences. They found three model bugs, now fixed: finite extreme
@@ -592,7 +592,7 @@ fn random_call_sequences_never_crash_panic_or_hang_motion_cueing() {
     let cueing = Library::motion_cueing();
     // The classical washout (`algorithm` = 1, set: the default is the planner, below). The
     // other model's bytes are the MotionSystem's, its partner in the cueing chain.
-    let initial = washout::<CueingFmu>();
+    let initial = algorithm::<CueingFmu>(1);
     let fixtures = Fixtures {
         own: stepped_state_bytes_with::<CueingFmu>(&cueing, &initial),
         other: stepped_state_bytes::<MotionSystemFmu>(&Library::motion_system()),
@@ -610,13 +610,10 @@ fn random_call_sequences_never_crash_panic_or_hang_motion_cueing() {
 fn random_call_sequences_never_crash_panic_or_hang_predictive_motion_cueing() {
     let total = sequence_count("RANDOM_PREDICTIVE_SEQUENCES", 3_000);
     let cueing = Library::motion_cueing();
-    let initial = vec![(
-        fmi_host::value_references::<CueingFmu>(&["algorithm"])[0],
-        2,
-    )];
+    let initial = algorithm::<CueingFmu>(2);
     let fixtures = Fixtures {
         own: stepped_state_bytes_with::<CueingFmu>(&cueing, &initial),
-        other: stepped_state_bytes_with::<CueingFmu>(&cueing, &washout::<CueingFmu>()),
+        other: stepped_state_bytes_with::<CueingFmu>(&cueing, &algorithm::<CueingFmu>(1)),
         initial,
     };
     for number in CUEING_REGRESSIONS.iter().copied().chain(0..total) {
@@ -632,7 +629,7 @@ fn random_call_sequences_never_crash_panic_or_hang_the_cueing_chain() {
     let chain = Library::cueing_chain();
     // With the classical washout, as MotionCueing's above. The other model's bytes are the
     // MotionSystem's, one of its parts.
-    let initial = washout::<CueingChainFmu>();
+    let initial = algorithm::<CueingChainFmu>(1);
     let fixtures = Fixtures {
         own: stepped_state_bytes_with::<CueingChainFmu>(&chain, &initial),
         other: stepped_state_bytes::<MotionSystemFmu>(&Library::motion_system()),

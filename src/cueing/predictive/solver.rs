@@ -105,12 +105,11 @@ impl QpSolver {
         cones: &[SupportedConeT<f64>],
         budget: u32,
     ) -> Result<QpSolver, String> {
-        let solver = DefaultSolver::new(p, q, a, b, cones, settings(budget))
+        let mut solver = DefaultSolver::new(p, q, a, b, cones, settings(budget))
             .map_err(|e| format!("the QP solver refuses the program: {e}"))?;
         if !solver.is_data_update_allowed() {
             return Err("the QP solver would not take data updates".into());
         }
-        let mut solver = solver;
         solver.timers = Some(timers_that_keep_their_maps());
         // One solve here, on the program as built, creates the timers' tables, so the first
         // update after initialisation allocates nothing either. Clarabel does not warm-start:
