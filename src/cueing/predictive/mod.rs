@@ -6,8 +6,9 @@
 //!   organs) and its exact discretisation;
 //! - [`qp`]: the quadratic program as written down (the blocks, the weights, the workspace;
 //!   its sparse form the reference of the condensed one);
-//! - [`condensed`]: the same program with the states eliminated, built once, of which each
-//!   update rewrites only the linear cost and the right-hand sides;
+//! - [`condensed`]: the same program with the states eliminated and the blocks' end rates
+//!   as its variables, built once, of which each update rewrites only the linear cost and
+//!   the right-hand sides;
 //! - [`solver`]: Clarabel, built once, updated in place;
 //! - [`forecast`]: the cues expected over the horizon (preview, or extrapolated from the
 //!   cues so far);
@@ -544,8 +545,7 @@ fn sample(
                     d.last_slack = z[d.program.variables() - 1];
                 }
                 for (k, u) in s.plan.iter_mut().enumerate() {
-                    let at = Condensed::u_index(k);
-                    *u = [z[at], z[at + 1], z[at + 2]];
+                    *u = d.program.accelerations(z, k);
                 }
                 s.block = 0;
                 s.in_block = 0;

@@ -5,8 +5,9 @@
 //! and this module holds what both share (the blocks, the weights, the workspace).
 //!
 //! Variables `z = [x₁ … x_N, u₀ … u_{N−1}]` (the sparse form: a banded KKT system of 615 for
-//! 12 blocks, where the condensed one is 179 wide with its slack variable and row, and dense
-//! in its 36 variables; at this horizon the dense one is the cheaper). Rows, in Clarabel's
+//! 12 blocks, where the condensed one is 173 wide with its slack variable and row, and dense
+//! within each channel in its 33 variables, the blocks' end rates; at this horizon the dense
+//! one is the cheaper). Rows, in Clarabel's
 //! `A z + s = b`:
 //! - the dynamics `x_{k+1} − A_k x_k − B_k u_k = E_k w_k` (`+ A₀ x₀` for the first), zero cone;
 //! - the platform at rest at the end of the horizon (`θ̇ = φ̇ = ḣ = 0`), zero cone: what makes

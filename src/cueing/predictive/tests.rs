@@ -367,7 +367,7 @@ fn the_condensed_program_has_the_sparse_optimum() {
             Some(z) => z,
             None => {
                 assert!(
-                    condensed[blocks * NU] > 1e-9,
+                    condensed[d.program.variables() - 1] > 1e-9,
                     "feasible, yet no sparse optimum"
                 );
                 infeasible += 1;
@@ -388,9 +388,8 @@ fn the_condensed_program_has_the_sparse_optimum() {
             z
         };
         let planned = expand(&p.state.plan);
-        let condensed_plan: Vec<[f64; NU]> = condensed[..blocks * NU]
-            .chunks(NU)
-            .map(|u| [u[0], u[1], u[2]])
+        let condensed_plan: Vec<[f64; NU]> = (0..blocks)
+            .map(|k| d.program.accelerations(&condensed, k))
             .collect();
         let relative = |z: &[f64], optimum: f64| {
             (half_quadratic(&sparse.p, z) - optimum).abs() / optimum.abs().max(1e-9)
@@ -401,7 +400,7 @@ fn the_condensed_program_has_the_sparse_optimum() {
                 .zip(&z[u0..])
                 .fold(0.0f64, |m, (a, b)| m.max((a - b).abs() / scale))
         };
-        tight_u = tight_u.max(apart(&condensed));
+        tight_u = tight_u.max(apart(condensed_plan.as_flattened()));
         planner_u = planner_u.max(apart(&planned[u0..]));
         sparse_u = sparse_u.max(apart(&production[u0..]));
         let optimum = half_quadratic(&sparse.p, &z);
@@ -425,11 +424,13 @@ fn the_condensed_program_has_the_sparse_optimum() {
         "{tight_cost} {tight_u}"
     );
     // At the planner's tolerances (a duality gap of 1e-4, solver.rs) both forms stop where
-    // the cost is within about 1e-4 of the optimum (measured 1.11e-4: the gap is judged on
-    // the scaled program); along the flat directions (the tuned acceleration weights,
+    // the cost is within about 1e-4 of the optimum (measured 1.11e-4 with the accelerations
+    // as the condensed form's variables, 3.4e-5 with the block-end rates: the gap is judged
+    // on the scaled program); along the flat directions (the tuned acceleration weights,
     // `smoothing_tilt` 5e-4) that leaves the accelerations some per cent of the largest
-    // apart: measured 2.5e-1 for the condensed form against 1.2e-1 for the sparse one, with
-    // the tuned defaults (3.5e-2 and 1.1e-2 at a gap of 1e-6).
+    // apart: measured 2.1e-1 for the condensed form (in rates; 2.5e-1 in accelerations)
+    // against 2.0e-1 for the sparse one, with the tuned defaults (3.5e-2 and 1.1e-2 at a gap
+    // of 1e-6, in accelerations).
     assert!(planner_u <= 4.0 * sparse_u + 1e-4, "{planner_u} {sparse_u}");
     assert!(planner_cost < 2e-4, "{planner_cost}");
 }
