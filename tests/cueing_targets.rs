@@ -170,11 +170,12 @@ fn the_shipped_predictive_planner_cues_every_manoeuvre_better_than_the_washout()
     // Issue 22's targets without preview, met since session 27's forecast
     // (src/cueing/predictive/forecast.rs; docs/cueing-tuning.md, "The forecast"), with both
     // algorithms re-tuned by their campaigns in session 28 (docs/cueing-tuning.md,
-    // "Session 28") and the planner's terminal weight on the otoliths and preview lead
-    // (docs/motion-cueing.md, "The previewed bump"): measured 0.386 / 0.746 / 0.399 / 0.305
-    // against the washout's 0.626 / 0.913 / 0.546 / 0.497, i.e. 0.617, 0.818 and 0.731 of the
+    // "Session 28"), the planner's terminal weight on the otoliths and preview lead, and
+    // (session 29) the full rate limit in bursts with the guard's followers
+    // (docs/motion-cueing.md, "The previewed bump"): measured 0.386 / 0.761 / 0.398 / 0.305
+    // against the washout's 0.626 / 0.913 / 0.546 / 0.497, i.e. 0.617, 0.834 and 0.729 of the
     // washout's on braking, lane change and step steer (targets 0.75, 0.9, 0.75). The bounds
-    // are just above the figures: the step steer has little room (0.010 of the washout's
+    // are just above the figures: the step steer has little room (0.012 of the washout's
     // ratio from its target); the lane change moves by several hundredths with small changes
     // of the planner's weights, through the workspace guard (docs/cueing-tuning.md).
     for ((name, p), c) in MANOEUVRES.iter().zip(&predictive).zip(&classical) {
@@ -185,7 +186,7 @@ fn the_shipped_predictive_planner_cues_every_manoeuvre_better_than_the_washout()
         "bump: {} (target 0.8)",
         predictive[3]
     );
-    for (index, most) in [(0, 0.63), (1, 0.83), (2, 0.74)] {
+    for (index, most) in [(0, 0.63), (1, 0.85), (2, 0.74)] {
         let share = predictive[index] / classical[index];
         assert!(share <= most, "{}: {share} of classical", MANOEUVRES[index]);
     }
@@ -204,14 +205,13 @@ fn the_shipped_predictive_planner_with_preview_meets_issue_22s_targets() {
             previewed[index]
         );
     }
-    // The bump's target (0.15) is not reached: what the shipped planner gives, no worse
-    // (0.170 since session 28's re-tuning and the planner's terminal weight on the otoliths
-    // and preview lead, src/cueing/predictive/; 0.217 before them, 0.267 with the vertical
-    // preview unfaded, 0.347 when the guard held 2.5 m/s² at any rate). What is left is f_z:
-    // the stroke-rate limit through the bump's fastest part (the plan's 0.63 of the
-    // leg-speed limit, where the bump wants 0.8) and the pre-motion the plan makes for it
-    // (docs/motion-cueing.md, "The previewed bump").
-    assert!(previewed[3] <= 0.18, "bump: {}", previewed[3]);
+    // And the bump's target, 0.15: measured 0.146 since session 29, when the plan got the
+    // guard's full rate limit in bursts (the guard's followers, src/cueing/guard.rs,
+    // SUSTAINED_RATE_SHARE); 0.170 at 0.9 of it after session 28's re-tuning and the
+    // planner's terminal weight on the otoliths and preview lead; 0.217 before them, 0.347
+    // when the guard held 2.5 m/s² at any rate (docs/motion-cueing.md, "The previewed
+    // bump"). With preview: 0.288 / 0.583 / 0.264 on braking, lane change and step steer.
+    assert!(previewed[3] <= 0.15, "bump: {} > 0.15", previewed[3]);
     let without = predictive_ratios(false, &manoeuvres);
     for ((name, with), without) in MANOEUVRES.iter().zip(&previewed).zip(&without) {
         assert!(

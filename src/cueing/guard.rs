@@ -2,8 +2,9 @@
 //! where the platform can follow them and stay in its workspace (SPEC §9, issue 22 item 4):
 //! nominal inverse-kinematics strokes within `[margin, stroke − margin]` widened by the closed
 //! loop's tracking room, stroke rates within a share of `rate_fraction · v_max`, stroke
-//! accelerations limited, and every stroke always able to stop before its margin at that
-//! deceleration (see [`Guard::apply`]).
+//! accelerations limited, every stroke always able to stop before its margin at that
+//! deceleration, and never more than [`LAG_BUDGET`] ahead of where legs moving at the
+//! sustained rate would be (see [`Guard::apply`]).
 //!
 //! A reference far inside passes unchanged. Along the ray from home through it, a reference
 //! beyond `knee` of the way to the workspace boundary is pulled in smoothly (the distance is
@@ -49,6 +50,30 @@ pub struct StrokeAcceleration {
 pub const TRACKING_MARGIN: f64 = 0.012;
 pub const TRACKING_RATE_SHARE: f64 = 0.7;
 
+/// The stroke rate the platform sustains under every load, as a share of the guard's rate
+/// limit, and how far a reference may run ahead of legs moving at that rate, m: what the
+/// references may use of the rate limit for a short burst (a road bump's 0.4 s) but not for
+/// long. Why: the legs do not sustain the guard's rate limit (0.336 m/s) under every load.
+/// On the seeded random drive, references moving every leg at 0.33 m/s for 0.7 s left the
+/// extending leg at 0.28 m/s and 32 mm behind; the reversal that followed swung it to
+/// 0.50 m/s catching up (the limit is 0.48). So the guard runs a follower per leg, the
+/// stroke that moves towards the reference at `SUSTAINED_RATE_SHARE` of the rate limit, and
+/// keeps each reference within `LAG_BUDGET` of it, stoppably (braking at the acceleration
+/// limit, relative to the follower). Measured with the planner at the full rate limit on the
+/// 30-minute drive (`platform cueing --random-drive 1 --set gravity=9.81`), sustained share /
+/// budget → leg-speed violations: 0.8 / 8 mm 0, **0.8 / 10 mm 0**, 0.8 / 12 mm 13 (a single
+/// reversal at full rate, the legs 8 mm behind: 0.487 m/s), 0.78 / 12 mm 16, 0.75 / 12 mm
+/// 14, 0.75 / 20 mm 33; with the planner's former variables (accelerations, the same
+/// program) 0.85 / 8 mm 40, 0.82 / 8 mm 12, 0.8 / 8 and 12 mm 0. Without the followers 45 in
+/// the drive's first 3 minutes. The previewed bump keeps what the full rate gives it (0.170
+/// at 0.9 of the rate, 0.145 at 1 with any of these); the budget is the lane change's (with
+/// preview 0.591 at 8 mm, 0.583 at 10; target 0.59). The planner knows the followers' bound
+/// (its stroke rows, see `predictive::condensed::FollowerRoom`), or its plans would run into
+/// the guard (the lane change 1.11 instead of 0.76 without preview). These are one seed's
+/// measurements: the margin they leave is small (12 mm is over).
+pub const SUSTAINED_RATE_SHARE: f64 = 0.8;
+pub const LAG_BUDGET: f64 = 0.010;
+
 /// Bisection steps that locate the boundary along a ray: to 2⁻²⁴ of the ray's length.
 const BISECTIONS: u32 = 24;
 
@@ -69,6 +94,18 @@ pub struct Guard {
     /// How much larger that change may be at rest (falling linearly to 0 at the rate limit).
     extra_acceleration_step_at_rest: f64,
     knee: f64,
+    /// The follower's stroke change in one sample, m ([`SUSTAINED_RATE_SHARE`]).
+    sustained_step: f64,
+}
+
+/// Where a reference may be, relative to the guard's followers, over a plan: each stroke
+/// within `budget + rate · t` of its follower `t` seconds on (the follower moves at `rate`
+/// towards the reference at most).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FollowerBound {
+    pub followers: [f64; 3],
+    pub budget: f64,
+    pub rate: f64,
 }
 
 impl Guard {
@@ -113,7 +150,30 @@ impl Guard {
                 * period
                 * period,
             knee,
+            sustained_step: rate * SUSTAINED_RATE_SHARE * period,
         }
+    }
+
+    /// The bound the followers `followers` put on the strokes ahead (for a planner).
+    pub fn follower_bound(&self, followers: &[f64; 3], period: f64) -> FollowerBound {
+        FollowerBound {
+            followers: *followers,
+            budget: LAG_BUDGET,
+            rate: self.sustained_rate(period),
+        }
+    }
+
+    /// The followers' stroke rate, m/s.
+    pub fn sustained_rate(&self, period: f64) -> f64 {
+        self.sustained_step / period
+    }
+
+    /// Whether decoded followers can run: finite and within the stroke (any such value is
+    /// safe: a reference beyond its follower's bound brakes, within the workspace).
+    pub fn followers_valid(&self, followers: &[f64; 3]) -> bool {
+        followers
+            .iter()
+            .all(|&f| f.is_finite() && (0.0..=self.geometry.stroke).contains(&f))
     }
 
     /// The margin the references keep from the end stops, m, and their largest stroke
@@ -147,7 +207,8 @@ impl Guard {
     /// The reference for `wanted`, given the last one, `previous` (inside, with its
     /// strokes), and the strokes of the one before, `before` (their difference is the
     /// strokes' rate now): `(reference, its strokes, scale)`, `scale` < 1 where the guard
-    /// pulled it in or held its rate or acceleration back.
+    /// pulled it in or held its rate or acceleration back. `followers` (see
+    /// [`SUSTAINED_RATE_SHARE`]) move towards the reference's strokes.
     ///
     /// Each stroke's step is kept within the acceleration band of the last step (wider for a
     /// slow stroke, never narrower than `b`, see [`StrokeAcceleration`]), within the rate
@@ -159,6 +220,11 @@ impl Guard {
     /// contradict each other (feasible by construction). The
     /// step taken is the one of braking, moved as far toward the wanted one as the limits
     /// allow, in stroke space, then turned back into a pose (forward kinematics).
+    ///
+    /// The followers' bound is a margin that moves: a stroke `room = f + budget − s` behind
+    /// it, with the follower `f` moving on by `v` (the sustained step) a sample, may step
+    /// `v + stoppable_step(room, b)`, and alike below, which braking by `b` again satisfies
+    /// (the argument above, relative to the follower); so it never contradicts the others.
     pub fn apply(
         &self,
         wanted: Pose,
@@ -166,6 +232,31 @@ impl Guard {
         previous: &Pose,
         previous_strokes: &[f64; 3],
         before: &[f64; 3],
+        followers: &mut [f64; 3],
+    ) -> (Pose, [f64; 3], f64) {
+        let (pose, strokes, scale) = self.limited(
+            wanted,
+            previous_wanted,
+            previous,
+            previous_strokes,
+            before,
+            followers,
+        );
+        let v = self.sustained_step;
+        for (follower, s) in followers.iter_mut().zip(&strokes) {
+            *follower += (s - *follower).max(-v).min(v);
+        }
+        (pose, strokes, scale)
+    }
+
+    fn limited(
+        &self,
+        wanted: Pose,
+        previous_wanted: &Pose,
+        previous: &Pose,
+        previous_strokes: &[f64; 3],
+        before: &[f64; 3],
+        followers: &[f64; 3],
     ) -> (Pose, [f64; 3], f64) {
         let mut scale = self.workspace_scale(&wanted);
         let mut pose = scaled(&wanted, scale);
@@ -202,8 +293,19 @@ impl Guard {
             let room_down = stoppable_step(s - self.low, b);
             // The band a step may take, wider at lower rates; it always holds `brake`.
             let band = self.acceleration_band(rate);
-            lowest[i] = (rate - band).max(-r).max(-room_down);
-            highest[i] = (rate + band).min(r).min(room_up);
+            let (ahead, behind) = (
+                followers[i] + LAG_BUDGET - s,
+                s - (followers[i] - LAG_BUDGET),
+            );
+            let v = self.sustained_step;
+            lowest[i] = (rate - band)
+                .max(-r)
+                .max(-room_down)
+                .max(-v - stoppable_step(behind, b));
+            highest[i] = (rate + band)
+                .min(r)
+                .min(room_up)
+                .min(v + stoppable_step(ahead, b));
             if lowest[i] > brake[i] || highest[i] < brake[i] {
                 // Only a state that was not stoppable (decoded, or the first samples of a
                 // run started at the margin) gets here: brake, within the workspace.
@@ -347,8 +449,9 @@ mod tests {
     /// Wanted poses that jump anywhere (far outside too) every sample: every reference is
     /// inside the guard's margin, its strokes' rates within the rate limit, their changes
     /// within the acceleration limit, and the strokes can always still stop before the
-    /// margin (each assertion would fail if the limits ever contradicted each other, for
-    /// the guard would then hold the last reference, a step in rate).
+    /// margin and stay within the followers' budget (each assertion would fail if the limits
+    /// ever contradicted each other, for the guard would then hold the last reference, a
+    /// step in rate).
     #[test]
     fn references_keep_rate_acceleration_and_stoppability_whatever_is_wanted() {
         let (rate, period) = (0.48, 1e-3);
@@ -371,6 +474,8 @@ mod tests {
         let mut before = strokes;
         let mut wanted = Pose::HOME;
         let mut last_wanted = Pose::HOME;
+        let mut followers = strokes;
+        let sustained = SUSTAINED_RATE_SHARE * rate * TRACKING_RATE_SHARE * period;
         let mut limited = 0;
         let mut faster = 0;
         for k in 0..200_000 {
@@ -386,7 +491,15 @@ mod tests {
                 wanted.pitch + numbers.range(-0.02, 0.02),
                 wanted.heave + numbers.range(-0.01, 0.01),
             );
-            let (pose, now, scale) = guard.apply(noisy, &last_wanted, &last, &strokes, &before);
+            let followed = followers;
+            let (pose, now, scale) = guard.apply(
+                noisy,
+                &last_wanted,
+                &last,
+                &strokes,
+                &before,
+                &mut followers,
+            );
             last_wanted = noisy;
             assert_eq!(now, guard.strokes(&pose));
             assert!(guard.inside(&pose), "{k}: {pose:?}");
@@ -408,6 +521,20 @@ mod tests {
                 if (v - v_before).abs() > change * (1.0 + 1e-6) {
                     faster += 1;
                 }
+                // The follower moved towards the reference by the sustained step at most,
+                // and the reference is within the budget of it (reached in the next test:
+                // here the noise keeps the references slow).
+                let moved = followers[i] - followed[i];
+                assert!(
+                    moved.abs() <= sustained * (1.0 + 1e-9),
+                    "{k}: follower {moved}"
+                );
+                assert!(
+                    (now[i] - followers[i]).abs() <= LAG_BUDGET + 1e-12,
+                    "{k}: leg {i} {} from its follower",
+                    now[i] - followers[i]
+                );
+
                 let braking = v * v / (2.0 * change);
                 // Stopping takes `braking` further the way the stroke moves.
                 assert!(
@@ -427,5 +554,64 @@ mod tests {
         // band gives slow strokes.
         assert!(limited > 100_000, "{limited}");
         assert!(faster > 1000, "{faster}");
+    }
+
+    /// Wanted poses far outside, above and below by turns, each for a second: the
+    /// references run at the full rate limit for a burst, then no faster than the
+    /// followers, and never more than the budget from them (the rate limit alone would
+    /// leave them 50 mm ahead after a second).
+    #[test]
+    fn references_use_the_full_rate_in_bursts_only() {
+        let (rate, period) = (0.48, 1e-3);
+        let guard = Guard::new(
+            GeometryParams::nominal().build().unwrap(),
+            0.01,
+            rate,
+            STROKE_ACCELERATION,
+            period,
+            0.7,
+        );
+        let (full, sustained) = (
+            TRACKING_RATE_SHARE * rate * period,
+            SUSTAINED_RATE_SHARE * TRACKING_RATE_SHARE * rate * period,
+        );
+        let mut last = Pose::HOME;
+        let mut strokes = guard.strokes(&last);
+        let mut before = strokes;
+        let mut followers = strokes;
+        let mut last_wanted = Pose::HOME;
+        let (mut fastest, mut widest, mut sustained_long) = (0.0f64, 0.0f64, 0.0f64);
+        for k in 0..8_000 {
+            let heave = if (k / 1000) % 2 == 0 { 0.5 } else { -0.5 };
+            let wanted = Pose::new(0.0, 0.0, heave);
+            let (pose, now, _) = guard.apply(
+                wanted,
+                &last_wanted,
+                &last,
+                &strokes,
+                &before,
+                &mut followers,
+            );
+            last_wanted = wanted;
+            for i in 0..3 {
+                let step = (now[i] - strokes[i]).abs();
+                let gap = (now[i] - followers[i]).abs();
+                assert!(gap <= LAG_BUDGET + 1e-12, "{k}: leg {i} {gap} ahead");
+                fastest = fastest.max(step);
+                widest = widest.max(gap);
+                // 0.4 s into a second the burst is over.
+                if k % 1000 > 400 && k % 1000 < 900 {
+                    sustained_long = sustained_long.max(step);
+                }
+            }
+            (before, strokes, last) = (strokes, now, pose);
+        }
+        assert!(fastest > 0.99 * full, "{} m/s", fastest / period);
+        assert!(widest > 0.9 * LAG_BUDGET, "{widest} m");
+        assert!(
+            sustained_long <= sustained * (1.0 + 1e-6),
+            "{} m/s after the burst",
+            sustained_long / period
+        );
     }
 }

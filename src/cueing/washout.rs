@@ -71,9 +71,11 @@ pub struct MotionCueing {
     guard: Option<Guard>,
     /// `sin(tilt_max)`, the bound of a tilt's sine (derived, like the guard).
     tilt_bound: f64,
-    /// The last reference and its strokes, for the guard's rate limit.
+    /// The last reference and its strokes, for the guard's rate limit, and the guard's
+    /// followers (strokes moving at the sustained rate, see `guard::SUSTAINED_RATE_SHARE`).
     last_reference: Pose,
     history_strokes: [f64; 3],
+    followers: [f64; 3],
     /// The two references before the last, for the simulator cues.
     head: HeadKinematics,
     outputs: CueingOutputs,
@@ -93,6 +95,7 @@ struct Stored {
     rotation_rate: [f64; 2],
     last_reference: Pose,
     history_strokes: [f64; 3],
+    followers: [f64; 3],
     head: HeadKinematics,
     outputs: CueingOutputs,
 }
@@ -113,6 +116,7 @@ impl From<Stored> for MotionCueing {
             rotation_rate: s.rotation_rate,
             last_reference: s.last_reference,
             history_strokes: s.history_strokes,
+            followers: s.followers,
             head: s.head,
             outputs: s.outputs,
         }
@@ -133,6 +137,7 @@ impl From<MotionCueing> for Stored {
             rotation_rate: m.rotation_rate,
             last_reference: m.last_reference,
             history_strokes: m.history_strokes,
+            followers: m.followers,
             head: m.head,
             outputs: m.outputs,
         }
@@ -193,6 +198,7 @@ impl MotionCueing {
             tilt_bound: libm::sin(params.tilt_max),
             last_reference: home,
             history_strokes: home_strokes,
+            followers: home_strokes,
             head: HeadKinematics::at_rest(home, params.period, params.head_height, params.gravity),
             outputs: CueingOutputs {
                 reference: home,
@@ -289,6 +295,9 @@ impl MotionCueing {
             || guard.strokes(&self.last_reference) != self.history_strokes
         {
             return Err("its last reference is not inside the workspace with its strokes".into());
+        }
+        if !guard.followers_valid(&self.followers) {
+            return Err("its guard's followers are not strokes".into());
         }
         Ok(())
     }
@@ -417,6 +426,7 @@ impl MotionCueing {
             &self.last_reference,
             &self.history_strokes,
             &before,
+            &mut self.followers,
         );
         self.head.push(self.last_reference);
         self.last_reference = reference;

@@ -48,11 +48,12 @@ const RATE: [usize; 3] = [ROLL + 1, PITCH + 1, HEAVE + 1];
 /// block's variables are.
 const RATE_OF_INPUT: [usize; NU] = [PITCH + 1, ROLL + 1, HEAVE + 1];
 
-/// What an inequality row bounds: a stroke (its coefficients dense in the rates of the
-/// blocks up to its own), or a stroke rate (`J · v_block`, three coefficients).
+/// What an inequality row bounds: a leg's stroke from above or below (its coefficients dense
+/// in the rates of the blocks up to its own; its right-hand side also holds the guard's
+/// followers' room, [`FollowerRoom`]), or a stroke rate (`J · v_block`, three coefficients).
 #[derive(Clone, Copy, PartialEq)]
 enum Bound {
-    Stroke,
+    Stroke { leg: usize, up: bool },
     Rate,
 }
 
@@ -89,6 +90,29 @@ pub struct Condensed {
     /// affine part of the accelerations; and the rate now, of the program last written.
     free: Vec<[f64; NX]>,
     rate_now: [f64; NU],
+    /// Each block's end, s after the plan's start.
+    ends: Vec<f64>,
+}
+
+/// How far the strokes may move from home by the guard's followers (see
+/// `guard::SUSTAINED_RATE_SHARE`), m, at the plan's start: up and down per leg, each growing
+/// by `rate` per second, as the followers move on. The plan's stroke rows take the smaller of
+/// this and the workspace's room, in their right-hand sides only: the same rows, no cost.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FollowerRoom {
+    pub up: [f64; 3],
+    pub down: [f64; 3],
+    pub rate: f64,
+}
+
+impl FollowerRoom {
+    /// No room beyond the workspace's.
+    #[cfg(test)]
+    pub const NONE: FollowerRoom = FollowerRoom {
+        up: [f64::INFINITY; 3],
+        down: [f64::INFINITY; 3],
+        rate: 0.0,
+    };
 }
 
 /// The workspace rows are soft: each may be exceeded by the one slack variable `σ ≥ 0`
@@ -227,7 +251,10 @@ impl Condensed {
                     (-1.0, workspace.room_down[leg]),
                 ] {
                     rows.push(Row {
-                        bound: Bound::Stroke,
+                        bound: Bound::Stroke {
+                            leg,
+                            up: sign > 0.0,
+                        },
                         block,
                         index: POSE,
                         coefficient: j.map(|c| sign * c),
@@ -251,7 +278,7 @@ impl Condensed {
         let (mut ai, mut aj, mut av) = (Vec::new(), Vec::new(), Vec::new());
         for (index, row) in rows.iter().enumerate() {
             match row.bound {
-                Bound::Stroke => {
+                Bound::Stroke { .. } => {
                     for (j, m) in rate_effect[row.block].iter().enumerate() {
                         let value: f64 = (0..3).map(|i| row.coefficient[i] * m[row.index[i]]).sum();
                         if value != 0.0 {
@@ -294,6 +321,13 @@ impl Condensed {
             free: vec![[0.0; NX]; blocks],
             rate_now: [0.0; NU],
             first_input_cost: std::array::from_fn(|input| input_cost(0, input)),
+            ends: lengths
+                .iter()
+                .scan(0.0, |t, l| {
+                    *t += l;
+                    Some(*t)
+                })
+                .collect(),
             holds,
             lengths,
             gain,
@@ -336,9 +370,16 @@ impl Condensed {
         })
     }
 
-    /// Writes the linear cost `q` and the right-hand sides `b` for the state `x0` now and
-    /// the cues `forecast` over each block.
-    pub fn write(&mut self, q: &mut [f64], b: &mut [f64], x0: &[f64; NX], forecast: &[[f64; NW]]) {
+    /// Writes the linear cost `q` and the right-hand sides `b` for the state `x0` now, the
+    /// cues `forecast` over each block and the followers' room.
+    pub fn write(
+        &mut self,
+        q: &mut [f64],
+        b: &mut [f64],
+        x0: &[f64; NX],
+        forecast: &[[f64; NW]],
+        followers: &FollowerRoom,
+    ) {
         self.rate_now = RATE_OF_INPUT.map(|rate| x0[rate]);
         // The first block's acceleration with all rates zero: what brings the rate now to
         // zero (the affine part `g v_{−1}` of `u₀`); the later blocks' are zero.
@@ -362,7 +403,15 @@ impl Condensed {
         }
         for (row, bi) in self.rows.iter().zip(b.iter_mut()) {
             let c = &self.free[row.block];
-            *bi = row.limit
+            let limit = match row.bound {
+                Bound::Stroke { leg, up } => {
+                    let room = if up { followers.up } else { followers.down };
+                    row.limit
+                        .min(room[leg] + followers.rate * self.ends[row.block])
+                }
+                Bound::Rate => row.limit,
+            };
+            *bi = limit
                 - (0..3)
                     .map(|i| row.coefficient[i] * c[row.index[i]])
                     .sum::<f64>();
@@ -438,7 +487,7 @@ mod tests {
                     assert_eq!(rates.len(), expected.count(), "{columns:?}");
                     assert!(rates.iter().all(|&j| j / NU == row.block), "{columns:?}");
                 }
-                Bound::Stroke => {
+                Bound::Stroke { .. } => {
                     stroke_rows += 1;
                     assert!(rates.iter().all(|&j| j / NU <= row.block), "{columns:?}");
                 }
@@ -463,6 +512,55 @@ mod tests {
         );
     }
 
+    /// The followers' room changes the stroke rows' right-hand sides only, each to the
+    /// smaller of the workspace's room and the followers' at the row's block end; the cost
+    /// and the rate rows stay as they are.
+    #[test]
+    fn the_followers_room_bounds_the_stroke_rows_only() {
+        let (mut program, _) = program();
+        let mut numbers = Numbers(0x00f0_11e5);
+        let forecast = vec![[0.0; NW]; program.blocks()];
+        let (n, m) = (program.variables(), program.constraints());
+        let (mut tightened, mut loose) = (0, 0);
+        for _ in 0..20 {
+            let x0: [f64; NX] = std::array::from_fn(|_| numbers.range(-0.05, 0.05));
+            let room = FollowerRoom {
+                up: std::array::from_fn(|_| numbers.range(-0.01, 0.05)),
+                down: std::array::from_fn(|_| numbers.range(-0.01, 0.05)),
+                rate: numbers.range(0.0, 0.3),
+            };
+            let (mut q0, mut b0) = (vec![0.0; n], vec![0.0; m]);
+            program.write(&mut q0, &mut b0, &x0, &forecast, &FollowerRoom::NONE);
+            let (mut q, mut b) = (vec![0.0; n], vec![0.0; m]);
+            program.write(&mut q, &mut b, &x0, &forecast, &room);
+            assert_eq!(q, q0);
+            for (i, row) in program.rows.iter().enumerate() {
+                let expected = match row.bound {
+                    Bound::Rate => b0[i],
+                    Bound::Stroke { leg, up } => {
+                        let own = if up { room.up[leg] } else { room.down[leg] };
+                        let followers = own + room.rate * program.ends[row.block];
+                        // b is the limit less the free response's part.
+                        let free = row.limit - b0[i];
+                        if followers < row.limit {
+                            tightened += 1;
+                        } else {
+                            loose += 1;
+                        }
+                        row.limit.min(followers) - free
+                    }
+                };
+                assert!(
+                    (b[i] - expected).abs() <= 1e-15,
+                    "row {i}: {} {expected}",
+                    b[i]
+                );
+            }
+            assert_eq!(b[m - 1], b0[m - 1]);
+        }
+        assert!(tightened > 100 && loose > 100, "{tightened} {loose}");
+    }
+
     /// The accelerations read from random rates, run through the blocks' models from a
     /// random state, give the state those rates at each block's end, and rest at the last.
     #[test]
@@ -476,7 +574,7 @@ mod tests {
                 vec![0.0; program.variables()],
                 vec![0.0; program.constraints()],
             );
-            program.write(&mut q, &mut b, &x0, &forecast);
+            program.write(&mut q, &mut b, &x0, &forecast, &FollowerRoom::NONE);
             let z: Vec<f64> = (0..program.variables())
                 .map(|_| numbers.range(-0.3, 0.3))
                 .collect();

@@ -28,7 +28,7 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
-use self::condensed::Condensed;
+use self::condensed::{Condensed, FollowerRoom};
 use self::fallback::ReturnHome;
 use self::model::{Continuous, Discrete, HEAVE, NU, NW, NX, PITCH, ROLL};
 use self::qp::{blocks_of, Weights, Workspace};
@@ -50,15 +50,15 @@ pub use self::solver::{SolveFailure, ITERATION_BUDGET};
 /// the rest covers the plan between block ends (constrained only there) and the solver's
 /// tolerance.
 pub const LINEARISATION_MARGIN: f64 = 0.005;
-/// The plan's stroke rates stay within this fraction of the guard's rate limit (the
-/// Jacobian at home is not the Jacobian away from it). The previewed bump runs at this limit
-/// through its fastest part (0.30 m/s; ±3 m/s² over 0.4 s want 0.38), and 0.95 cued it
-/// 0.170 → 0.154, 1 → 0.147 (with the canals' terminal weight too), but the plans then rode
-/// the guard's rate limit, whose abrupt stops of the stroke acceleration the closed loop
-/// overshoots: 42 and 45 leg-speed violations in 3 minutes of the random drive (`platform
-/// cueing --random-drive 1 --duration 180 --set gravity=9.81 --set algorithm=2`), 252 in 30
-/// minutes with 1 (0 with 0.9).
-pub const RATE_SHARE: f64 = 0.9;
+/// The plan's stroke rates stay within this fraction of the guard's rate limit. The
+/// previewed bump runs at this limit through its fastest part (±3 m/s² over 0.4 s want
+/// 0.38 m/s): 0.9 cued it 0.170, 1 cues it 0.145. At 1 without the guard's followers (see
+/// `guard::SUSTAINED_RATE_SHARE`), plans that held the full rate for most of a second left
+/// the legs behind, and the catching up exceeded the leg speed: 45 violations in 3 minutes
+/// of the random drive (`platform cueing --random-drive 1 --duration 180 --set
+/// gravity=9.81 --set algorithm=2`), 252 in 30 minutes (0 with 0.9). With the followers'
+/// bound in the plan's stroke rows, a plan uses the full rate in bursts only.
+pub const RATE_SHARE: f64 = 1.0;
 /// How much of the otoliths' perceived error after the horizon the plan counts
 /// ([`qp::terminal_weight`]; 1 is all of it, were the cue difference zero after the
 /// horizon), for the tilt channels and for heave. Measured (`platform cueing --set
@@ -137,6 +137,8 @@ struct State {
     iterations: u32,
     last_reference: Pose,
     history_strokes: [f64; 3],
+    /// The guard's followers (see `guard::SUSTAINED_RATE_SHARE`).
+    followers: [f64; 3],
     head: HeadKinematics,
     outputs: CueingOutputs,
     /// Where in the preview the last re-plan looked (samples are searched from there).
@@ -152,7 +154,8 @@ struct Derived {
     solver: QpSolver,
     guard: Guard,
     block_samples: Vec<u32>,
-    rate_limit: f64,
+    /// The strokes at home (nominal inverse kinematics), m.
+    home_strokes: [f64; 3],
     #[cfg(test)]
     guard_geometry: Geometry,
     /// The slack the last successful solve used (see [`condensed::SLACK_LINEAR`]).
@@ -193,16 +196,29 @@ impl Derived {
             b: vec![0.0; program.constraints()],
             forecast: vec![[0.0; NW]; program.blocks()],
             shape: forecast::Shape::of(params),
+            home_strokes: guard.strokes(&Pose::HOME),
             program,
             solver,
             guard,
             block_samples,
-            rate_limit,
             #[cfg(test)]
             guard_geometry: params.geometry.build()?,
             #[cfg(test)]
             last_slack: 0.0,
         })
+    }
+}
+
+impl Derived {
+    /// The room the guard's followers leave the plan's strokes, from home.
+    fn follower_room(&self, followers: &[f64; 3], period: f64) -> FollowerRoom {
+        let bound = self.guard.follower_bound(followers, period);
+        let home = &self.home_strokes;
+        FollowerRoom {
+            up: std::array::from_fn(|i| bound.followers[i] + bound.budget - home[i]),
+            down: std::array::from_fn(|i| home[i] - bound.followers[i] + bound.budget),
+            rate: bound.rate,
+        }
     }
 }
 
@@ -340,6 +356,7 @@ impl PredictiveCueing {
             iterations: 0,
             last_reference: home,
             history_strokes: derived.guard.strokes(&home),
+            followers: derived.guard.strokes(&home),
             head: HeadKinematics::at_rest(home, params.period, params.head_height, params.gravity),
             outputs: CueingOutputs {
                 reference: home,
@@ -473,6 +490,9 @@ impl PredictiveCueing {
         {
             return Err("its last reference is not inside the workspace with its strokes".into());
         }
+        if !derived.guard.followers_valid(&s.followers) {
+            return Err("its guard's followers are not strokes".into());
+        }
         Ok(())
     }
 
@@ -536,7 +556,9 @@ fn sample(
                 &mut d.forecast,
             ),
         }
-        d.program.write(&mut d.q, &mut d.b, &s.x, &d.forecast);
+        let followers = d.follower_room(&s.followers, p.period);
+        d.program
+            .write(&mut d.q, &mut d.b, &s.x, &d.forecast, &followers);
         s.solves += 1;
         match d.solver.solve(&d.q, &d.b) {
             Ok(z) => {
@@ -571,7 +593,10 @@ fn sample(
         let home = d.guard.strokes(&Pose::HOME);
         let now = d.guard.strokes(&s.last_reference);
         let change = (0..3).map(|i| (now[i] - home[i]).abs()).fold(0.0, f64::max);
-        s.mode = Mode::Returning(ReturnHome::new(from, change, RATE_SHARE * d.rate_limit));
+        // At the rate the platform sustains (the return may be long): the guard's followers
+        // never hold it back.
+        let rate = d.guard.sustained_rate(p.period);
+        s.mode = Mode::Returning(ReturnHome::new(from, change, rate));
     }
     match &mut s.mode {
         Mode::Plan => {
@@ -607,6 +632,7 @@ fn sample(
         &s.last_reference,
         &s.history_strokes,
         &before,
+        &mut s.followers,
     );
     if reference != wanted {
         // The model follows what the platform is sent.

@@ -24,6 +24,9 @@ use clarabel::algebra::CscMatrix;
 #[cfg(test)]
 use clarabel::solver::SupportedConeT;
 
+#[cfg(test)]
+use super::condensed::FollowerRoom;
+
 use nalgebra::{DMatrix, DVector};
 
 use super::model::{Continuous, HEAVE, NU, NX, NY, PITCH, ROLL};
@@ -342,6 +345,21 @@ impl Program {
 
     pub fn blocks(&self) -> usize {
         self.lengths.len()
+    }
+
+    /// Writes the stroke rows' right-hand sides with the followers' room as the planner's
+    /// condensed program does (the smaller of it and the workspace's room).
+    pub fn write_followers(&self, b: &mut [f64], workspace: &Workspace, room: &FollowerRoom) {
+        let mut end = 0.0;
+        for (k, length) in self.lengths.iter().enumerate() {
+            end += length;
+            for leg in 0..3 {
+                // Per block and leg: stroke up, stroke down, rate up, rate down.
+                let row = dynamics_rows(self.blocks()) + 3 + (k * 3 + leg) * 4;
+                b[row] = workspace.room_up[leg].min(room.up[leg] + room.rate * end);
+                b[row + 1] = workspace.room_down[leg].min(room.down[leg] + room.rate * end);
+            }
+        }
     }
 
     /// Writes the dynamics' right-hand side for the state `x0` now and the cues `forecast`

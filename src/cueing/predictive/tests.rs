@@ -36,24 +36,41 @@ fn manoeuvre(name: &str) -> Manoeuvre {
 }
 
 /// The plan just solved, run through the program's block models from the state it was
-/// solved for: the largest violation of the linearised stroke and rate constraints, m and
-/// m/s (≤ 0 when all hold), and whether it ends at rest.
-fn plan_violation(p: &PredictiveCueing, x0: &[f64; NX]) -> (f64, f64, f64) {
+/// solved for (with the guard's followers then): the largest violation of the linearised
+/// stroke (the workspace's and the followers' room) and rate constraints, m and m/s (≤ 0
+/// when all hold), and whether it ends at rest.
+fn plan_violation(p: &PredictiveCueing, x0: &[f64; NX], followers: &[f64; 3]) -> (f64, f64, f64) {
     let d = p.derived.as_ref().unwrap();
+    let period = p.state.params.period;
     let ws = linearised_workspace(
         &d.geometry_for_tests(),
         d.guard.margin(),
-        RATE_SHARE * d.rate_limit,
+        RATE_SHARE * d.guard.rate(period),
     );
+    let bound = d.guard.follower_bound(followers, period);
     let mut x = *x0;
+    let mut t = 0.0;
     let (mut stroke, mut rate) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
-    for (hold, u) in d.program.holds.iter().zip(&p.state.plan) {
+    for ((hold, u), length) in d
+        .program
+        .holds
+        .iter()
+        .zip(&p.state.plan)
+        .zip(&d.program.lengths)
+    {
         x = hold.step(&x, u, &[0.0; NW]);
+        t += length;
         for leg in 0..3 {
             let j = ws.jacobian[leg];
             let s = j[0] * x[ROLL] + j[1] * x[PITCH] + j[2] * x[HEAVE];
             let v = j[0] * x[ROLL + 1] + j[1] * x[PITCH + 1] + j[2] * x[HEAVE + 1];
-            stroke = stroke.max(s - ws.room_up[leg]).max(-s - ws.room_down[leg]);
+            let room = bound.budget + bound.rate * t;
+            let follower = bound.followers[leg] - d.home_strokes[leg];
+            stroke = stroke
+                .max(s - ws.room_up[leg])
+                .max(-s - ws.room_down[leg])
+                .max(s - (follower + room))
+                .max((follower - room) - s);
             rate = rate.max(v.abs() - ws.rate_limit);
         }
     }
@@ -69,7 +86,7 @@ fn assert_inside(p: &PredictiveCueing, last: &Pose) {
     let r = p.outputs().reference;
     assert!(d.guard.inside(&r), "{r:?}");
     let (now, before) = (d.guard.strokes(&r), d.guard.strokes(last));
-    let step = d.rate_limit * p.state.params.period;
+    let step = d.guard.rate(p.state.params.period) * p.state.params.period;
     for leg in 0..3 {
         assert!(
             (now[leg] - before[leg]).abs() <= step * (1.0 + 1e-9),
@@ -102,14 +119,14 @@ fn the_plans_respect_the_constraints_on_random_cues() {
         let mut noisy = cue;
         noisy.specific_force[0] += numbers.range(-0.2, 0.2);
         let replans = p.state.until_replan == 0;
-        let x0 = p.state.x;
+        let (x0, followers) = (p.state.x, p.state.followers);
         let solves = p.solves();
         p.do_step(k as f64 * 1e-3, 1e-3, &noisy);
         let slack = p.derived.as_ref().unwrap().last_slack;
         if replans && p.solves() > solves && p.fallbacks() == 0 && slack > 1e-7 {
             softened += 1;
         } else if replans && p.solves() > solves && p.fallbacks() == 0 {
-            let v = plan_violation(&p, &x0);
+            let v = plan_violation(&p, &x0, &followers);
             worst = (worst.0.max(v.0), worst.1.max(v.1), worst.2.max(v.2));
             checked += 1;
         }
@@ -122,11 +139,12 @@ fn the_plans_respect_the_constraints_on_random_cues() {
     assert!(softened * 10 < checked, "{softened} of {checked}");
     // The solver's feasibility tolerance (1e-6) is relative to the program's norms: since
     // the otoliths' terminal weight (qp::terminal_weight) the plans exceed their rows by up
-    // to 4.5 µm and 2.5 µm/s here (below 1e-6 before), a thousandth of the 5 mm
-    // LINEARISATION_MARGIN that covers the solver's tolerance, and the guard holds the
-    // references to its limits whatever is planned.
+    // to 4.5 µm and 2.5 µm/s here (below 1e-6 before), and since the guard's followers bound
+    // the stroke rows too (binding far more often) by up to 14 µm and 6.8 µm/s: a
+    // thousandth of the 5 mm LINEARISATION_MARGIN that covers the solver's tolerance, and
+    // the guard holds the references to its limits whatever is planned.
     assert!(
-        worst.0 < 1e-5 && worst.1 < 1e-5 && worst.2 < 1e-6,
+        worst.0 < 2e-5 && worst.1 < 1e-5 && worst.2 < 1e-6,
         "{worst:?}"
     );
 }
@@ -312,7 +330,7 @@ fn the_condensed_program_has_the_sparse_optimum() {
     // The planner's workspace: the guard's limits (with the closed loop's room).
     let (margin, rate) = {
         let d = p.derived.as_ref().unwrap();
-        (d.guard.margin(), d.rate_limit)
+        (d.guard.margin(), d.guard.rate(params.period))
     };
     let workspace = linearised_workspace(&geometry, margin, RATE_SHARE * rate);
     let (_, lengths) = blocks_of(params.period);
@@ -347,7 +365,7 @@ fn the_condensed_program_has_the_sparse_optimum() {
         let mut noisy = cue;
         noisy.specific_force[1] += numbers.range(-0.3, 0.3);
         let replans = p.state.until_replan == 0;
-        let x0 = p.state.x;
+        let (x0, followers) = (p.state.x, p.state.followers);
         p.do_step(k as f64 * 1e-3, 1e-3, &noisy);
         // Every seventh re-plan (the tight solves are the slow ones).
         if !replans || k % 70 != 0 {
@@ -355,10 +373,13 @@ fn the_condensed_program_has_the_sparse_optimum() {
         }
         let d = p.derived.as_mut().unwrap();
         let forecast = d.forecast.clone();
+        // Both with the followers' room the planner had.
+        let room = d.follower_room(&followers, params.period);
         let mut b = sparse.b.clone();
         sparse.write_dynamics(&mut b, &x0, &forecast);
+        sparse.write_followers(&mut b, &workspace, &room);
         let (mut qc, mut bc) = (d.q.clone(), d.b.clone());
-        d.program.write(&mut qc, &mut bc, &x0, &forecast);
+        d.program.write(&mut qc, &mut bc, &x0, &forecast, &room);
         let condensed = tight(&d.program.p, &qc, &d.program.a, &bc, &d.program.cones)
             .expect("the condensed program, its rows soft, is always feasible");
         // A state the guard left with no plan within the hard rows: the sparse program (hard
@@ -430,8 +451,10 @@ fn the_condensed_program_has_the_sparse_optimum() {
     // `smoothing_tilt` 5e-4) that leaves the accelerations some per cent of the largest
     // apart: measured 2.1e-1 for the condensed form (in rates; 2.5e-1 in accelerations)
     // against 2.0e-1 for the sparse one, with the tuned defaults (3.5e-2 and 1.1e-2 at a gap
-    // of 1e-6, in accelerations).
-    assert!(planner_u <= 4.0 * sparse_u + 1e-4, "{planner_u} {sparse_u}");
+    // of 1e-6, in accelerations); since the guard's followers bound the stroke rows (other
+    // states, the plan at the full rate limit) 3.3e-1 against 7.1e-2, with the cost within
+    // 3.2e-5: the spread is along the flat directions, the cost is what binds.
+    assert!(planner_u <= 6.0 * sparse_u + 1e-4, "{planner_u} {sparse_u}");
     assert!(planner_cost < 2e-4, "{planner_cost}");
 }
 
