@@ -416,17 +416,23 @@ mod tests {
     use crate::kinematics::GeometryParams;
     use crate::test_numbers::Numbers;
 
+    /// The guard of the nominal geometry with a 10 mm margin and the washout's knee, for a
+    /// platform whose strokes may move at `rate`, at one reference every `period` s.
+    fn nominal_guard(rate: f64, period: f64) -> Guard {
+        Guard::new(
+            GeometryParams::nominal().build().unwrap(),
+            0.01,
+            rate,
+            STROKE_ACCELERATION,
+            period,
+            0.7,
+        )
+    }
+
     /// The bound never calls a pose inside that is not: it may only skip the exact check.
     #[test]
     fn the_lipschitz_bound_is_conservative() {
-        let guard = Guard::new(
-            GeometryParams::nominal().build().unwrap(),
-            0.01,
-            1.0,
-            STROKE_ACCELERATION,
-            1e-3,
-            0.7,
-        );
+        let guard = nominal_guard(1.0, 1e-3);
         let mut numbers = Numbers(0xb0);
         let mut surely = 0;
         for _ in 0..200_000 {
@@ -455,14 +461,7 @@ mod tests {
     #[test]
     fn references_keep_rate_acceleration_and_stoppability_whatever_is_wanted() {
         let (rate, period) = (0.48, 1e-3);
-        let guard = Guard::new(
-            GeometryParams::nominal().build().unwrap(),
-            0.01,
-            rate,
-            STROKE_ACCELERATION,
-            period,
-            0.7,
-        );
+        let guard = nominal_guard(rate, period);
         let (step, change) = (
             TRACKING_RATE_SHARE * rate * period,
             STROKE_ACCELERATION.at_rate_limit * period * period,
@@ -563,14 +562,7 @@ mod tests {
     #[test]
     fn references_use_the_full_rate_in_bursts_only() {
         let (rate, period) = (0.48, 1e-3);
-        let guard = Guard::new(
-            GeometryParams::nominal().build().unwrap(),
-            0.01,
-            rate,
-            STROKE_ACCELERATION,
-            period,
-            0.7,
-        );
+        let guard = nominal_guard(rate, period);
         let (full, sustained) = (
             TRACKING_RATE_SHARE * rate * period,
             SUSTAINED_RATE_SHARE * TRACKING_RATE_SHARE * rate * period,
