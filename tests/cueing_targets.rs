@@ -205,7 +205,7 @@ fn the_shipped_predictive_planner_with_preview_meets_issue_22s_targets() {
             previewed[index]
         );
     }
-    // And the bump's target, 0.15: measured 0.146 since session 29, when the plan got the
+    // And the bump's target, 0.15: measured 0.145 since session 29, when the plan got the
     // guard's full rate limit in bursts (the guard's followers, src/cueing/guard.rs,
     // SUSTAINED_RATE_SHARE); 0.170 at 0.9 of it after session 28's re-tuning and the
     // planner's terminal weight on the otoliths and preview lead; 0.217 before them, 0.347

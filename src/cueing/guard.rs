@@ -69,7 +69,7 @@ pub const TRACKING_RATE_SHARE: f64 = 0.7;
 /// at 0.9 of the rate, 0.145 at 1 with any of these); the budget is the lane change's (with
 /// preview 0.591 at 8 mm, 0.583 at 10; target 0.59). The planner knows the followers' bound
 /// (its stroke rows, see `predictive::condensed::FollowerRoom`), or its plans would run into
-/// the guard (the lane change 1.11 instead of 0.76 without preview). These are one seed's
+/// the guard (the lane change without preview 1.11 against 0.74, both at 0.85 / 8 mm). These are one seed's
 /// measurements: the margin they leave is small (12 mm is over).
 pub const SUSTAINED_RATE_SHARE: f64 = 0.8;
 pub const LAG_BUDGET: f64 = 0.010;
@@ -297,15 +297,21 @@ impl Guard {
                 followers[i] + LAG_BUDGET - s,
                 s - (followers[i] - LAG_BUDGET),
             );
+            // The followers' bound never excludes braking: from any state the guard produced
+            // at the nominal limits braking satisfies it anyway (the argument above); where it
+            // would not (a stroke crossing its follower faster than the follower's step plus
+            // a braking step, only at rate limits several times the nominal, or a decoded
+            // follower far away), the bound yields to braking rather than make the guard
+            // brake blindly below.
             let v = self.sustained_step;
             lowest[i] = (rate - band)
                 .max(-r)
                 .max(-room_down)
-                .max(-v - stoppable_step(behind, b));
+                .max((-v - stoppable_step(behind, b)).min(brake[i]));
             highest[i] = (rate + band)
                 .min(r)
                 .min(room_up)
-                .min(v + stoppable_step(ahead, b));
+                .min((v + stoppable_step(ahead, b)).max(brake[i]));
             if lowest[i] > brake[i] || highest[i] < brake[i] {
                 // Only a state that was not stoppable (decoded, or the first samples of a
                 // run started at the margin) gets here: brake, within the workspace.
@@ -460,7 +466,21 @@ mod tests {
     /// step in rate).
     #[test]
     fn references_keep_rate_acceleration_and_stoppability_whatever_is_wanted() {
-        let (rate, period) = (0.48, 1e-3);
+        random_wanted(0.48, 1e-3, true);
+    }
+
+    /// The same at a rate limit ten times the nominal and ten times the period (within the
+    /// parameters' ranges): there the followers' bound may yield to braking (see
+    /// [`Guard::apply`]), but never makes the guard contradict its other limits.
+    #[test]
+    fn at_extreme_rates_the_followers_never_contradict_the_other_limits() {
+        random_wanted(4.8, 1e-2, false);
+    }
+
+    /// [`references_keep_rate_acceleration_and_stoppability_whatever_is_wanted`] at the rate
+    /// limit `rate` and the period `period`; `within_budget`: whether to assert the followers'
+    /// budget too.
+    fn random_wanted(rate: f64, period: f64, within_budget: bool) {
         let guard = nominal_guard(rate, period);
         let (step, change) = (
             TRACKING_RATE_SHARE * rate * period,
@@ -529,7 +549,7 @@ mod tests {
                     "{k}: follower {moved}"
                 );
                 assert!(
-                    (now[i] - followers[i]).abs() <= LAG_BUDGET + 1e-12,
+                    !within_budget || (now[i] - followers[i]).abs() <= LAG_BUDGET + 1e-12,
                     "{k}: leg {i} {} from its follower",
                     now[i] - followers[i]
                 );

@@ -92,8 +92,9 @@ impl FmuModel for CueingChainFmu {
         with its controller (MotionSystem) closed inside one FMU: the cueing's references \
         reach the controller every T_cueing whatever the master's communication step \
         (docs/motion-cueing.md, issue 22)";
-    // 2: MotionCueing's state gained the forecast's cue history (its STATE_VERSION 4).
-    const STATE_VERSION: u32 = 2;
+    // 2: MotionCueing's state gained the forecast's cue history (its STATE_VERSION 4). 3: and
+    // the guard's followers (its STATE_VERSION 5).
+    const STATE_VERSION: u32 = 3;
     const NO_DIRECT_FEEDTHROUGH: bool = true;
 
     /// Its own wiring and step, then the equations of its parts.

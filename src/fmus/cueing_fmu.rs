@@ -83,8 +83,9 @@ impl FmuModel for CueingFmu {
     // planner's, the state holds either algorithm. 3: the planner's parameters gained
     // smoothing_tilt and smoothing_heave (issue 22's tuning), `preview` and `preview_start`.
     // 4: the forecast's parameters (forecast_decay_lateral to forecast_trend_decay) and the
-    // planner's cue history (session 27).
-    const STATE_VERSION: u32 = 4;
+    // planner's cue history (session 27). 5: the guard's followers, in either algorithm's
+    // state (session 29).
+    const STATE_VERSION: u32 = 5;
     const NO_DIRECT_FEEDTHROUGH: bool = true;
 
     fn documentation() -> Vec<super::pages::Section> {

@@ -559,3 +559,23 @@ fn the_terminal_weight_is_the_otoliths_cost_to_go() {
     // Something to measure: the errors are far from zero.
     assert!(p[PITCH + 2][PITCH + 2] > 0.0 && p[HEAVE + 3][HEAVE + 3] > 0.0);
 }
+
+/// A decoded planner whose guard's followers are not strokes (not finite, or outside the
+/// stroke) is refused; one with followers anywhere within the stroke runs.
+#[test]
+fn decoded_followers_that_are_not_strokes_are_refused() {
+    let mut p = PredictiveCueing::new(predictive(), 0.0).unwrap();
+    assert_eq!(p.check_consistent(), Ok(()));
+    let stroke = p.derived.as_ref().unwrap().guard.geometry.stroke;
+    let home = p.state.followers;
+    for bad in [f64::NAN, f64::INFINITY, -1e-3, stroke + 1e-3] {
+        p.state.followers = [home[0], bad, home[2]];
+        assert!(p.check_consistent().is_err(), "{bad}");
+    }
+    p.state.followers = [0.0, stroke, home[2]];
+    assert_eq!(p.check_consistent(), Ok(()));
+    // And it runs from there, inside.
+    let last = p.outputs().reference;
+    p.do_step(0.0, 1e-3, &VehicleCues::REST);
+    assert_inside(&p, &last);
+}
